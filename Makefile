@@ -1,0 +1,33 @@
+# sphsplat: `make case2` renders and runs paper case 2; `make test` runs the test suite.
+# Both create the virtual environment (.venv) on first use.
+
+PYTHON ?= python3
+VENV   ?= .venv
+NP     ?= $(shell nproc 2>/dev/null || echo 1)
+STAMP  := $(VENV)/.installed-$(shell cat pyproject.toml | cksum | cut -d' ' -f1)
+SPHSPLAT := $(VENV)/bin/sphsplat
+CASES  := case1 case2 case2_ra100
+
+.PHONY: venv test $(CASES) study-length clean-venv
+
+venv: $(STAMP)
+
+$(STAMP): pyproject.toml
+	@test -x $(VENV)/bin/python || $(PYTHON) -m venv $(VENV)
+	$(VENV)/bin/python -m pip install -q --upgrade pip
+	$(VENV)/bin/python -m pip install -q -e .
+	@rm -f $(VENV)/.installed-*
+	@touch $@
+
+$(CASES): $(STAMP)
+	$(SPHSPLAT) run inputs/$@.yaml --np $(NP)
+
+test: $(STAMP)
+	$(VENV)/bin/python -m pytest -q
+
+# Case 1 with each reading of the paper's reference length (h, R, D): spread radius at 30 ms.
+study-length: $(STAMP)
+	$(VENV)/bin/python -m sphsplat.studies.length --np $(NP)
+
+clean-venv:
+	rm -rf $(VENV)

@@ -1,0 +1,26 @@
+# Paper case 2 (Fig. 4): 2D droplet with an oxide layer on a rough substrate, Ra = 62.5 um (1/16 mm).
+name: case2
+description: 2D droplet with an oxide layer impacting a rough substrate (Ra = 62.5 um), Re = 10, Fr = 0.2
+dimension: 2
+droplet:
+  radius_m: 1.0e-3
+  oxide_layer: true
+numbers:
+  Re: 10
+  Fr: 0.2
+  reference_length: R
+resolution:
+  spacing_m: 5.0e-5
+  smoothing_length_over_spacing: 1.0
+substrate:
+  kind: rough
+  profile: square       # rectangular grooves: peak-to-valley 2 Ra
+  Ra_m: 6.25e-5
+  wavelength_m: 2.5e-4  # groove and land each 125 um wide (2.5 spacings)
+time:
+  end_s: 0.030
+  output_every_s: 5.0e-4
+  snapshot_ms: [0.5, 7, 12, 30]
+paper:
+  spread_radius_30ms_mm: 2.75
+  figure: 4

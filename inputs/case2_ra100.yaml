@@ -1,0 +1,25 @@
+# Paper case 2 (Fig. 5): 2D droplet with an oxide layer on a rough substrate, Ra = 100 um (1/10 mm).
+name: case2_ra100
+description: 2D droplet with an oxide layer impacting a rough substrate (Ra = 100 um), Re = 10, Fr = 0.2
+dimension: 2
+droplet:
+  radius_m: 1.0e-3
+  oxide_layer: true
+numbers:
+  Re: 10
+  Fr: 0.2
+  reference_length: R
+resolution:
+  spacing_m: 5.0e-5
+  smoothing_length_over_spacing: 1.0
+substrate:
+  kind: rough
+  profile: square       # rectangular grooves: peak-to-valley 2 Ra
+  Ra_m: 1.0e-4
+  wavelength_m: 4.0e-4  # groove and land each 200 um wide (4 spacings)
+time:
+  end_s: 0.030
+  output_every_s: 5.0e-4
+  snapshot_ms: [0.5, 7, 12, 30]
+paper:
+  figure: 5

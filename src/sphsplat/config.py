@@ -1,0 +1,284 @@
+"""Case files: load a YAML case, validate every field, fill defaults.
+
+A case is data (one YAML file in ``inputs/``); everything derived from it lives in
+:mod:`sphsplat.physics`.  Validation happens here, before LAMMPS starts, and every
+error names the field, the value given and what is expected.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+
+class CaseError(ValueError):
+    """A case file is malformed; the message names field, value and expectation."""
+
+
+#: Defaults for every optional field.  A case file overrides any of them.
+DEFAULTS: dict[str, Any] = {
+    "description": "",
+    "dimension": 2,
+    "gravity_m_s2": 9.81,
+    "fluid": {
+        "density_kg_m3": 6980.0,  # molten tin; without surface tension the dynamics do not depend on it
+        "kinematic_viscosity_m2_s": None,  # either this or numbers.Re
+    },
+    "droplet": {
+        "radius_m": 1.0e-3,
+        "velocity_m_s": None,  # impact speed; either this or numbers.Fr
+        "oxide_layer": False,
+        "oxide_thickness_over_spacing": 1.0,
+        "center_x_m": 0.0,
+    },
+    "numbers": {
+        "Re": None,
+        "Fr": None,
+        # the length in the paper's Re = V0 L / nu and Fr = g L / V0^2: h (the paper's
+        # nomenclature, literally), R (droplet radius) or D (droplet diameter)
+        "reference_length": "R",
+    },
+    "resolution": {
+        "spacing_m": 5.0e-5,
+        "smoothing_length_over_spacing": 1.0,  # the paper: h equals the particle spacing
+    },
+    "sph": {
+        "style": "stock",  # stock: LAMMPS SPH package sph/taitwater/morris (Lucy kernel)
+        "kernel_support_over_h": 2.0,  # Lucy support radius / h (the cubic spline's support is 2h)
+        "sound_speed_m_s": "auto",  # auto: eq. 4 of the paper with density_variation_target
+        "density_variation_target": 0.02,
+    },
+    "substrate": {
+        "kind": "smooth",  # smooth | rough
+        "profile": None,  # rough: square | sine | triangle
+        "Ra_m": None,
+        "wavelength_m": None,
+    },
+    "wall": {
+        "D_m2_s2": "auto",  # eq. 13's D; auto: (c/2)^2, see physics.derive
+        "r0_over_spacing": 1.0,
+        "particle_spacing_over_spacing": 0.5,
+        "thickness_over_spacing": 1.0,
+    },
+    "time": {
+        "end_s": 0.030,
+        "dt_s": "auto",
+        "force_dt": False,
+        "output_every_s": 5.0e-4,
+        "snapshot_ms": [0.5, 7.0, 12.0, 30.0],
+    },
+    "domain": {
+        "half_width_m": 1.5e-2,
+        "height_m": 3.0e-3,
+    },
+    "limits": {
+        "max_density_variation": 0.10,  # the watchdog stops the run beyond this
+    },
+    "paper": {},
+}
+
+REFERENCE_LENGTHS = ("h", "R", "D")
+STYLES = ("stock", "stock-av")
+PROFILES = ("square", "sine", "triangle")
+
+
+#: Top-level fields whose content is free-form (not merged against DEFAULTS).
+FREE_FORM = ("name", "paper")
+
+
+def _merge(base: dict, over: dict, path: str = "") -> dict:
+    """Overlay ``over`` on ``base``; a key unknown to ``base`` is an error naming it."""
+    out = copy.deepcopy(base)
+    for key, val in over.items():
+        where = f"{path}{key}"
+        if path == "" and key in FREE_FORM:
+            out[key] = val
+        elif key not in base:
+            raise CaseError(f"unknown field '{where}' (known here: {', '.join(sorted(base))})")
+        elif isinstance(base[key], dict):
+            if not isinstance(val, dict):
+                raise CaseError(f"field '{where}' = {val!r}: expected a mapping of sub-fields")
+            out[key] = _merge(base[key], val, where + ".")
+        else:
+            out[key] = val
+    return out
+
+
+def _num(case: dict, dotted: str, *, positive: bool = True, allow_zero: bool = False,
+         allow_none: bool = False, allow_auto: bool = False) -> None:
+    node = case
+    *parents, leaf = dotted.split(".")
+    for p in parents:
+        node = node[p]
+    val = node[leaf]
+    if val is None and allow_none:
+        return
+    if isinstance(val, str) and allow_auto and val == "auto":
+        return
+    expect = "a number"
+    if positive:
+        expect = "a number >= 0" if allow_zero else "a positive number"
+    if allow_auto:
+        expect += " or 'auto'"
+    if isinstance(val, bool) or not isinstance(val, (int, float)) or not math.isfinite(val):
+        raise CaseError(f"field '{dotted}' = {val!r}: expected {expect}")
+    if positive and (val < 0 or (val == 0 and not allow_zero)):
+        raise CaseError(f"field '{dotted}' = {val!r}: expected {expect}")
+    node[leaf] = float(val)
+
+
+def validate(case: dict) -> dict:
+    """Return a validated, default-filled copy of a raw case mapping."""
+    if not isinstance(case, dict):
+        raise CaseError(f"case = {case!r}: expected a mapping of fields")
+    if "name" not in case:
+        raise CaseError("field 'name' is missing: expected a short case name such as 'case1'")
+    name = case["name"]
+    if not isinstance(name, str) or not name or any(c in name for c in "/\\ "):
+        raise CaseError(f"field 'name' = {name!r}: expected a non-empty name without spaces or slashes")
+    c = _merge(DEFAULTS, case)
+    c["name"] = name
+
+    if c["dimension"] not in (2, 3) or isinstance(c["dimension"], bool):
+        raise CaseError(f"field 'dimension' = {c['dimension']!r}: expected 2 or 3")
+    if c["dimension"] == 3:
+        raise CaseError("field 'dimension' = 3: 3D scenes are not available yet (only 2)")
+    _num(c, "gravity_m_s2", allow_zero=True)
+    _num(c, "fluid.density_kg_m3")
+    _num(c, "fluid.kinematic_viscosity_m2_s", allow_none=True)
+    _num(c, "droplet.radius_m")
+    _num(c, "droplet.velocity_m_s", allow_none=True, allow_zero=True)
+    _num(c, "droplet.oxide_thickness_over_spacing")
+    _num(c, "droplet.center_x_m", positive=False)
+    if not isinstance(c["droplet"]["oxide_layer"], bool):
+        raise CaseError(f"field 'droplet.oxide_layer' = {c['droplet']['oxide_layer']!r}: expected true or false")
+    _num(c, "numbers.Re", allow_none=True)
+    _num(c, "numbers.Fr", allow_none=True)
+    if c["numbers"]["reference_length"] not in REFERENCE_LENGTHS:
+        raise CaseError(f"field 'numbers.reference_length' = {c['numbers']['reference_length']!r}: "
+                        f"expected one of {', '.join(REFERENCE_LENGTHS)}")
+    # impact speed: exactly one of droplet.velocity_m_s and numbers.Fr
+    v_given = c["droplet"]["velocity_m_s"] is not None
+    fr_given = c["numbers"]["Fr"] is not None
+    if v_given == fr_given:
+        raise CaseError("fields 'droplet.velocity_m_s' and 'numbers.Fr': expected exactly one of them "
+                        f"(got velocity={c['droplet']['velocity_m_s']!r}, Fr={c['numbers']['Fr']!r})")
+    nu_given = c["fluid"]["kinematic_viscosity_m2_s"] is not None
+    re_given = c["numbers"]["Re"] is not None
+    if nu_given == re_given:
+        raise CaseError("fields 'fluid.kinematic_viscosity_m2_s' and 'numbers.Re': expected exactly one of them "
+                        f"(got viscosity={c['fluid']['kinematic_viscosity_m2_s']!r}, Re={c['numbers']['Re']!r})")
+    if fr_given and c["gravity_m_s2"] == 0:
+        raise CaseError("field 'numbers.Fr' given with 'gravity_m_s2' = 0: Fr = g L / V0^2 needs gravity; "
+                        "give droplet.velocity_m_s instead")
+
+    _num(c, "resolution.spacing_m")
+    _num(c, "resolution.smoothing_length_over_spacing")
+    r, dx = c["droplet"]["radius_m"], c["resolution"]["spacing_m"]
+    if r / dx < 4:
+        raise CaseError(f"field 'resolution.spacing_m' = {dx!r}: expected at most a quarter of the droplet "
+                        f"radius ({r / 4:g} m) so the droplet has at least 4 particles across its radius")
+    if (r / dx) ** c["dimension"] * math.pi > 5e6:
+        raise CaseError(f"field 'resolution.spacing_m' = {dx!r}: more than 5 million droplet particles; "
+                        "expected a coarser spacing for this machine")
+
+    if c["sph"]["style"] not in STYLES:
+        raise CaseError(f"field 'sph.style' = {c['sph']['style']!r}: expected one of {', '.join(STYLES)}")
+    _num(c, "sph.kernel_support_over_h")
+    _num(c, "sph.sound_speed_m_s", allow_auto=True)
+    _num(c, "sph.density_variation_target")
+    if not 0 < c["sph"]["density_variation_target"] < 0.2:
+        raise CaseError(f"field 'sph.density_variation_target' = {c['sph']['density_variation_target']!r}: "
+                        "expected a fraction between 0 and 0.2 (weakly compressible SPH)")
+
+    sub = c["substrate"]
+    if sub["kind"] not in ("smooth", "rough"):
+        raise CaseError(f"field 'substrate.kind' = {sub['kind']!r}: expected smooth or rough")
+    if sub["kind"] == "rough":
+        if sub["profile"] not in PROFILES:
+            raise CaseError(f"field 'substrate.profile' = {sub['profile']!r}: expected one of {', '.join(PROFILES)} "
+                            "for a rough substrate")
+        _num(c, "substrate.Ra_m")
+        _num(c, "substrate.wavelength_m")
+        if sub["wavelength_m"] < 4 * dx:
+            raise CaseError(f"field 'substrate.wavelength_m' = {sub['wavelength_m']!r}: expected at least "
+                            f"4 particle spacings ({4 * dx:g} m) so the profile is resolved")
+    else:
+        for key in ("profile", "Ra_m", "wavelength_m"):
+            if sub[key] is not None:
+                raise CaseError(f"field 'substrate.{key}' = {sub[key]!r}: only a rough substrate takes it "
+                                "(set substrate.kind: rough, or remove the field)")
+
+    _num(c, "wall.D_m2_s2", allow_auto=True)
+    _num(c, "wall.r0_over_spacing")
+    _num(c, "wall.particle_spacing_over_spacing")
+    _num(c, "wall.thickness_over_spacing")
+    if c["wall"]["particle_spacing_over_spacing"] > c["wall"]["r0_over_spacing"]:
+        raise CaseError(f"field 'wall.particle_spacing_over_spacing' = {c['wall']['particle_spacing_over_spacing']!r}: "
+                        "expected at most wall.r0_over_spacing, or liquid slips between wall particles")
+
+    _num(c, "time.end_s")
+    _num(c, "time.dt_s", allow_auto=True)
+    _num(c, "time.output_every_s")
+    if not isinstance(c["time"]["force_dt"], bool):
+        raise CaseError(f"field 'time.force_dt' = {c['time']['force_dt']!r}: expected true or false")
+    snaps = c["time"]["snapshot_ms"]
+    # times past time.end_s are allowed (a shortened run keeps its case's list); figures skip them
+    if not isinstance(snaps, list) or not snaps or not all(
+            isinstance(s, (int, float)) and not isinstance(s, bool) and s >= 0 for s in snaps):
+        raise CaseError(f"field 'time.snapshot_ms' = {snaps!r}: expected a non-empty list of times in ms (>= 0)")
+    c["time"]["snapshot_ms"] = [float(s) for s in snaps]
+    if c["time"]["output_every_s"] > c["time"]["end_s"]:
+        raise CaseError(f"field 'time.output_every_s' = {c['time']['output_every_s']!r}: expected at most "
+                        f"time.end_s ({c['time']['end_s']!r})")
+
+    _num(c, "domain.half_width_m")
+    _num(c, "domain.height_m")
+    if c["domain"]["half_width_m"] < 1.5 * r + abs(c["droplet"]["center_x_m"]):
+        raise CaseError(f"field 'domain.half_width_m' = {c['domain']['half_width_m']!r}: expected at least "
+                        f"1.5 droplet radii beyond the impact point ({1.5 * r + abs(c['droplet']['center_x_m']):g} m)")
+    if c["domain"]["height_m"] < 2.2 * r:
+        raise CaseError(f"field 'domain.height_m' = {c['domain']['height_m']!r}: expected at least 2.2 droplet "
+                        f"radii ({2.2 * r:g} m) to hold the droplet")
+    _num(c, "limits.max_density_variation")
+    if not isinstance(c["paper"], dict):
+        raise CaseError(f"field 'paper' = {c['paper']!r}: expected a mapping of reference values")
+    return c
+
+
+def set_override(raw: dict, assignment: str) -> None:
+    """Apply a ``dotted.key=value`` override (value parsed as YAML) to a raw case mapping."""
+    if "=" not in assignment:
+        raise CaseError(f"override {assignment!r}: expected the form field.sub=value")
+    key, text = assignment.split("=", 1)
+    try:
+        value = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise CaseError(f"override {assignment!r}: the value is not valid YAML ({exc})") from None
+    node = raw
+    parts = key.strip().split(".")
+    for p in parts[:-1]:
+        node = node.setdefault(p, {})
+        if not isinstance(node, dict):
+            raise CaseError(f"override {assignment!r}: '{p}' is not a mapping")
+    node[parts[-1]] = value
+
+
+def load(path: str | Path, overrides: list[str] | None = None) -> dict:
+    """Load, override and validate a case file."""
+    path = Path(path)
+    if not path.is_file():
+        raise CaseError(f"case file {str(path)!r} does not exist: expected a YAML file such as inputs/case1.yaml")
+    try:
+        raw = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        raise CaseError(f"case file {str(path)!r} is not valid YAML: {exc}") from None
+    if not isinstance(raw, dict):
+        raise CaseError(f"case file {str(path)!r}: expected a mapping of fields at the top level")
+    for ov in overrides or []:
+        set_override(raw, ov)
+    return validate(raw)

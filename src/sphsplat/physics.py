@@ -1,0 +1,200 @@
+"""Derived physics of a case: impact speed and viscosity from the paper's numbers,
+sound speed (paper eq. 4), time-step limits, the 12-4 wall law (paper eq. 13) mapped
+onto LAMMPS ``mie/cut``, and every dimensionless number with its definition.
+
+All quantities are SI.  In 2D the particle mass is per metre of depth.
+"""
+
+from __future__ import annotations
+
+import math
+
+from .config import CaseError
+
+#: Courant number of the acoustic limit dt <= C h / (c + V_max) (Monaghan 1992; Morris et al. 1997).
+CFL_ACOUSTIC = 0.25
+#: Coefficient of the viscous limit dt <= C h^2 / nu (Morris et al. 1997).
+CFL_VISCOUS = 0.125
+#: Coefficient of the body-force limit dt <= C sqrt(h / |g|) (Monaghan 1992).
+CFL_FORCE = 0.25
+#: Fraction of one radian of the wall oscillation per step, dt <= C / omega (velocity Verlet is
+#: stable below 2/omega; 0.25/omega keeps the bounce off the wall accurate).
+CFL_WALL = 0.25
+
+
+def reference_length(case: dict) -> float:
+    """The length L in the paper's Re = V0 L / nu and Fr = g L / V0^2."""
+    which = case["numbers"]["reference_length"]
+    r = case["droplet"]["radius_m"]
+    return {"h": smoothing_length(case), "R": r, "D": 2.0 * r}[which]
+
+
+def smoothing_length(case: dict) -> float:
+    return case["resolution"]["smoothing_length_over_spacing"] * case["resolution"]["spacing_m"]
+
+
+# ---------------------------------------------------------------------------------------------
+# The paper's 12-4 wall repulsion, eq. 13:  f(r) = D [(r0/r)^12 - (r0/r)^4] r_vec / r^2  (per unit
+# mass, r <= r0).  Its potential per unit mass is phi(r) = D [(r0/r)^12 / 12 - (r0/r)^4 / 4 + 1/6]
+# (zero at r0).  LAMMPS mie/cut: E = C eps [(sigma/r)^12 - (sigma/r)^4], C = (12/8) (12/4)^(4/8)
+# = 1.5 sqrt(3).  Matching both terms of m phi(r) gives sigma = r0 3^(-1/8) and eps = m D / 6;
+# the mie force then vanishes exactly at r = r0, the cutoff, as eq. 13 does.
+# ---------------------------------------------------------------------------------------------
+
+MIE_C_12_4 = (12.0 / 8.0) * (12.0 / 4.0) ** (4.0 / 8.0)
+
+
+def mie_from_paper(D: float, r0: float, mass: float) -> tuple[float, float]:
+    """(epsilon, sigma) of ``mie/cut 12 4`` reproducing eq. 13 for particles of this mass."""
+    return mass * D / 6.0, r0 * 3.0 ** (-1.0 / 8.0)
+
+
+def paper_wall_force(r: float, D: float, r0: float) -> float:
+    """Magnitude of eq. 13's force per unit mass at distance r (positive = repulsive)."""
+    if r >= r0:
+        return 0.0
+    return D * ((r0 / r) ** 12 - (r0 / r) ** 4) / r
+
+
+def mie_force(r: float, eps: float, sigma: float, rc: float) -> float:
+    """Magnitude of the LAMMPS mie/cut (12, 4) force at r, as LAMMPS computes it."""
+    if r >= rc:
+        return 0.0
+    return MIE_C_12_4 * eps * (12 * sigma ** 12 / r ** 13 - 4 * sigma ** 4 / r ** 5)
+
+
+def wall_potential(r: float, D: float, r0: float) -> float:
+    """Potential per unit mass of eq. 13, zero at r0."""
+    s = r0 / r
+    return D * (s ** 12 / 12.0 - s ** 4 / 4.0 + 1.0 / 6.0)
+
+
+def wall_closest_approach(v: float, D: float, r0: float) -> float:
+    """Distance at which a particle arriving head-on at speed v is stopped by the wall."""
+    target = 0.5 * v * v
+    lo, hi = 1e-3 * r0, r0
+    for _ in range(200):  # bisection: phi decreases monotonically on (0, r0]
+        mid = 0.5 * (lo + hi)
+        if wall_potential(mid, D, r0) > target:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def wall_stiffness(r: float, D: float, r0: float) -> float:
+    """|d f / d r| of eq. 13 per unit mass at r (1/s^2)."""
+    s = r0 / r
+    return abs(D / r0 ** 2 * (-13.0 * s ** 14 + 5.0 * s ** 6))
+
+
+def derive(case: dict) -> dict:
+    """Everything a deck and a report need that follows from the case."""
+    dim = case["dimension"]
+    g = case["gravity_m_s2"]
+    rho0 = case["fluid"]["density_kg_m3"]
+    R = case["droplet"]["radius_m"]
+    dx = case["resolution"]["spacing_m"]
+    h = smoothing_length(case)
+    L = reference_length(case)
+
+    nums = case["numbers"]
+    V0 = case["droplet"]["velocity_m_s"]
+    if V0 is None:
+        V0 = math.sqrt(g * L / nums["Fr"])
+    nu = case["fluid"]["kinematic_viscosity_m2_s"]
+    if nu is None:
+        if V0 == 0:
+            raise CaseError("field 'numbers.Re' given with impact speed 0: Re = V0 L / nu needs V0 > 0; "
+                            "give fluid.kinematic_viscosity_m2_s instead")
+        nu = V0 * L / nums["Re"]
+    mu = rho0 * nu
+
+    # Largest expected speed: the droplet's top falling its own height onto the substrate.
+    v_max = math.sqrt(V0 ** 2 + 2.0 * g * 2.0 * R)
+
+    # Sound speed, paper eq. 4, with the density variation target delta:
+    #   c^2 >= V^2 / delta (inertia), nu V / (L delta) (viscous, L = h: the finest resolved
+    #   length, the strictest), F L / delta (body force, L = 2R: the droplet's hydrostatic head);
+    # and one rule eq. 4 lacks: at first contact the impact compresses the liquid by the
+    # water-hammer amount V0 / c (pressure rho c V0), so c >= V0 / delta ("impact").  Measured
+    # on case 1: the impact peak is the largest density variation of the run.
+    delta = case["sph"]["density_variation_target"]
+    c_rules = {
+        "inertia": math.sqrt(v_max ** 2 / delta),
+        "viscous": math.sqrt(nu * v_max / (h * delta)),
+        "body_force": math.sqrt(g * 2.0 * R / delta),
+        "impact": V0 / delta,
+    }
+    c_given = case["sph"]["sound_speed_m_s"]
+    c = max(c_rules.values()) if c_given == "auto" else c_given
+
+    mass = rho0 * dx ** dim
+    r0 = case["wall"]["r0_over_spacing"] * dx
+    # eq. 13's D: the paper leaves it to the problem.  The wall must hold the liquid's pressure,
+    # up to rho c V0 at impact, before particles reach the steep part of the r^-12 law; per unit
+    # mass that needs D / r0 of the order of c V0 / dx.  D = (c/2)^2 does this for c >= 11 V0
+    # (which the impact rule ensures); D = V_max^2 (Monaghan 1994's choice for slow flows) lets
+    # particles sink into the wall and the run lose atoms (measured on case 1).
+    D = (0.5 * c) ** 2 if case["wall"]["D_m2_s2"] == "auto" else case["wall"]["D_m2_s2"]
+    eps, sigma = mie_from_paper(D, r0, mass)
+    r_min = wall_closest_approach(v_max, D, r0)
+
+    limits = {
+        "acoustic": CFL_ACOUSTIC * h / (c + v_max),
+        "viscous": CFL_VISCOUS * h * h / nu if nu > 0 else math.inf,
+        "body_force": CFL_FORCE * math.sqrt(h / g) if g > 0 else math.inf,
+        "wall": CFL_WALL / math.sqrt(wall_stiffness(r_min, D, r0)),
+    }
+    binding = min(limits, key=limits.get)
+    dt_limit = limits[binding]
+    dt_given = case["time"]["dt_s"]
+    if dt_given == "auto":
+        dt = dt_limit
+    else:
+        dt = dt_given
+        if dt > dt_limit * (1 + 1e-9) and not case["time"]["force_dt"]:
+            raise CaseError(
+                f"field 'time.dt_s' = {dt!r}: expected at most the stability limit {dt_limit:.3g} s "
+                f"(binding: {binding}; all limits: "
+                + ", ".join(f"{k} {v:.3g} s" for k, v in limits.items())
+                + "); set time.force_dt: true to run anyway")
+    end = case["time"]["end_s"]
+    steps = int(math.ceil(end / dt - 1e-9))
+    dump_every = max(1, int(round(case["time"]["output_every_s"] / dt)))
+
+    numbers = {
+        "Re_paper": {"value": V0 * L / nu, "definition": f"V0 L / nu with L = {nums['reference_length']} "
+                     f"({L:g} m), the paper's eq. 8"},
+        "Fr_paper": {"value": g * L / V0 ** 2 if V0 > 0 else math.inf,
+                     "definition": f"g L / V0^2 with L = {nums['reference_length']} ({L:g} m), the paper's eq. 8"},
+        "Re_D": {"value": V0 * 2 * R / nu, "definition": "V0 D / nu, D = droplet diameter (conventional)"},
+        "Fr_D": {"value": V0 ** 2 / (g * 2 * R) if g > 0 else math.inf,
+                 "definition": "V0^2 / (g D), D = droplet diameter (conventional: inertia over gravity)"},
+        "Mach": {"value": v_max / c, "definition": "V_max / c, V_max = sqrt(V0^2 + 2 g D) (largest expected speed)"},
+        "CFL": {"value": dt * (c + v_max) / h, "definition": "dt (c + V_max) / h"},
+        "resolution_R_over_dx": {"value": R / dx, "definition": "droplet radius / particle spacing"},
+    }
+    return {
+        "reference_length_m": L,
+        "impact_velocity_m_s": V0,
+        "kinematic_viscosity_m2_s": nu,
+        "dynamic_viscosity_Pa_s": mu,
+        "v_max_m_s": v_max,
+        "sound_speed_m_s": c,
+        "sound_speed_rules_m_s": c_rules,
+        "smoothing_length_m": h,
+        "kernel_support_m": case["sph"]["kernel_support_over_h"] * h,
+        "particle_mass_kg": mass,
+        "wall": {"D_m2_s2": D, "r0_m": r0, "mie_epsilon_J": eps, "mie_sigma_m": sigma,
+                 "closest_approach_m": r_min,
+                 "particle_spacing_m": case["wall"]["particle_spacing_over_spacing"] * dx,
+                 "thickness_m": case["wall"]["thickness_over_spacing"] * dx},
+        "dt_limits_s": limits,
+        "dt_binding": binding,
+        "dt_source": "auto" if dt_given == "auto" else ("user" if dt <= dt_limit * (1 + 1e-9) else "user, forced above the limit"),
+        "dt_s": dt,
+        "steps": steps,
+        "dump_every_steps": dump_every,
+        "numbers": numbers,
+    }

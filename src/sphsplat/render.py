@@ -1,0 +1,76 @@
+"""Render a case into a LAMMPS deck from ``templates/`` (one deck plus partials).
+
+A rendered deck holds only what its scene needs: no oxide lines without oxide, no
+roughness without a rough substrate.
+"""
+
+from __future__ import annotations
+
+import itertools
+import os
+from pathlib import Path
+
+import jinja2
+
+from . import __version__
+
+REPO_ROOT = Path(__file__).resolve().parents[2]
+
+
+def templates_dir() -> Path:
+    return Path(os.environ.get("SPHSPLAT_TEMPLATES", REPO_ROOT / "templates"))
+
+
+def _env() -> jinja2.Environment:
+    return jinja2.Environment(
+        loader=jinja2.FileSystemLoader(str(templates_dir())),
+        undefined=jinja2.StrictUndefined,
+        trim_blocks=True,
+        lstrip_blocks=True,
+        keep_trailing_newline=True,
+    )
+
+
+def sph_pair(case: dict, derived: dict) -> tuple[str, str]:
+    """(pair style, pair_coeff arguments) of the fluid-fluid SPH interaction."""
+    style = case["sph"]["style"]
+    if style == "stock":
+        args = (f"{case['fluid']['density_kg_m3']!r} {derived['sound_speed_m_s']!r} "
+                f"{derived['dynamic_viscosity_Pa_s']!r} {derived['kernel_support_m']!r}")
+        return "sph/taitwater/morris", args
+    if style == "stock-av":
+        # Monaghan's artificial viscosity standing in for the physical one: in 2D it acts as a
+        # kinematic viscosity nu = alpha c h_s / 8 (h_s the Lucy support), so alpha = 8 nu / (c h_s).
+        dim_factor = 8.0 if case["dimension"] == 2 else 10.0
+        alpha = dim_factor * derived["kinematic_viscosity_m2_s"] / (derived["sound_speed_m_s"] * derived["kernel_support_m"])
+        args = (f"{case['fluid']['density_kg_m3']!r} {derived['sound_speed_m_s']!r} "
+                f"{alpha!r} {derived['kernel_support_m']!r}")
+        return "sph/taitwater", args
+    raise ValueError(f"sph.style {style!r} has no deck partial")
+
+
+def context(case: dict, derived: dict, scene_info: dict, types: dict[str, int], files: dict[str, str],
+            case_file: str) -> dict:
+    fluid_types = [types["liquid"]] + ([types["oxide"]] if "oxide" in types else [])
+    style, args = sph_pair(case, derived)
+    thermo_every = max(1, min(20, derived["dump_every_steps"] // 5))  # fine: max density variation is read from it
+    return {
+        "case": case,
+        "d": derived,
+        "scene": scene_info,
+        "types": types,
+        "files": files,
+        "version": __version__,
+        "case_file": case_file,
+        "fluid_types": fluid_types,
+        "fluid_pairs": list(itertools.combinations_with_replacement(fluid_types, 2)),
+        "sph_pair_style": style,
+        "sph_pair_args": args,
+        "neighbor_skin": 0.5 * case["resolution"]["spacing_m"],
+        "thermo_every": thermo_every,
+        "watch_every": 10,
+    }
+
+
+def render_deck(ctx: dict) -> str:
+    return _env().get_template("deck.lmp.j2").render(**ctx)

@@ -1,0 +1,129 @@
+"""Prepare a run folder, run LAMMPS under MPI, read how the run ended, postprocess.
+
+A run folder ``runs/<case>/<timestamp>/`` is never replaced: a second run in the same
+second gets a suffix, and ``runs/<case>/latest`` points at the newest.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+from datetime import datetime
+from pathlib import Path
+
+from . import geometry, physics, render
+
+FILES = {"data": "particles.data", "dump": "dump.lammpstrj", "deck": "deck.lmp", "log": "log.lammps",
+         "screen": "lammps.out"}
+
+HALT_RE = re.compile(r"Fix halt condition for fix-id (\S+) met on step (\d+) with value (\S+)")
+DIAGNOSES = {
+    "watch_lost": "fluid particles left the domain (lost atoms): the flow is unstable or leaves the box; "
+                  "reduce dt or enlarge domain.half_width_m",
+    "watch_finite": "a value became NaN or infinite: the integration diverged; reduce dt",
+    "watch_density": "the density left its allowed band: raise the sound speed or reduce dt",
+    "watch_substrate": "fluid particles passed through the substrate: stiffen the wall (wall.D_m2_s2) or "
+                       "reduce dt",
+}
+
+
+def venv_bin() -> Path:
+    return Path(sys.executable).parent
+
+
+def new_run_dir(root: Path, name: str) -> Path:
+    base = root / name
+    base.mkdir(parents=True, exist_ok=True)
+    stamp = datetime.now().strftime("%Y%m%d-%H%M%S")
+    for k in range(1000):
+        cand = base / (stamp if k == 0 else f"{stamp}-{k}")
+        try:
+            cand.mkdir()
+        except FileExistsError:
+            continue
+        return cand
+    raise RuntimeError(f"could not create a new run folder under {base}")
+
+
+def point_latest(run_dir: Path) -> None:
+    link = run_dir.parent / "latest"
+    tmp = run_dir.parent / f".latest-{os.getpid()}"
+    if tmp.is_symlink() or tmp.exists():
+        tmp.unlink()
+    tmp.symlink_to(run_dir.name)
+    os.replace(tmp, link)
+
+
+def prepare(case: dict, case_file: str, run_dir: Path) -> dict:
+    """Write particles.data, deck.lmp and case.json into run_dir; return the resolved case."""
+    derived = physics.derive(case)
+    scene = geometry.build_scene(case, derived)
+    types = geometry.type_map(case)
+    masses = {t: derived["particle_mass_kg"] for t in types.values()}
+    geometry.write_data(scene, run_dir / FILES["data"], case["fluid"]["density_kg_m3"], masses, len(types))
+    ctx = render.context(case, derived, scene.info, types, FILES, case_file)
+    (run_dir / FILES["deck"]).write_text(render.render_deck(ctx))
+    resolved = {
+        **case,
+        "case_file": case_file,
+        "derived": derived,
+        "scene": scene.info,
+        "types": types,
+        "masses_kg": {str(t): m for t, m in masses.items()},
+        "rho0_kg_m3": case["fluid"]["density_kg_m3"],
+        "spacing_m": case["resolution"]["spacing_m"],
+        "vertical_axis": case["dimension"] - 1,
+        "dt_s": derived["dt_s"],
+        "wall_r0_m": derived["wall"]["r0_m"],
+        "droplet": {**case["droplet"], "center_m": scene.info["droplet_center_m"],
+                    "velocity_m_s": [0.0, -derived["impact_velocity_m_s"], 0.0]},
+        "substrate": {**case["substrate"], "surface_m": 0.0,
+                      "surface_polyline_m": scene.surface_polyline.tolist()},
+        "output": {"dump_every_steps": derived["dump_every_steps"], "snapshot_ms": case["time"]["snapshot_ms"]},
+    }
+    (run_dir / "case.json").write_text(json.dumps(resolved, indent=2))
+    return resolved
+
+
+def lammps_command(np_: int, deck: str = FILES["deck"]) -> list[str]:
+    b = venv_bin()
+    mpirun = shutil.which("mpirun", path=str(b)) or "mpirun"
+    lmp = shutil.which("lmp", path=str(b)) or "lmp"
+    return [mpirun, "-np", str(np_), lmp, "-in", deck, "-log", FILES["log"], "-screen", "none"]
+
+
+def read_ending(run_dir: Path, returncode: int) -> dict:
+    """Status and diagnosis of a finished LAMMPS run, from its log."""
+    log = run_dir / FILES["log"]
+    text = log.read_text(errors="replace") if log.exists() else ""
+    m = HALT_RE.search(text)
+    if m:
+        fix, step, value = m.groups()
+        what = fix.removeprefix("watch_")
+        return {"status": f"failed: {what}", "diagnosis": f"step {step}: {fix} tripped with value {value}; "
+                f"{DIAGNOSES.get(fix, '')}", "failed_step": int(step)}
+    err = re.search(r"^ERROR.*$", text, re.M)
+    if returncode != 0 or err:
+        line = err.group(0) if err else f"LAMMPS exited with code {returncode} (see {FILES['log']})"
+        return {"status": "failed: lammps error", "diagnosis": line}
+    if "SPHSPLAT_END" not in text:
+        return {"status": "failed: incomplete", "diagnosis": "the log ends before the run finished"}
+    return {"status": "ok", "diagnosis": ""}
+
+
+def run_lammps(run_dir: Path, np_: int) -> dict:
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    cmd = lammps_command(np_)
+    t0 = time.perf_counter()
+    with open(run_dir / FILES["screen"], "w") as out:
+        proc = subprocess.run(cmd, cwd=run_dir, stdout=out, stderr=subprocess.STDOUT, env=env)
+    wall = time.perf_counter() - t0
+    info = {"np": np_, "wall_time_s": wall, "returncode": proc.returncode, "command": " ".join(cmd)}
+    info.update(read_ending(run_dir, proc.returncode))
+    (run_dir / "run_info.json").write_text(json.dumps(info, indent=2))
+    return info
