@@ -36,8 +36,8 @@ def run_case(case: dict, case_file: str, runs_dir: Path, np_: int, post: bool = 
     """Render, run and postprocess one case; returns (run folder, metrics)."""
     run_dir = runner.new_run_dir(runs_dir, case["name"])
     runner.point_latest(run_dir)
-    runner.prepare(case, case_file, run_dir)
-    info = runner.run_lammps(run_dir, np_)
+    resolved = runner.prepare(case, case_file, run_dir)
+    info = runner.run_lammps(run_dir, np_, runner.run_facts(resolved))
     metrics = dict(info)
     if post:
         from .postproc.analyze import analyze_run

@@ -44,11 +44,19 @@ DEFAULTS: dict[str, Any] = {
     },
     "resolution": {
         "spacing_m": 5.0e-5,
-        "smoothing_length_over_spacing": 1.0,  # the paper: h equals the particle spacing
+        "smoothing_length_over_spacing": 1.3,  # the paper: 1.0; 1.3 is needed for stability (README)
     },
     "sph": {
-        "style": "stock",  # stock: LAMMPS SPH package sph/taitwater/morris (Lucy kernel)
-        "kernel_support_over_h": 2.0,  # Lucy support radius / h (the cubic spline's support is 2h)
+        # wcsph: the plugin's sph/wcsph; stock: the SPH package's sph/taitwater/morris (Lucy);
+        # stock-av: sph/taitwater with Monaghan viscosity standing in for the physical one
+        "style": "wcsph",
+        "kernel": "cubic",  # wcsph: cubic (the paper's B-spline, eq. 10) or lucy; both support 2h
+        "eos": "linear",  # wcsph: linear p = c^2 (rho - rho0) or tait
+        "delta": 0.1,  # wcsph: delta-SPH density diffusion coefficient (0: off)
+        "alpha": 0.0,  # wcsph: Monaghan artificial viscosity coefficient (0: off)
+        "tensile_correction": 0.0,  # wcsph: Monaghan (2000) epsilon, e.g. 0.2 (0: off)
+        "pressure_floor_Pa": None,  # wcsph: p = max(p, floor); 0 removes tension; null: none
+        "kernel_support_over_h": 2.0,  # stock styles: Lucy support radius / h
         "sound_speed_m_s": "auto",  # auto: eq. 4 of the paper with density_variation_target
         "density_variation_target": 0.02,
     },
@@ -59,6 +67,9 @@ DEFAULTS: dict[str, Any] = {
         "wavelength_m": None,
     },
     "wall": {
+        # free: the paper's wall, repulsion only (free slip); no-slip: the substrate particles
+        # also drag the liquid towards rest through the viscous term (sph/wcsph only)
+        "slip": "free",
         "D_m2_s2": "auto",  # eq. 13's D; auto: (c/2)^2, see physics.derive
         "r0_over_spacing": 1.0,
         "particle_spacing_over_spacing": 0.5,
@@ -82,7 +93,9 @@ DEFAULTS: dict[str, Any] = {
 }
 
 REFERENCE_LENGTHS = ("h", "R", "D")
-STYLES = ("stock", "stock-av")
+STYLES = ("wcsph", "stock", "stock-av")
+KERNELS = ("cubic", "lucy")
+EOS = ("linear", "tait")
 PROFILES = ("square", "sine", "triangle")
 
 
@@ -188,6 +201,14 @@ def validate(case: dict) -> dict:
 
     if c["sph"]["style"] not in STYLES:
         raise CaseError(f"field 'sph.style' = {c['sph']['style']!r}: expected one of {', '.join(STYLES)}")
+    if c["sph"]["kernel"] not in KERNELS:
+        raise CaseError(f"field 'sph.kernel' = {c['sph']['kernel']!r}: expected one of {', '.join(KERNELS)}")
+    if c["sph"]["eos"] not in EOS:
+        raise CaseError(f"field 'sph.eos' = {c['sph']['eos']!r}: expected one of {', '.join(EOS)}")
+    _num(c, "sph.delta", allow_zero=True)
+    _num(c, "sph.alpha", allow_zero=True)
+    _num(c, "sph.pressure_floor_Pa", positive=False, allow_none=True)
+    _num(c, "sph.tensile_correction", allow_zero=True)
     _num(c, "sph.kernel_support_over_h")
     _num(c, "sph.sound_speed_m_s", allow_auto=True)
     _num(c, "sph.density_variation_target")
@@ -213,6 +234,11 @@ def validate(case: dict) -> dict:
                 raise CaseError(f"field 'substrate.{key}' = {sub[key]!r}: only a rough substrate takes it "
                                 "(set substrate.kind: rough, or remove the field)")
 
+    if c["wall"]["slip"] not in ("free", "no-slip"):
+        raise CaseError(f"field 'wall.slip' = {c['wall']['slip']!r}: expected free or no-slip")
+    if c["wall"]["slip"] == "no-slip" and c["sph"]["style"] != "wcsph":
+        raise CaseError(f"field 'wall.slip' = 'no-slip' with sph.style = {c['sph']['style']!r}: "
+                        "a no-slip substrate needs sph.style: wcsph")
     _num(c, "wall.D_m2_s2", allow_auto=True)
     _num(c, "wall.r0_over_spacing")
     _num(c, "wall.particle_spacing_over_spacing")

@@ -140,12 +140,16 @@ def substrate_particles(case: dict, derived: dict, x0: float, x1: float) -> tupl
 
 
 def droplet_particles(case: dict, center: np.ndarray, types_of: dict[str, int]) -> tuple[np.ndarray, np.ndarray]:
-    """Square-lattice particles within the droplet radius; types liquid or oxide (outer skin)."""
+    """Square-lattice particles within the droplet radius; types liquid or oxide (outer skin).
+
+    The lattice is offset by half a spacing in x so that no particle sits on the vertical
+    axis: a column of particles on an exact mirror axis feels no sideways force and stays
+    standing as a needle (measured: a 1.4 mm spike at 30 ms in case 1)."""
     dx = case["resolution"]["spacing_m"]
     R = case["droplet"]["radius_m"]
-    n = int(math.ceil(R / dx))
+    n = int(math.ceil(R / dx)) + 1
     i = np.arange(-n, n + 1)
-    gi, gj = np.meshgrid(i, i)
+    gi, gj = np.meshgrid(i + 0.5, i)
     rel = np.column_stack([gi.ravel(), gj.ravel()]) * dx
     r = np.hypot(rel[:, 0], rel[:, 1])
     inside = r <= R * (1 + 1e-9)
@@ -168,9 +172,11 @@ def build_scene(case: dict, derived: dict) -> Scene:
     # the substrate spans the box but for a margin of one spacing at each side
     wall, surf = substrate_particles(case, derived, -W + dx, W - dx)
     top = surf[:, 1].max()
-    center = np.array([case["droplet"]["center_x_m"], top + r0 + R, 0.0])
     types_of = type_map(case)
-    drop, dtypes = droplet_particles(case, center, types_of)
+    drop, dtypes = droplet_particles(case, np.zeros(3), types_of)
+    # the lowest droplet particle starts at the wall's standoff r0 above the highest substrate point
+    center = np.array([case["droplet"]["center_x_m"], top + r0 - drop[:, 1].min(), 0.0])
+    drop += center[:2]
     if center[1] + R + 2 * dx > H:
         raise CaseError(f"field 'domain.height_m' = {H!r}: expected room above the droplet top ({center[1] + R + 2 * dx:g} m)")
     n_d, n_w = len(drop), len(wall)

@@ -31,13 +31,25 @@ def _env() -> jinja2.Environment:
     )
 
 
-def sph_pair(case: dict, derived: dict) -> tuple[str, str]:
-    """(pair style, pair_coeff arguments) of the fluid-fluid SPH interaction."""
+def sph_pair(case: dict, derived: dict) -> tuple[str, str, str]:
+    """(pair style, its settings, pair_coeff arguments) of the fluid-fluid SPH interaction."""
     style = case["sph"]["style"]
+    sph = case["sph"]
+    if style == "wcsph":
+        settings = f"{sph['kernel']} eos {sph['eos']} delta {sph['delta']!r} alpha {sph['alpha']!r}"
+        if sph["tensile_correction"] > 0:
+            settings += f" tensile {sph['tensile_correction']!r} {case['resolution']['spacing_m']!r}"
+        if sph["pressure_floor_Pa"] is not None:
+            settings += f" pfloor {sph['pressure_floor_Pa']!r}"
+        if case["wall"]["slip"] == "no-slip":
+            settings += " boundary {substrate}"
+        args = (f"{case['fluid']['density_kg_m3']!r} {derived['sound_speed_m_s']!r} "
+                f"{derived['dynamic_viscosity_Pa_s']!r} {derived['smoothing_length_m']!r}")
+        return "sph/wcsph", settings, args
     if style == "stock":
         args = (f"{case['fluid']['density_kg_m3']!r} {derived['sound_speed_m_s']!r} "
                 f"{derived['dynamic_viscosity_Pa_s']!r} {derived['kernel_support_m']!r}")
-        return "sph/taitwater/morris", args
+        return "sph/taitwater/morris", "", args
     if style == "stock-av":
         # Monaghan's artificial viscosity standing in for the physical one: in 2D it acts as a
         # kinematic viscosity nu = alpha c h_s / 8 (h_s the Lucy support), so alpha = 8 nu / (c h_s).
@@ -45,14 +57,14 @@ def sph_pair(case: dict, derived: dict) -> tuple[str, str]:
         alpha = dim_factor * derived["kinematic_viscosity_m2_s"] / (derived["sound_speed_m_s"] * derived["kernel_support_m"])
         args = (f"{case['fluid']['density_kg_m3']!r} {derived['sound_speed_m_s']!r} "
                 f"{alpha!r} {derived['kernel_support_m']!r}")
-        return "sph/taitwater", args
+        return "sph/taitwater", "", args
     raise ValueError(f"sph.style {style!r} has no deck partial")
 
 
 def context(case: dict, derived: dict, scene_info: dict, types: dict[str, int], files: dict[str, str],
-            case_file: str) -> dict:
+            case_file: str, plugin_library: Path | None = None) -> dict:
     fluid_types = [types["liquid"]] + ([types["oxide"]] if "oxide" in types else [])
-    style, args = sph_pair(case, derived)
+    style, settings, args = sph_pair(case, derived)
     thermo_every = max(1, min(20, derived["dump_every_steps"] // 5))  # fine: max density variation is read from it
     return {
         "case": case,
@@ -65,6 +77,9 @@ def context(case: dict, derived: dict, scene_info: dict, types: dict[str, int], 
         "fluid_types": fluid_types,
         "fluid_pairs": list(itertools.combinations_with_replacement(fluid_types, 2)),
         "sph_pair_style": style,
+        "sph_pair_settings": settings.format(substrate=types["substrate"]),
+        "noslip": case["wall"]["slip"] == "no-slip",
+        "plugin_path": str(plugin_library) if plugin_library else None,
         "sph_pair_args": args,
         "neighbor_skin": 0.5 * case["resolution"]["spacing_m"],
         "thermo_every": thermo_every,

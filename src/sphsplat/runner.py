@@ -64,9 +64,17 @@ def prepare(case: dict, case_file: str, run_dir: Path) -> dict:
     derived = physics.derive(case)
     scene = geometry.build_scene(case, derived)
     types = geometry.type_map(case)
+    # fluid particles: rho0 dx^d; substrate particles: rho0 times their own volume ds^d (used
+    # only by the no-slip drag; the 12-4 repulsion is scaled with the fluid mass)
     masses = {t: derived["particle_mass_kg"] for t in types.values()}
+    masses[types["substrate"]] = (case["fluid"]["density_kg_m3"]
+                                  * derived["wall"]["particle_spacing_m"] ** case["dimension"])
     geometry.write_data(scene, run_dir / FILES["data"], case["fluid"]["density_kg_m3"], masses, len(types))
-    ctx = render.context(case, derived, scene.info, types, FILES, case_file)
+    lib = None
+    if case["sph"]["style"] == "wcsph":
+        from . import plugin
+        lib = plugin.build()
+    ctx = render.context(case, derived, scene.info, types, FILES, case_file, lib)
     (run_dir / FILES["deck"]).write_text(render.render_deck(ctx))
     resolved = {
         **case,
@@ -116,14 +124,27 @@ def read_ending(run_dir: Path, returncode: int) -> dict:
     return {"status": "ok", "diagnosis": ""}
 
 
-def run_lammps(run_dir: Path, np_: int) -> dict:
+def run_facts(resolved: dict) -> dict:
+    """What metrics.json reports of the set-up: time step and its limits, numbers, counts."""
+    d = resolved["derived"]
+    return {
+        "dt_s": d["dt_s"], "dt_binding": d["dt_binding"], "dt_source": d["dt_source"], "dt_limits_s": d["dt_limits_s"],
+        "sound_speed_m_s": d["sound_speed_m_s"], "impact_velocity_m_s": d["impact_velocity_m_s"],
+        "kinematic_viscosity_m2_s": d["kinematic_viscosity_m2_s"],
+        "reference_length": resolved["numbers"]["reference_length"], "numbers": d["numbers"],
+        "droplet_particles": resolved["scene"]["droplet_particles"],
+        "sph_style": resolved["sph"]["style"], "wall_slip": resolved["wall"]["slip"],
+    }
+
+
+def run_lammps(run_dir: Path, np_: int, facts: dict | None = None) -> dict:
     env = dict(os.environ, OMP_NUM_THREADS="1")
     cmd = lammps_command(np_)
     t0 = time.perf_counter()
     with open(run_dir / FILES["screen"], "w") as out:
         proc = subprocess.run(cmd, cwd=run_dir, stdout=out, stderr=subprocess.STDOUT, env=env)
     wall = time.perf_counter() - t0
-    info = {"np": np_, "wall_time_s": wall, "returncode": proc.returncode, "command": " ".join(cmd)}
+    info = {"np": np_, "wall_time_s": wall, "returncode": proc.returncode, "command": " ".join(cmd), **(facts or {})}
     info.update(read_ending(run_dir, proc.returncode))
     (run_dir / "run_info.json").write_text(json.dumps(info, indent=2))
     return info

@@ -1,0 +1,364 @@
+/* ----------------------------------------------------------------------
+   sphsplat plugin: pair style sph/wcsph
+
+   For each pair i,j within the kernel support (x_ij = x_i - x_j, v_ij = v_i - v_j,
+   F_ij = (dW/dr)/r, so grad_i W_ij = F_ij x_ij):
+     momentum (paper eq. 8, symmetric form)
+       m_i dv_i/dt += -m_i m_j (p_i/rho_i^2 + p_j/rho_j^2) F_ij x_ij
+     viscosity (Morris, Fox & Zhu 1997; dynamic viscosity mu per type pair)
+       m_i dv_i/dt += m_i m_j 2 mu / (rho_i rho_j) F_ij r^2/(r^2 + 0.01 h^2) v_ij
+     continuity (paper eq. 1)
+       drho_i/dt += m_j F_ij (x_ij . v_ij)
+     optional delta-SPH density diffusion (Molteni & Colagrossi 2009)
+       drho_i/dt += 2 delta h c (rho_j - rho_i) (-F_ij) m_j / rho_j
+     optional Monaghan artificial viscosity for approaching pairs
+   Optional tensile-instability correction (Monaghan 2000; keyword tensile eps dp):
+       m_i dv_i/dt += -m_i m_j (R_i + R_j) (W(r)/W(dp))^4 F_ij x_ij,
+       R_i = eps |p_i| / rho_i^2 where p_i < 0, else 0
+     a short-range repulsion between particles under tension that stops them pairing
+     into chains.
+   Optional pressure floor (keyword pfloor P): p = max(p, P); pfloor 0 removes tension,
+   which a liquid without surface tension cannot hold at a free surface.
+   Equation of state: linear p = c^2 (rho - rho0) (artificial compressibility; the
+   paper's eq. 3 with the reference density subtracted, so a free surface is at zero
+   pressure) or Tait p = rho0 c^2 / 7 ((rho/rho0)^7 - 1).
+   Optional boundary type (keyword boundary T): particles of type T take no part in
+   pressure and continuity; a fluid particle within the support feels only the Morris
+   drag towards their velocity (zero for a fixed substrate), which makes the wall
+   no-slip.  Their mass should be rho0 times their own volume.
+   Uses the SPH package's atom style (rho, drho, vest) and its fix sph integrator.
+------------------------------------------------------------------------- */
+
+#include "pair_sph_wcsph.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "memory.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "utils.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+
+static constexpr double MY_PI = 3.14159265358979323846;
+
+/* ---------------------------------------------------------------------- */
+
+PairSPHWCSPH::PairSPHWCSPH(LAMMPS *lmp) : Pair(lmp)
+{
+  restartinfo = 0;
+  single_enable = 0;
+  kernel = CUBIC;
+  eos = EOS_LINEAR;
+  delta = 0.0;
+  alpha = 0.0;
+  boundary_type = 0;
+  pfloor = -HUGE_VAL;
+  tensile_eps = 0.0;
+  tensile_dp = 0.0;
+  rho0 = soundspeed = nullptr;
+  cut = hsmooth = viscosity = nullptr;
+}
+
+PairSPHWCSPH::~PairSPHWCSPH()
+{
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(cutsq);
+    memory->destroy(cut);
+    memory->destroy(hsmooth);
+    memory->destroy(viscosity);
+    memory->destroy(rho0);
+    memory->destroy(soundspeed);
+  }
+}
+
+/* ----------------------------------------------------------------------
+   kernels; both have support 2h
+   cubic B-spline (paper eq. 10, Monaghan & Lattanzio 1985), S = r/h:
+     W = a_d { 2/3 - S^2 + S^3/2 (S<1); (2-S)^3/6 (1<=S<2) },
+     a_2 = 15/(7 pi h^2), a_3 = 3/(2 pi h^3)
+   Lucy (1977) with support s = 2h, u = r/s:
+     W = b_d (1 + 3u)(1 - u)^3, b_2 = 5/(pi s^2), b_3 = 105/(16 pi s^3)
+------------------------------------------------------------------------- */
+
+double PairSPHWCSPH::kernel_w(double r, double h) const
+{
+  const int dim = domain->dimension;
+  if (kernel == CUBIC) {
+    const double s = r / h;
+    const double a = (dim == 2) ? 15.0 / (7.0 * MY_PI * h * h) : 3.0 / (2.0 * MY_PI * h * h * h);
+    if (s < 1.0) return a * (2.0 / 3.0 - s * s + 0.5 * s * s * s);
+    if (s < 2.0) return a * (2.0 - s) * (2.0 - s) * (2.0 - s) / 6.0;
+    return 0.0;
+  }
+  const double sup = 2.0 * h;
+  const double u = r / sup;
+  if (u >= 1.0) return 0.0;
+  const double b = (dim == 2) ? 5.0 / (MY_PI * sup * sup) : 105.0 / (16.0 * MY_PI * sup * sup * sup);
+  return b * (1.0 + 3.0 * u) * (1.0 - u) * (1.0 - u) * (1.0 - u);
+}
+
+double PairSPHWCSPH::kernel_dwdr(double r, double h) const
+{
+  const int dim = domain->dimension;
+  if (kernel == CUBIC) {
+    const double s = r / h;
+    const double a = (dim == 2) ? 15.0 / (7.0 * MY_PI * h * h) : 3.0 / (2.0 * MY_PI * h * h * h);
+    if (s < 1.0) return a * (-2.0 * s + 1.5 * s * s) / h;
+    if (s < 2.0) return -a * 0.5 * (2.0 - s) * (2.0 - s) / h;
+    return 0.0;
+  }
+  const double sup = 2.0 * h;
+  const double u = r / sup;
+  if (u >= 1.0) return 0.0;
+  const double b = (dim == 2) ? 5.0 / (MY_PI * sup * sup) : 105.0 / (16.0 * MY_PI * sup * sup * sup);
+  return -12.0 * b * u * (1.0 - u) * (1.0 - u) / sup;
+}
+
+double PairSPHWCSPH::pressure(double rho, int type) const
+{
+  const double c2 = soundspeed[type] * soundspeed[type];
+  double p;
+  if (eos == EOS_LINEAR) {
+    p = c2 * (rho - rho0[type]);
+  } else {
+    const double x = rho / rho0[type];
+    const double x3 = x * x * x;
+    p = rho0[type] * c2 / 7.0 * (x3 * x3 * x - 1.0);
+  }
+  return p > pfloor ? p : pfloor;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHWCSPH::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+
+  double **x = atom->x;
+  double **f = atom->f;
+  double **v = atom->vest;
+  double *rho = atom->rho;
+  double *drho = atom->drho;
+  double *mass = atom->mass;
+  int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int newton_pair = force->newton_pair;
+
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int itype = type[i];
+    const double xi = x[i][0], yi = x[i][1], zi = x[i][2];
+    const double vxi = v[i][0], vyi = v[i][1], vzi = v[i][2];
+    const double mi = mass[itype];
+    const double rhoi = rho[i];
+    const double pi_rho2 = pressure(rhoi, itype) / (rhoi * rhoi);
+    const double Ri = (tensile_eps > 0.0 && pi_rho2 < 0.0) ? -tensile_eps * pi_rho2 : 0.0;
+    const int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    double fxi = 0.0, fyi = 0.0, fzi = 0.0, drhoi = 0.0;
+
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const int jtype = type[j];
+      const double dx = xi - x[j][0], dy = yi - x[j][1], dz = zi - x[j][2];
+      const double rsq = dx * dx + dy * dy + dz * dz;
+      if (rsq >= cutsq[itype][jtype] || rsq == 0.0) continue;
+
+      const double r = sqrt(rsq);
+      const double h = hsmooth[itype][jtype];
+      const double F = kernel_dwdr(r, h) / r;    // grad_i W_ij = F x_ij, F < 0
+      const double mj = mass[jtype];
+      const double rhoj = rho[j];
+      const bool wall_pair = (itype == boundary_type) != (jtype == boundary_type);
+      if (boundary_type && itype == boundary_type && jtype == boundary_type) continue;
+      const double pj_rho2 = pressure(rhoj, jtype) / (rhoj * rhoj);
+      const double dvx = vxi - v[j][0], dvy = vyi - v[j][1], dvz = vzi - v[j][2];
+      const double xv = dx * dvx + dy * dvy + dz * dvz;
+      const double eta2 = 0.01 * h * h;
+
+      // pressure, optional artificial viscosity: force along x_ij (none from a wall)
+      double fpair = wall_pair ? 0.0 : -mi * mj * (pi_rho2 + pj_rho2) * F;
+      if (tensile_eps > 0.0 && !wall_pair) {
+        const double Rj = pj_rho2 < 0.0 ? -tensile_eps * pj_rho2 : 0.0;
+        if (Ri + Rj > 0.0) {
+          const double fr = kernel_w(r, h) / kernel_w(tensile_dp, h);
+          const double fr2 = fr * fr;
+          fpair -= mi * mj * (Ri + Rj) * fr2 * fr2 * F;
+        }
+      }
+      if (alpha > 0.0 && xv < 0.0 && !wall_pair) {
+        const double cij = 0.5 * (soundspeed[itype] + soundspeed[jtype]);
+        const double muij = h * xv / (rsq + eta2);
+        const double piij = -alpha * cij * muij / (0.5 * (rhoi + rhoj));
+        fpair -= mi * mj * piij * F;
+      }
+      // laminar viscosity (Morris): force along v_ij
+      const double fvisc = mi * mj * 2.0 * viscosity[itype][jtype] / (rhoi * rhoj) * F * rsq / (rsq + eta2);
+
+      const double fx = dx * fpair + dvx * fvisc;
+      const double fy = dy * fpair + dvy * fvisc;
+      const double fz = dz * fpair + dvz * fvisc;
+      fxi += fx;
+      fyi += fy;
+      fzi += fz;
+
+      // continuity, and delta-SPH diffusion of density
+      double di = wall_pair ? 0.0 : mj * F * xv, dj = wall_pair ? 0.0 : mi * F * xv;
+      if (delta > 0.0 && !wall_pair) {
+        const double cij = 0.5 * (soundspeed[itype] + soundspeed[jtype]);
+        const double psi = 2.0 * delta * h * cij * (rhoj - rhoi) * (-F);
+        di += psi * mj / rhoj;
+        dj -= psi * mi / rhoi;
+      }
+      drhoi += di;
+
+      if (newton_pair || j < nlocal) {
+        f[j][0] -= fx;
+        f[j][1] -= fy;
+        f[j][2] -= fz;
+        drho[j] += dj;
+      }
+      if (evflag) ev_tally(i, j, nlocal, newton_pair, 0.0, 0.0, fpair, dx, dy, dz);
+    }
+    f[i][0] += fxi;
+    f[i][1] += fyi;
+    f[i][2] += fzi;
+    drho[i] += drhoi;
+  }
+
+  if (vflag_fdotr) virial_fdotr_compute();
+}
+
+/* ----------------------------------------------------------------------
+   pair_style sph/wcsph cubic|lucy [eos linear|tait] [delta d] [alpha a] [tensile eps dp] [pfloor P] [boundary T]
+------------------------------------------------------------------------- */
+
+void PairSPHWCSPH::settings(int narg, char **arg)
+{
+  if (narg < 1) error->all(FLERR, "Illegal pair_style sph/wcsph command: expected a kernel (cubic or lucy)");
+  if (strcmp(arg[0], "cubic") == 0) kernel = CUBIC;
+  else if (strcmp(arg[0], "lucy") == 0) kernel = LUCY;
+  else error->all(FLERR, "Unknown sph/wcsph kernel {}: expected cubic or lucy", arg[0]);
+  int iarg = 1;
+  while (iarg < narg) {
+    if (iarg + 2 > narg) error->all(FLERR, "Missing value for pair_style sph/wcsph keyword {}", arg[iarg]);
+    if (strcmp(arg[iarg], "eos") == 0) {
+      if (strcmp(arg[iarg + 1], "linear") == 0) eos = EOS_LINEAR;
+      else if (strcmp(arg[iarg + 1], "tait") == 0) eos = EOS_TAIT;
+      else error->all(FLERR, "Unknown sph/wcsph eos {}: expected linear or tait", arg[iarg + 1]);
+    } else if (strcmp(arg[iarg], "delta") == 0) {
+      delta = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (delta < 0.0) error->all(FLERR, "sph/wcsph delta {} must be >= 0", delta);
+    } else if (strcmp(arg[iarg], "tensile") == 0) {
+      if (iarg + 3 > narg) error->all(FLERR, "pair_style sph/wcsph tensile needs eps and dp");
+      tensile_eps = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      tensile_dp = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+      if (tensile_eps < 0.0 || tensile_dp <= 0.0)
+        error->all(FLERR, "sph/wcsph tensile: expected eps >= 0 and dp > 0");
+      iarg += 1;
+    } else if (strcmp(arg[iarg], "pfloor") == 0) {
+      pfloor = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+    } else if (strcmp(arg[iarg], "boundary") == 0) {
+      boundary_type = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (boundary_type < 1 || boundary_type > atom->ntypes)
+        error->all(FLERR, "sph/wcsph boundary type {} is not an atom type", boundary_type);
+    } else if (strcmp(arg[iarg], "alpha") == 0) {
+      alpha = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (alpha < 0.0) error->all(FLERR, "sph/wcsph alpha {} must be >= 0", alpha);
+    } else {
+      error->all(FLERR, "Unknown pair_style sph/wcsph keyword {}", arg[iarg]);
+    }
+    iarg += 2;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   pair_coeff I J rho0 c mu h
+   rho0 (kg/m^3) and c (m/s) are taken per type from the I types; mu is the
+   dynamic viscosity (Pa s) and h the smoothing length (m) of the pair; the
+   cutoff is the kernel support 2h.
+------------------------------------------------------------------------- */
+
+void PairSPHWCSPH::coeff(int narg, char **arg)
+{
+  if (narg != 6) error->all(FLERR, "Incorrect args for pair_coeff sph/wcsph: expected I J rho0 c mu h");
+  if (!allocated) allocate();
+  int ilo, ihi, jlo, jhi;
+  utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
+  utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
+  const double rho0_one = utils::numeric(FLERR, arg[2], false, lmp);
+  const double c_one = utils::numeric(FLERR, arg[3], false, lmp);
+  const double mu_one = utils::numeric(FLERR, arg[4], false, lmp);
+  const double h_one = utils::numeric(FLERR, arg[5], false, lmp);
+  if (rho0_one <= 0.0 || c_one <= 0.0 || mu_one < 0.0 || h_one <= 0.0)
+    error->all(FLERR, "pair_coeff sph/wcsph: expected rho0 > 0, c > 0, mu >= 0, h > 0");
+
+  int count = 0;
+  for (int i = ilo; i <= ihi; i++) {
+    rho0[i] = rho0_one;
+    soundspeed[i] = c_one;
+    for (int j = MAX(jlo, i); j <= jhi; j++) {
+      viscosity[i][j] = mu_one;
+      hsmooth[i][j] = h_one;
+      cut[i][j] = 2.0 * h_one;
+      setflag[i][j] = 1;
+      count++;
+    }
+  }
+  if (count == 0) error->all(FLERR, "Incorrect args for pair coefficients");
+}
+
+void PairSPHWCSPH::init_style()
+{
+  if (!atom->rho_flag || !atom->vest_flag)
+    error->all(FLERR, "Pair style sph/wcsph requires atom style sph (rho, drho, vest)");
+  neighbor->add_request(this);
+}
+
+double PairSPHWCSPH::init_one(int i, int j)
+{
+  if (setflag[i][j] == 0) error->all(FLERR, "All pair sph/wcsph coeffs are not set ({} {})", i, j);
+  cut[j][i] = cut[i][j];
+  hsmooth[j][i] = hsmooth[i][j];
+  viscosity[j][i] = viscosity[i][j];
+  return cut[i][j];
+}
+
+void *PairSPHWCSPH::extract(const char *str, int &dim)
+{
+  dim = 2;
+  if (strcmp(str, "cut") == 0) return (void *) cut;
+  if (strcmp(str, "h") == 0) return (void *) hsmooth;
+  dim = 1;
+  if (strcmp(str, "rho0") == 0) return (void *) rho0;
+  if (strcmp(str, "c") == 0) return (void *) soundspeed;
+  return nullptr;
+}
+
+void PairSPHWCSPH::allocate()
+{
+  allocated = 1;
+  const int n = atom->ntypes + 1;
+  memory->create(setflag, n, n, "pair:setflag");
+  for (int i = 1; i < n; i++)
+    for (int j = i; j < n; j++) setflag[i][j] = 0;
+  memory->create(cutsq, n, n, "pair:cutsq");
+  memory->create(cut, n, n, "pair:cut");
+  memory->create(hsmooth, n, n, "pair:hsmooth");
+  memory->create(viscosity, n, n, "pair:viscosity");
+  memory->create(rho0, n, "pair:rho0");
+  memory->create(soundspeed, n, "pair:soundspeed");
+}

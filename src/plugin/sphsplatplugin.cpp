@@ -1,0 +1,53 @@
+/* ----------------------------------------------------------------------
+   sphsplat LAMMPS plugin: registers the styles of this folder.
+   The wheel ships no lammpsplugin.h, so the documented plugin ABI
+   (https://docs.lammps.org/Developer_plugins.html) is declared here.
+------------------------------------------------------------------------- */
+
+#include "lammps.h"
+#include "pair_sph_wcsph.h"
+
+extern "C" {
+typedef void *(lammpsplugin_factory1)(void *);
+typedef void *(lammpsplugin_factory2)(void *, int, char **);
+typedef struct {
+  const char *version;
+  const char *style;
+  const char *name;
+  const char *info;
+  const char *author;
+  union {
+    lammpsplugin_factory1 *v1;
+    lammpsplugin_factory2 *v2;
+  } creator;
+  void *handle;
+} lammpsplugin_t;
+typedef void (*lammpsplugin_regfunc)(lammpsplugin_t *, void *);
+void lammpsplugin_init(void *, void *, void *);
+}
+
+#ifndef SPHSPLAT_LAMMPS_VERSION
+#define SPHSPLAT_LAMMPS_VERSION "22 Jul 2025"
+#endif
+
+using namespace LAMMPS_NS;
+
+static Pair *pair_sph_wcsph_creator(LAMMPS *lmp)
+{
+  return new PairSPHWCSPH(lmp);
+}
+
+extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
+{
+  lammpsplugin_t plugin;
+  auto register_plugin = (lammpsplugin_regfunc) regfunc;
+  plugin.version = SPHSPLAT_LAMMPS_VERSION;
+  plugin.author = "sphsplat developers";
+  plugin.handle = handle;
+
+  plugin.style = "pair";
+  plugin.name = "sph/wcsph";
+  plugin.info = "sphsplat weakly compressible SPH pair style (cubic B-spline or Lucy)";
+  plugin.creator.v1 = (lammpsplugin_factory1 *) &pair_sph_wcsph_creator;
+  (*register_plugin)(&plugin, lmp);
+}

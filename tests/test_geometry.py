@@ -1,0 +1,93 @@
+"""Scene geometry: droplet lattice and oxide skin, substrate particles, roughness."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.spatial import cKDTree
+
+from sphsplat import config, geometry, physics
+from sphsplat.postproc.metrics import measured_Ra
+
+
+def scene_of(case_path, name, *overrides):
+    c = config.load(case_path(name), list(overrides))
+    d = physics.derive(c)
+    return c, d, geometry.build_scene(c, d)
+
+
+def test_droplet_is_a_disc_of_the_right_size(case_path):
+    c, d, s = scene_of(case_path, "case1")
+    types = geometry.type_map(c)
+    drop = s.positions[s.types != types["substrate"]]
+    r = np.hypot(drop[:, 0] - s.droplet_center[0], drop[:, 1] - s.droplet_center[1])
+    dx, R = 5e-5, 1e-3
+    assert r.max() <= R * (1 + 1e-9)
+    # lattice disc: the particle count approaches the disc area / dx^2 (Gauss circle error ~ perimeter)
+    assert abs(len(drop) - math.pi * R * R / dx ** 2) < 2 * math.pi * R / dx
+    # no particle on the mirror axis (see geometry.droplet_particles)
+    assert np.min(np.abs(drop[:, 0] - s.droplet_center[0])) == pytest.approx(dx / 2)
+
+
+def test_oxide_is_the_outer_layer(case_path):
+    c, d, s = scene_of(case_path, "case1")
+    types = geometry.type_map(c)
+    rel = s.positions[:, :2] - s.droplet_center[:2]
+    r = np.hypot(rel[:, 0], rel[:, 1])
+    ox = s.types == types["oxide"]
+    liq = s.types == types["liquid"]
+    assert r[ox].min() > 1e-3 - 5e-5 and r[liq].max() <= 1e-3 - 5e-5 + 1e-12
+    # one spacing thick ring: about 2 pi R / dx particles
+    assert abs(ox.sum() - 2 * math.pi * 1e-3 / 5e-5) < 0.25 * 2 * math.pi * 1e-3 / 5e-5
+
+
+def test_no_oxide_type_without_oxide(case_path):
+    c, d, s = scene_of(case_path, "case1", "droplet.oxide_layer=false")
+    assert geometry.type_map(c) == {"liquid": 1, "substrate": 2}
+    assert set(np.unique(s.types)) == {1, 2}
+
+
+def test_droplet_starts_touching_at_the_standoff(case_path):
+    for name in ("case1", "case2"):
+        c, d, s = scene_of(case_path, name)
+        sub = geometry.type_map(c)["substrate"]
+        lowest = s.positions[s.types != sub, 1].min()
+        assert lowest == pytest.approx(s.info["substrate_top_m"] + d["wall"]["r0_m"], rel=1e-9)
+
+
+@pytest.mark.parametrize("name", ["case1", "case2", "case2_ra100"])
+def test_substrate_particles_do_not_overlap(case_path, name):
+    c, d, s = scene_of(case_path, name)
+    wall = s.positions[s.types == geometry.type_map(c)["substrate"], :2]
+    dist, _ = cKDTree(wall).query(wall, k=2)
+    assert dist[:, 1].min() >= 0.5 * d["wall"]["particle_spacing_m"]
+
+
+@pytest.mark.parametrize("profile", ["square", "sine", "triangle"])
+@pytest.mark.parametrize("ra", [6.25e-5, 1e-4])
+def test_generated_roughness_has_the_requested_Ra(case_path, profile, ra):
+    """Issue requirement: the particle surface's measured Ra is within 2% of the request."""
+    c, d, s = scene_of(case_path, "case2", f"substrate.profile={profile}", f"substrate.Ra_m={ra}",
+                       "substrate.wavelength_m=4.0e-4")
+    assert measured_Ra(s.surface_polyline) == pytest.approx(ra, rel=0.02)
+    assert s.info["measured_Ra_m"] == pytest.approx(ra, rel=0.02)
+
+
+def test_profile_heights_match_amplitudes():
+    x = np.linspace(-1e-3, 1e-3, 20001)
+    for profile, ra in (("square", 1e-4), ("sine", 1e-4), ("triangle", 1e-4)):
+        h = geometry.profile_height(profile, ra, 2.5e-4, x)
+        assert np.mean(np.abs(h - h.mean())) == pytest.approx(ra, rel=5e-3)
+        assert geometry.profile_height(profile, ra, 2.5e-4, np.array([0.0]))[0] == pytest.approx(h.max())
+
+
+def test_data_file_round_trip(case_path, tmp_path):
+    c, d, s = scene_of(case_path, "case2")
+    f = tmp_path / "p.data"
+    types = geometry.type_map(c)
+    geometry.write_data(s, f, 6980.0, {t: 1.0 for t in types.values()}, len(types))
+    text = f.read_text()
+    assert f"{len(s.types)} atoms" in text and "Atoms # sph" in text and "Velocities" in text
+    atoms = text.split("Atoms # sph")[1].split("Velocities")[0].split()
+    cols = np.array(atoms, dtype=float).reshape(-1, 8)
+    np.testing.assert_allclose(cols[:, 5:8], s.positions, rtol=0, atol=0)

@@ -1,0 +1,64 @@
+"""Derived physics: the 12-4 wall mapping, the paper's Re/Fr with each reference length,
+sound speed and time-step limits."""
+
+import math
+
+import pytest
+
+from sphsplat import config, physics
+from sphsplat.config import CaseError
+
+
+@pytest.mark.parametrize("D, r0", [(0.05, 5e-5), (30.0, 5e-5), (1.0, 1e-4)])
+def test_mie_reproduces_paper_eq13(D, r0):
+    """mie/cut (12, 4) with sigma = r0 3^-1/8 and eps = m D / 6 is eq. 13 times the mass, exactly
+    (to round-off), for every r below the cutoff, and vanishes at r0 like eq. 13."""
+    m = 1.7e-5
+    eps, sigma = physics.mie_from_paper(D, r0, m)
+    for frac in (0.6, 0.75, 0.9, 0.99, 0.999999):
+        r = frac * r0
+        assert physics.mie_force(r, eps, sigma, r0) == pytest.approx(m * physics.paper_wall_force(r, D, r0), rel=1e-12)
+    assert physics.mie_force(r0 * (1 - 1e-12), eps, sigma, r0) == pytest.approx(0.0, abs=1e-9 * m * D / r0)
+    assert physics.paper_wall_force(r0, D, r0) == 0.0
+
+
+def test_closest_approach_balances_energy():
+    D, r0, v = 30.0, 5e-5, 0.3
+    r = physics.wall_closest_approach(v, D, r0)
+    assert physics.wall_potential(r, D, r0) == pytest.approx(0.5 * v * v, rel=1e-9)
+    assert 0 < r < r0
+
+
+@pytest.mark.parametrize("length, L", [("h", 1.3 * 5e-5), ("R", 1e-3), ("D", 2e-3)])
+def test_reference_length_sets_speed_and_viscosity(case_path, length, L):
+    c = config.load(case_path("case1"), [f"numbers.reference_length={length}"])
+    d = physics.derive(c)
+    V0 = math.sqrt(9.81 * L / 0.2)  # Fr = g L / V0^2 = 0.2
+    assert d["impact_velocity_m_s"] == pytest.approx(V0, rel=1e-12)
+    assert d["kinematic_viscosity_m2_s"] == pytest.approx(V0 * L / 10, rel=1e-12)  # Re = V0 L / nu = 10
+    assert d["numbers"]["Re_paper"]["value"] == pytest.approx(10)
+    assert d["numbers"]["Fr_paper"]["value"] == pytest.approx(0.2)
+    for n in d["numbers"].values():
+        assert n["definition"]
+
+
+def test_sound_speed_takes_the_strictest_rule(case_path):
+    d = physics.derive(config.load(case_path("case1")))
+    assert d["sound_speed_m_s"] == pytest.approx(max(d["sound_speed_rules_m_s"].values()))
+    # the impact rule c = V0 / delta binds for the paper's cases
+    assert d["sound_speed_m_s"] == pytest.approx(d["impact_velocity_m_s"] / 0.02)
+
+
+def test_auto_dt_is_the_smallest_limit(case_path):
+    d = physics.derive(config.load(case_path("case1")))
+    assert d["dt_s"] == min(d["dt_limits_s"].values())
+    assert d["dt_binding"] in d["dt_limits_s"]
+    h = d["smoothing_length_m"]
+    assert d["dt_limits_s"]["viscous"] == pytest.approx(0.125 * h * h / d["kinematic_viscosity_m2_s"])
+
+
+def test_dt_above_limit_is_refused_unless_forced(case_path):
+    with pytest.raises(CaseError, match="time.dt_s.*stability limit"):
+        physics.derive(config.load(case_path("case1"), ["time.dt_s=1.0e-5"]))
+    d = physics.derive(config.load(case_path("case1"), ["time.dt_s=1.0e-5", "time.force_dt=true"]))
+    assert d["dt_s"] == 1e-5 and d["dt_source"].startswith("user, forced")
