@@ -8,9 +8,13 @@ STAMP  := $(VENV)/.installed-$(shell cat pyproject.toml | cksum | cut -d' ' -f1)
 SPHSPLAT := $(VENV)/bin/sphsplat
 CASES  := case1 case2 case2_ra100
 
-.PHONY: venv test $(CASES) study-length clean-venv
+.PHONY: venv plugin test $(CASES) study-length clean-venv
 
 venv: $(STAMP)
+
+# the LAMMPS plugin (src/plugin) built against the wheel's headers; rebuilt when a source changes
+plugin: $(STAMP)
+	$(VENV)/bin/python -m sphsplat.plugin
 
 $(STAMP): pyproject.toml
 	@test -x $(VENV)/bin/python || $(PYTHON) -m venv $(VENV)
@@ -19,14 +23,14 @@ $(STAMP): pyproject.toml
 	@rm -f $(VENV)/.installed-*
 	@touch $@
 
-$(CASES): $(STAMP)
+$(CASES): plugin
 	$(SPHSPLAT) run inputs/$@.yaml --np $(NP)
 
-test: $(STAMP)
+test: plugin
 	$(VENV)/bin/python -m pytest -q
 
 # Case 1 with each reading of the paper's reference length (h, R, D): spread radius at 30 ms.
-study-length: $(STAMP)
+study-length: plugin
 	$(VENV)/bin/python -m sphsplat.studies.length --np $(NP)
 
 clean-venv:

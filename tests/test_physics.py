@@ -45,8 +45,8 @@ def test_reference_length_sets_speed_and_viscosity(case_path, length, L):
 def test_sound_speed_takes_the_strictest_rule(case_path):
     d = physics.derive(config.load(case_path("case1")))
     assert d["sound_speed_m_s"] == pytest.approx(max(d["sound_speed_rules_m_s"].values()))
-    # the impact rule c = V0 / delta binds for the paper's cases
-    assert d["sound_speed_m_s"] == pytest.approx(d["impact_velocity_m_s"] / 0.02)
+    # the impact rule c = V_max / delta binds for the paper's cases
+    assert d["sound_speed_m_s"] == pytest.approx(d["v_max_m_s"] / 0.02)
 
 
 def test_auto_dt_is_the_smallest_limit(case_path):

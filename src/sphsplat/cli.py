@@ -12,7 +12,7 @@ import os
 import sys
 from pathlib import Path
 
-from . import config, runner
+from . import config, physics, runner
 
 EXIT_INPUT, EXIT_RUN = 2, 3
 
@@ -26,9 +26,11 @@ def _add_case_args(p: argparse.ArgumentParser) -> None:
 
 
 def _load(args) -> dict:
+    """Load and fully check a case (including the time-step limits) before any folder is made."""
     case = config.load(args.case, args.overrides)
     if args.name:
         case["name"] = args.name
+    physics.derive(case)
     return case
 
 

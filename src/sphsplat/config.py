@@ -83,7 +83,7 @@ DEFAULTS: dict[str, Any] = {
         "snapshot_ms": [0.5, 7.0, 12.0, 30.0],
     },
     "domain": {
-        "half_width_m": 1.5e-2,
+        "half_width_m": 6.0e-3,
         "height_m": 3.0e-3,
     },
     "limits": {

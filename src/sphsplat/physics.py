@@ -116,15 +116,16 @@ def derive(case: dict) -> dict:
     # Sound speed, paper eq. 4, with the density variation target delta:
     #   c^2 >= V^2 / delta (inertia), nu V / (L delta) (viscous, L = h: the finest resolved
     #   length, the strictest), F L / delta (body force, L = 2R: the droplet's hydrostatic head);
-    # and one rule eq. 4 lacks: at first contact the impact compresses the liquid by the
-    # water-hammer amount V0 / c (pressure rho c V0), so c >= V0 / delta ("impact").  Measured
-    # on case 1: the impact peak is the largest density variation of the run.
+    # and one rule eq. 4 lacks: where liquid arriving at speed V is stopped, it is compressed by
+    # the water-hammer amount V / c (pressure rho c V), so c >= V_max / delta ("impact").
+    # Measured on case 1: the impact peak is the largest density variation of the run, and with
+    # V0 in place of V_max the gravity-driven reading (L = h) overshoots the band.
     delta = case["sph"]["density_variation_target"]
     c_rules = {
         "inertia": math.sqrt(v_max ** 2 / delta),
         "viscous": math.sqrt(nu * v_max / (h * delta)),
         "body_force": math.sqrt(g * 2.0 * R / delta),
-        "impact": V0 / delta,
+        "impact": v_max / delta,
     }
     c_given = case["sph"]["sound_speed_m_s"]
     c = max(c_rules.values()) if c_given == "auto" else c_given

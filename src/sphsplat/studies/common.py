@@ -1,0 +1,39 @@
+"""Shared machinery of studies: a study folder, running variants, a table in markdown."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from .. import config, physics, runner
+from ..cli import run_case
+
+
+def study_dir(runs_root: Path, name: str) -> Path:
+    d = runner.new_run_dir(runs_root, name)
+    runner.point_latest(d)
+    return d
+
+
+def run_variant(case_file: str, overrides: list[str], name: str, runs_root: Path, np_: int) -> tuple[Path, dict]:
+    """One variant of a case, run in its own run folder under runs_root/<name>."""
+    case = config.load(case_file, overrides)
+    case["name"] = name
+    physics.derive(case)
+    return run_case(case, case_file, runs_root, np_)
+
+
+def markdown_table(header: list[str], rows: list[list]) -> str:
+    def fmt(v):
+        if v is None:
+            return "n/a"
+        if isinstance(v, float):
+            return f"{v:.3g}"
+        return str(v)
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(fmt(v) for v in r) + " |" for r in rows]
+    return "\n".join(lines)
+
+
+def write_json(path: Path, data) -> None:
+    path.write_text(json.dumps(data, indent=2))
