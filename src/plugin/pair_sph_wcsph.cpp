@@ -12,6 +12,12 @@
      optional delta-SPH density diffusion (Molteni & Colagrossi 2009)
        drho_i/dt += 2 delta h c (rho_j - rho_i) (-F_ij) m_j / rho_j
      optional Monaghan artificial viscosity for approaching pairs
+   viscosity tensor (keyword viscosity tensor; the paper's eqs. 8-9):
+       eps_i^ab = sum_j V_j [v_ji^b d_a W_ij + v_ji^a d_b W_ij] - 2/3 delta^ab sum_j V_j v_ji . grad_i W_ij
+       m_i dv_i^a/dt += m_i m_j mu (eps_i^ab / rho_i^2 + eps_j^ab / rho_j^2) F x_ij^b
+     (a first pass over pairs builds eps; it is summed over ghosts and sent back to them)
+   density summation (keyword density summation; the paper's eq. 7):
+       rho_i = sum_j m_j W_ij (self included), recomputed every step; drho stays zero
    Optional tensile-instability correction (Monaghan 2000; keyword tensile eps dp):
        m_i dv_i/dt += -m_i m_j (R_i + R_j) (W(r)/W(dp))^4 F_ij x_ij,
        R_i = eps |p_i| / rho_i^2 where p_i < 0, else 0
@@ -62,12 +68,22 @@ PairSPHWCSPH::PairSPHWCSPH(LAMMPS *lmp) : Pair(lmp)
   pfloor = -HUGE_VAL;
   tensile_eps = 0.0;
   tensile_dp = 0.0;
+  visc = VISC_MORRIS;
+  density = DENSITY_CONTINUITY;
+  commflag = COMM_RHO;
+  nmax = 0;
+  rhosum = nullptr;
+  eps = nullptr;
+  comm_forward = 6;
+  comm_reverse = 6;
   rho0 = soundspeed = nullptr;
   cut = hsmooth = viscosity = nullptr;
 }
 
 PairSPHWCSPH::~PairSPHWCSPH()
 {
+  memory->destroy(rhosum);
+  memory->destroy(eps);
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
@@ -138,9 +154,164 @@ double PairSPHWCSPH::pressure(double rho, int type) const
 
 /* ---------------------------------------------------------------------- */
 
+void PairSPHWCSPH::grow_work()
+{
+  if (atom->nmax > nmax) {
+    nmax = atom->nmax;
+    memory->destroy(rhosum);
+    memory->destroy(eps);
+    memory->create(rhosum, nmax, "pair:rhosum");
+    memory->create(eps, nmax, 6, "pair:eps");
+  }
+}
+
+/* eq. 7: rho_i = sum_j m_j W_ij including i itself; boundary particles take no part */
+
+void PairSPHWCSPH::compute_summation_density()
+{
+  double **x = atom->x;
+  double *rho = atom->rho;
+  double *mass = atom->mass;
+  int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const int newton_pair = force->newton_pair;
+  for (int i = 0; i < nall; i++) rhosum[i] = 0.0;
+
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    const int itype = type[i];
+    if (itype == boundary_type) continue;
+    rhosum[i] += mass[itype] * kernel_w(0.0, hsmooth[itype][itype]);
+    const int *jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const int jtype = type[j];
+      if (jtype == boundary_type) continue;
+      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+      const double rsq = dx * dx + dy * dy + dz * dz;
+      if (rsq >= cutsq[itype][jtype]) continue;
+      const double w = kernel_w(sqrt(rsq), hsmooth[itype][jtype]);
+      rhosum[i] += mass[jtype] * w;
+      if (newton_pair || j < nlocal) rhosum[j] += mass[itype] * w;
+    }
+  }
+  commflag = COMM_RHO;
+  if (newton_pair) comm->reverse_comm(this, 1);
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    if (type[i] != boundary_type) rho[i] = rhosum[i];
+  }
+  comm->forward_comm(this, 1);
+}
+
+/* eq. 9: the strain-rate tensor of every particle, from estimated velocities */
+
+void PairSPHWCSPH::compute_strain_rate()
+{
+  double **x = atom->x;
+  double **v = atom->vest;
+  double *rho = atom->rho;
+  double *mass = atom->mass;
+  int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const int newton_pair = force->newton_pair;
+  for (int i = 0; i < nall; i++)
+    for (int k = 0; k < 6; k++) eps[i][k] = 0.0;
+
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    const int itype = type[i];
+    const int *jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const int jtype = type[j];
+      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+      const double rsq = dx * dx + dy * dy + dz * dz;
+      if (rsq >= cutsq[itype][jtype] || rsq == 0.0) continue;
+      const double r = sqrt(rsq);
+      const double F = kernel_dwdr(r, hsmooth[itype][jtype]) / r;
+      const double ux = v[i][0] - v[j][0], uy = v[i][1] - v[j][1], uz = v[i][2] - v[j][2];
+      // -F [u^b x^a + u^a x^b] + 2/3 delta F (u.x): the same for i and j, times V_j or V_i
+      const double ux_ = ux * dx, uy_ = uy * dy, uz_ = uz * dz;
+      const double tr = 2.0 / 3.0 * (ux_ + uy_ + uz_);
+      double e[6];
+      e[0] = -F * (2.0 * ux_ - tr);
+      e[1] = -F * (2.0 * uy_ - tr);
+      e[2] = -F * (2.0 * uz_ - tr);
+      e[3] = -F * (uy * dx + ux * dy);
+      e[4] = -F * (uz * dx + ux * dz);
+      e[5] = -F * (uz * dy + uy * dz);
+      const double Vj = mass[jtype] / rho[j], Vi = mass[itype] / rho[i];
+      if (itype != boundary_type)
+        for (int k = 0; k < 6; k++) eps[i][k] += Vj * e[k];
+      if ((newton_pair || j < nlocal) && jtype != boundary_type)
+        for (int k = 0; k < 6; k++) eps[j][k] += Vi * e[k];
+    }
+  }
+  commflag = COMM_EPS;
+  if (newton_pair) comm->reverse_comm(this, 6);
+  comm->forward_comm(this, 6);
+}
+
+int PairSPHWCSPH::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_flag*/, int * /*pbc*/)
+{
+  int m = 0;
+  if (commflag == COMM_RHO) {
+    for (int i = 0; i < n; i++) buf[m++] = atom->rho[list_[i]];
+  } else {
+    for (int i = 0; i < n; i++)
+      for (int k = 0; k < 6; k++) buf[m++] = eps[list_[i]][k];
+  }
+  return m;
+}
+
+void PairSPHWCSPH::unpack_forward_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  if (commflag == COMM_RHO) {
+    for (int i = first; i < first + n; i++) atom->rho[i] = buf[m++];
+  } else {
+    for (int i = first; i < first + n; i++)
+      for (int k = 0; k < 6; k++) eps[i][k] = buf[m++];
+  }
+}
+
+int PairSPHWCSPH::pack_reverse_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  if (commflag == COMM_RHO) {
+    for (int i = first; i < first + n; i++) buf[m++] = rhosum[i];
+  } else {
+    for (int i = first; i < first + n; i++)
+      for (int k = 0; k < 6; k++) buf[m++] = eps[i][k];
+  }
+  return m;
+}
+
+void PairSPHWCSPH::unpack_reverse_comm(int n, int *list_, double *buf)
+{
+  int m = 0;
+  if (commflag == COMM_RHO) {
+    for (int i = 0; i < n; i++) rhosum[list_[i]] += buf[m++];
+  } else {
+    for (int i = 0; i < n; i++)
+      for (int k = 0; k < 6; k++) eps[list_[i]][k] += buf[m++];
+  }
+}
+
+double PairSPHWCSPH::memory_usage()
+{
+  return Pair::memory_usage() + (double) nmax * 7 * sizeof(double);
+}
+
 void PairSPHWCSPH::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
+  if (density == DENSITY_SUMMATION || visc == VISC_TENSOR) grow_work();
+  if (density == DENSITY_SUMMATION) compute_summation_density();
+  if (visc == VISC_TENSOR) compute_strain_rate();
 
   double **x = atom->x;
   double **f = atom->f;
@@ -205,19 +376,31 @@ void PairSPHWCSPH::compute(int eflag, int vflag)
         const double piij = -alpha * cij * muij / (0.5 * (rhoi + rhoj));
         fpair -= mi * mj * piij * F;
       }
-      // laminar viscosity (Morris): force along v_ij
-      const double fvisc = mi * mj * 2.0 * viscosity[itype][jtype] / (rhoi * rhoj) * F * rsq / (rsq + eta2);
-
-      const double fx = dx * fpair + dvx * fvisc;
-      const double fy = dy * fpair + dvy * fvisc;
-      const double fz = dz * fpair + dvz * fvisc;
+      double fx = dx * fpair, fy = dy * fpair, fz = dz * fpair;
+      if (visc == VISC_MORRIS) {
+        // laminar viscosity (Morris): force along v_ij
+        const double fvisc = mi * mj * 2.0 * viscosity[itype][jtype] / (rhoi * rhoj) * F * rsq / (rsq + eta2);
+        fx += dvx * fvisc;
+        fy += dvy * fvisc;
+        fz += dvz * fvisc;
+      } else {
+        // strain-rate tensor (paper eq. 8): m_i m_j mu (eps_i/rho_i^2 + eps_j/rho_j^2) . grad_i W
+        const double ci = 1.0 / (rhoi * rhoi), cj = 1.0 / (rhoj * rhoj);
+        double s[6];
+        for (int k = 0; k < 6; k++) s[k] = eps[i][k] * ci + eps[j][k] * cj;
+        const double pre = mi * mj * viscosity[itype][jtype] * F;
+        fx += pre * (s[0] * dx + s[3] * dy + s[4] * dz);
+        fy += pre * (s[3] * dx + s[1] * dy + s[5] * dz);
+        fz += pre * (s[4] * dx + s[5] * dy + s[2] * dz);
+      }
       fxi += fx;
       fyi += fy;
       fzi += fz;
 
-      // continuity, and delta-SPH diffusion of density
-      double di = wall_pair ? 0.0 : mj * F * xv, dj = wall_pair ? 0.0 : mi * F * xv;
-      if (delta > 0.0 && !wall_pair) {
+      // continuity, and delta-SPH diffusion of density (none with summation density)
+      const bool by_continuity = !wall_pair && density == DENSITY_CONTINUITY;
+      double di = by_continuity ? mj * F * xv : 0.0, dj = by_continuity ? mi * F * xv : 0.0;
+      if (delta > 0.0 && by_continuity) {
         const double cij = 0.5 * (soundspeed[itype] + soundspeed[jtype]);
         const double psi = 2.0 * delta * h * cij * (rhoj - rhoi) * (-F);
         di += psi * mj / rhoj;
@@ -243,7 +426,8 @@ void PairSPHWCSPH::compute(int eflag, int vflag)
 }
 
 /* ----------------------------------------------------------------------
-   pair_style sph/wcsph cubic|lucy [eos linear|tait] [delta d] [alpha a] [tensile eps dp] [pfloor P] [boundary T]
+   pair_style sph/wcsph cubic|lucy [eos linear|tait] [delta d] [alpha a] [viscosity morris|tensor] [density continuity|summation]
+                   [tensile eps dp] [pfloor P] [boundary T]
 ------------------------------------------------------------------------- */
 
 void PairSPHWCSPH::settings(int narg, char **arg)
@@ -262,6 +446,14 @@ void PairSPHWCSPH::settings(int narg, char **arg)
     } else if (strcmp(arg[iarg], "delta") == 0) {
       delta = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (delta < 0.0) error->all(FLERR, "sph/wcsph delta {} must be >= 0", delta);
+    } else if (strcmp(arg[iarg], "viscosity") == 0) {
+      if (strcmp(arg[iarg + 1], "morris") == 0) visc = VISC_MORRIS;
+      else if (strcmp(arg[iarg + 1], "tensor") == 0) visc = VISC_TENSOR;
+      else error->all(FLERR, "Unknown sph/wcsph viscosity {}: expected morris or tensor", arg[iarg + 1]);
+    } else if (strcmp(arg[iarg], "density") == 0) {
+      if (strcmp(arg[iarg + 1], "continuity") == 0) density = DENSITY_CONTINUITY;
+      else if (strcmp(arg[iarg + 1], "summation") == 0) density = DENSITY_SUMMATION;
+      else error->all(FLERR, "Unknown sph/wcsph density {}: expected continuity or summation", arg[iarg + 1]);
     } else if (strcmp(arg[iarg], "tensile") == 0) {
       if (iarg + 3 > narg) error->all(FLERR, "pair_style sph/wcsph tensile needs eps and dp");
       tensile_eps = utils::numeric(FLERR, arg[iarg + 1], false, lmp);

@@ -22,6 +22,11 @@ class PairSPHWCSPH : public Pair {
   void init_style() override;
   double init_one(int, int) override;
   void *extract(const char *, int &) override;
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
+  double memory_usage() override;
 
   // kernel value and radial derivative dW/dr at distance r for smoothing length h
   // (public so a unit test can call them through the library interface)
@@ -31,6 +36,15 @@ class PairSPHWCSPH : public Pair {
  protected:
   enum { CUBIC = 0, LUCY = 1 };
   enum { EOS_LINEAR = 0, EOS_TAIT = 1 };
+  enum { VISC_MORRIS = 0, VISC_TENSOR = 1 };
+  enum { DENSITY_CONTINUITY = 0, DENSITY_SUMMATION = 1 };
+  enum { COMM_RHO = 0, COMM_EPS = 1 };
+  int visc;               // VISC_MORRIS (laminar, Morris 1997) or VISC_TENSOR (paper eqs. 8-9)
+  int density;            // DENSITY_CONTINUITY (eq. 1) or DENSITY_SUMMATION (eq. 7)
+  int commflag;           // what pack/unpack currently move
+  int nmax;               // allocated length of the per-atom work arrays
+  double *rhosum;         // eq. 7 accumulator
+  double **eps;           // strain-rate tensor eq. 9, 6 components xx yy zz xy xz yz
   int kernel;             // CUBIC or LUCY
   int eos;                // EOS_LINEAR or EOS_TAIT
   double delta;           // delta-SPH density diffusion coefficient (0: off)
@@ -43,6 +57,9 @@ class PairSPHWCSPH : public Pair {
   double **cut, **hsmooth, **viscosity;  // per type pair: support radius, h, dynamic viscosity
 
   double pressure(double rho, int type) const;
+  void grow_work();
+  void compute_summation_density();
+  void compute_strain_rate();
   void allocate();
 };
 

@@ -52,6 +52,8 @@ DEFAULTS: dict[str, Any] = {
         "style": "wcsph",
         "kernel": "cubic",  # wcsph: cubic (the paper's B-spline, eq. 10) or lucy; both support 2h
         "eos": "linear",  # wcsph: linear p = c^2 (rho - rho0) or tait
+        "viscosity": "morris",  # wcsph: morris (laminar) or tensor (the paper's eqs. 8-9)
+        "density": "continuity",  # wcsph: continuity (eq. 1) or summation (eq. 7)
         "delta": 0.1,  # wcsph: delta-SPH density diffusion coefficient (0: off)
         "alpha": 0.0,  # wcsph: Monaghan artificial viscosity coefficient (0: off)
         "tensile_correction": 0.0,  # wcsph: Monaghan (2000) epsilon, e.g. 0.2 (0: off)
@@ -96,6 +98,8 @@ REFERENCE_LENGTHS = ("h", "R", "D")
 STYLES = ("wcsph", "stock", "stock-av")
 KERNELS = ("cubic", "lucy")
 EOS = ("linear", "tait")
+VISCOSITIES = ("morris", "tensor")
+DENSITIES = ("continuity", "summation")
 PROFILES = ("square", "sine", "triangle")
 
 
@@ -205,6 +209,9 @@ def validate(case: dict) -> dict:
         raise CaseError(f"field 'sph.kernel' = {c['sph']['kernel']!r}: expected one of {', '.join(KERNELS)}")
     if c["sph"]["eos"] not in EOS:
         raise CaseError(f"field 'sph.eos' = {c['sph']['eos']!r}: expected one of {', '.join(EOS)}")
+    for key, allowed in (("viscosity", VISCOSITIES), ("density", DENSITIES)):
+        if c["sph"][key] not in allowed:
+            raise CaseError(f"field 'sph.{key}' = {c['sph'][key]!r}: expected one of {', '.join(allowed)}")
     _num(c, "sph.delta", allow_zero=True)
     _num(c, "sph.alpha", allow_zero=True)
     _num(c, "sph.pressure_floor_Pa", positive=False, allow_none=True)

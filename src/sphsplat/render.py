@@ -36,7 +36,8 @@ def sph_pair(case: dict, derived: dict) -> tuple[str, str, str]:
     style = case["sph"]["style"]
     sph = case["sph"]
     if style == "wcsph":
-        settings = f"{sph['kernel']} eos {sph['eos']} delta {sph['delta']!r} alpha {sph['alpha']!r}"
+        settings = (f"{sph['kernel']} eos {sph['eos']} viscosity {sph['viscosity']} density {sph['density']} "
+                    f"delta {sph['delta']!r} alpha {sph['alpha']!r}")
         if sph["tensile_correction"] > 0:
             settings += f" tensile {sph['tensile_correction']!r} {case['resolution']['spacing_m']!r}"
         if sph["pressure_floor_Pa"] is not None:
