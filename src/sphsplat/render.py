@@ -63,7 +63,11 @@ def sph_pair(case: dict, derived: dict) -> tuple[str, str, str]:
 
 
 def context(case: dict, derived: dict, scene_info: dict, types: dict[str, int], files: dict[str, str],
-            case_file: str, plugin_library: Path | None = None) -> dict:
+            case_file: str, plugin_library: Path | None = None, *, boundary: str | None = None,
+            body_force: tuple[float, tuple[float, float, float]] | None = None) -> dict:
+    """Everything the deck template reads.  ``boundary`` (LAMMPS boundary flags) and
+    ``body_force`` (magnitude, unit vector) default to a droplet scene's: fixed walls,
+    gravity along -y."""
     fluid_types = [types["liquid"]] + ([types["oxide"]] if "oxide" in types else [])
     style, settings, args = sph_pair(case, derived)
     thermo_every = max(1, min(20, derived["dump_every_steps"] // 5))  # fine: max density variation is read from it
@@ -77,9 +81,11 @@ def context(case: dict, derived: dict, scene_info: dict, types: dict[str, int], 
         "case_file": case_file,
         "fluid_types": fluid_types,
         "fluid_pairs": list(itertools.combinations_with_replacement(fluid_types, 2)),
+        "boundary": boundary or ("f f p" if case["dimension"] == 2 else "f f f"),
+        "body_force": body_force or (case["gravity_m_s2"], (0.0, -1.0, 0.0)),
         "sph_pair_style": style,
-        "sph_pair_settings": settings.format(substrate=types["substrate"]),
-        "noslip": case["wall"]["slip"] == "no-slip",
+        "sph_pair_settings": settings.format(substrate=types.get("substrate", 0)),
+        "noslip": case["wall"]["slip"] == "no-slip" and "substrate" in types,
         "plugin_path": str(plugin_library) if plugin_library else None,
         "sph_pair_args": args,
         "neighbor_skin": 0.5 * case["resolution"]["spacing_m"],
