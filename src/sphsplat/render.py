@@ -31,8 +31,9 @@ def _env() -> jinja2.Environment:
     )
 
 
-def sph_pair(case: dict, derived: dict) -> tuple[str, str, str]:
-    """(pair style, its settings, pair_coeff arguments) of the fluid-fluid SPH interaction."""
+def sph_pair(case: dict, derived: dict, boundary_type: int | None = None) -> tuple[str, str, str]:
+    """(pair style, its settings, pair_coeff arguments) of the fluid-fluid SPH interaction;
+    ``boundary_type``: the substrate type of a no-slip wall, if any."""
     style = case["sph"]["style"]
     sph = case["sph"]
     if style == "wcsph":
@@ -42,8 +43,8 @@ def sph_pair(case: dict, derived: dict) -> tuple[str, str, str]:
             settings += f" tensile {sph['tensile_correction']!r} {case['resolution']['spacing_m']!r}"
         if sph["pressure_floor_Pa"] is not None:
             settings += f" pfloor {sph['pressure_floor_Pa']!r}"
-        if case["wall"]["slip"] == "no-slip":
-            settings += " boundary {substrate}"
+        if boundary_type is not None:
+            settings += f" boundary {boundary_type}"
         args = (f"{case['fluid']['density_kg_m3']!r} {derived['sound_speed_m_s']!r} "
                 f"{derived['dynamic_viscosity_Pa_s']!r} {derived['smoothing_length_m']!r}")
         return "sph/wcsph", settings, args
@@ -69,7 +70,8 @@ def context(case: dict, derived: dict, scene_info: dict, types: dict[str, int], 
     ``body_force`` (magnitude, unit vector) default to a droplet scene's: fixed walls,
     gravity along -y."""
     fluid_types = [types["liquid"]] + ([types["oxide"]] if "oxide" in types else [])
-    style, settings, args = sph_pair(case, derived)
+    noslip = case["wall"]["slip"] == "no-slip" and "substrate" in types
+    style, settings, args = sph_pair(case, derived, types["substrate"] if noslip else None)
     thermo_every = max(1, min(20, derived["dump_every_steps"] // 5))  # fine: max density variation is read from it
     return {
         "case": case,
@@ -84,8 +86,8 @@ def context(case: dict, derived: dict, scene_info: dict, types: dict[str, int], 
         "boundary": boundary or ("f f p" if case["dimension"] == 2 else "f f f"),
         "body_force": body_force or (case["gravity_m_s2"], (0.0, -1.0, 0.0)),
         "sph_pair_style": style,
-        "sph_pair_settings": settings.format(substrate=types.get("substrate", 0)),
-        "noslip": case["wall"]["slip"] == "no-slip" and "substrate" in types,
+        "sph_pair_settings": settings,
+        "noslip": noslip,
         "plugin_path": str(plugin_library) if plugin_library else None,
         "sph_pair_args": args,
         "neighbor_skin": 0.5 * case["resolution"]["spacing_m"],

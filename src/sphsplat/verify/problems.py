@@ -1,0 +1,328 @@
+"""Verification problems with exact answers, each at a resolution level.
+
+Every problem has ``run(level, runs_root) -> list[Result]``.  A Result carries the error
+norm, its tolerance and where the tolerance comes from.
+
+- kernel moments (2D, 3D; cubic, Lucy): on a uniform lattice, interior particles must have
+  sum_j V_j W_ij = 1 (eq. 7 gives rho0) and sum_j V_j (x_j - x_i) (x) grad_i W_ij = I.
+  The first is read from summation density; the second from continuity, since
+  drho_i / rho0 = -M_cd for the velocity field v_c = x_d.
+- Poiseuille start-up (Morris, Fox & Zhu 1997): body-force-driven flow between no-slip
+  plates, with a series solution.
+- elliptical drop (Monaghan 1994): an inviscid 2D drop in u = -A x, v = A y, which stays
+  elliptic with A' = A^2 (a^2 - b^2)/(a^2 + b^2) and a' = -A a, a b = R^2.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import MDAnalysis as mda
+import numpy as np
+
+from ..postproc.dumps import iter_frames
+from .scenes import VerifyScene, lattice, run_scene, steps_for
+
+
+@dataclass
+class Result:
+    name: str
+    resolution: float  # particles per characteristic length (see each problem)
+    error: float | None
+    tolerance: float
+    passed: bool
+    wall_time_s: float
+    detail: str = ""
+    spacing_m: float | None = None
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+def _result(name, res, err, tol, wall, detail="", spacing=None) -> Result:
+    ok = err is not None and math.isfinite(err) and err <= tol
+    return Result(name, res, err, tol, bool(ok), wall, detail, spacing)
+
+
+def _sph(kernel: str, **kw) -> dict:
+    base = {"style": "wcsph", "kernel": kernel, "eos": "linear", "viscosity": "morris",
+            "density": "continuity", "delta": 0.0, "alpha": 0.0, "tensile_correction": 0.0,
+            "pressure_floor_Pa": None}
+    base.update(kw)
+    return base
+
+
+# ---------------------------------------------------------------------------------------------
+# Kernel moments
+# ---------------------------------------------------------------------------------------------
+
+#: The issue's bound on |sum V W - 1| and |M - I| at h = 1.3 dx.  Lattice sums of these
+#: compact kernels oscillate with h/dx (aliasing) rather than converge: at h = 1.3 dx the cubic
+#: spline's gradient moment is off by 1.05% (2D) and 0.65% (3D) on an exact square lattice, so
+#: the bound is reported, not met (see the README); the code itself is checked against an
+#: independent lattice sum to round-off (KERNEL_CODE_TOL).
+KERNEL_TOL = 1e-3
+KERNEL_H_OVER_DX = 1.3
+#: LAMMPS prints the check's dump with 12 significant digits; both sides are exact sums.
+KERNEL_CODE_TOL = 1e-9
+
+
+def kernel_reference(kernel: str, dim: int, h: float, rel: np.ndarray) -> tuple[float, np.ndarray]:
+    """Independent lattice sums (sum_j W_ij, M_cd) from the kernels' formulas (paper eq. 10;
+    Lucy with support 2h), for neighbour offsets ``rel`` (unit volume per particle)."""
+    r = np.linalg.norm(rel, axis=1)
+    if kernel == "cubic":
+        a = 15 / (7 * math.pi * h * h) if dim == 2 else 3 / (2 * math.pi * h ** 3)
+        q = r / h
+        w = a * np.where(q < 1, 2 / 3 - q * q + 0.5 * q ** 3, np.where(q < 2, (2 - q) ** 3 / 6, 0.0))
+        dw = a / h * np.where(q < 1, -2 * q + 1.5 * q * q, np.where(q < 2, -0.5 * (2 - q) ** 2, 0.0))
+    else:
+        sp = 2 * h
+        u = r / sp
+        b = 5 / (math.pi * sp * sp) if dim == 2 else 105 / (16 * math.pi * sp ** 3)
+        w = np.where(u < 1, b * (1 + 3 * u) * (1 - u) ** 3, 0.0)
+        dw = np.where(u < 1, -12 * b * u * (1 - u) ** 2 / sp, 0.0)
+    F = np.divide(dw, r, out=np.zeros_like(r), where=r > 0)
+    # M_cd = sum_j V_j (x_j - x_i)^c F x_ij^d with x_ij = -rel
+    M = -np.einsum("j,jc,jd->cd", F, rel[:, :dim], rel[:, :dim])
+    return float(w.sum()), M
+
+
+def _kernel_scene(dim: int, kernel: str, density: str, velocity, n: int) -> VerifyScene:
+    dx = 1.0e-3
+    h = KERNEL_H_OVER_DX * dx
+    lo, hi = np.zeros(3), np.full(3, n * dx)
+    pos = lattice(lo, hi, dx, dim)
+    vel = np.zeros_like(pos)
+    if velocity is not None:
+        c, dcoord = velocity
+        vel[:, c] = pos[:, dcoord] - 0.5 * n * dx
+    box = tuple((-2 * dx, n * dx + 2 * dx) for _ in range(dim))
+    if dim == 2:
+        box = box + ((-0.5 * dx, 0.5 * dx),)
+    return VerifyScene(
+        name=f"verify-kernel-{dim}d-{kernel}", dimension=dim, spacing=dx, positions=pos,
+        types=np.ones(len(pos), dtype=int), velocities=vel, box=box,
+        boundary="f f p" if dim == 2 else "f f f", types_of={"liquid": 1}, rho0=1000.0,
+        sound_speed=1.0, kinematic_viscosity=0.0, h=h, dt=1e-12, steps=1, dump_every=1,
+        sph=_sph(kernel, density=density),
+        extra_deck=("compute         verify_drho all property/atom drho\n"
+                    "dump            verify all custom 1 verify.lammpstrj id type x y z c_verify_drho c_rho\n"
+                    "dump_modify     verify colname c_verify_drho drho colname c_rho rho sort id "
+                    "format float %.12g"),
+    )
+
+
+def _read_verify_dump(run_dir: Path):
+    u = mda.Universe(str(run_dir / "verify.lammpstrj"), format="LAMMPSDUMP",
+                     additional_columns=["x", "y", "z", "drho", "rho"], guess_bonds=False)
+    u.trajectory[-1]
+    d = u.trajectory.ts.data
+    return np.column_stack([d["x"], d["y"], d["z"]]), np.asarray(d["drho"]), np.asarray(d["rho"])
+
+
+def kernel_moments(level: int, runs_root: Path) -> list[Result]:
+    """Lattice of ``level`` particles a side (3D: level/2); interior particles judged."""
+    out = []
+    for dim in (2, 3):
+        n = level if dim == 2 else max(8, level // 2)
+        rng = int(math.ceil(2 * KERNEL_H_OVER_DX)) + 1
+        grid = np.meshgrid(*([np.arange(-rng, rng + 1)] * dim), indexing="ij")
+        rel = np.column_stack([g.ravel() for g in grid]).astype(float)
+        w_ref, M_ref = kernel_reference_cached(dim, rel)
+        for kernel in ("cubic", "lucy"):
+            rho0, wall = 1000.0, 0.0
+            s = _kernel_scene(dim, kernel, "summation", None, n)
+            run_dir, info = run_scene(s, runs_root)
+            wall += info["wall_time_s"]
+            pos, _, rho = _read_verify_dump(run_dir)
+            inner = _interior(pos, dim, n * s.spacing, 2 * s.h)
+            w_lmp = rho[inner] / rho0
+            M_lmp = np.zeros((dim, dim))
+            for c in range(dim):
+                for dcoord in range(dim):
+                    s = _kernel_scene(dim, kernel, "continuity", (c, dcoord), n)
+                    run_dir, info = run_scene(s, runs_root)
+                    wall += info["wall_time_s"]
+                    pos, drho, _ = _read_verify_dump(run_dir)
+                    inner = _interior(pos, dim, n * s.spacing, 2 * s.h)
+                    vals = -drho[inner] / rho0
+                    M_lmp[c, dcoord] = vals[np.argmax(np.abs(vals - vals.mean()))]  # the worst particle
+            wr, Mr = w_ref[kernel], M_ref[kernel]
+            code_err = max(float(np.max(np.abs(w_lmp - wr))), float(np.max(np.abs(M_lmp - Mr))))
+            out.append(_result(f"kernel_code_{dim}d_{kernel}", KERNEL_H_OVER_DX, code_err, KERNEL_CODE_TOL, wall,
+                               "max |LAMMPS - exact lattice sum| of sum_j V_j W_ij and of "
+                               "M = sum_j V_j (x_j - x_i) (x) grad_i W_ij, interior particles", s.spacing))
+            out.append(_result(f"kernel_integral_{dim}d_{kernel}", KERNEL_H_OVER_DX,
+                               float(np.max(np.abs(w_lmp - 1.0))), KERNEL_TOL, 0.0,
+                               f"max |sum_j V_j W_ij - 1| on a square lattice, h = {KERNEL_H_OVER_DX} dx", s.spacing))
+            out.append(_result(f"kernel_gradient_moment_{dim}d_{kernel}", KERNEL_H_OVER_DX,
+                               float(np.max(np.abs(M_lmp - np.eye(dim)))), KERNEL_TOL, 0.0,
+                               f"max |M - I| on a square lattice, h = {KERNEL_H_OVER_DX} dx", s.spacing))
+    return out
+
+
+def kernel_reference_cached(dim: int, rel: np.ndarray) -> tuple[dict, dict]:
+    w, M = {}, {}
+    for kernel in ("cubic", "lucy"):
+        w[kernel], M[kernel] = kernel_reference(kernel, dim, KERNEL_H_OVER_DX, rel)
+    return w, M
+
+
+def _interior(pos: np.ndarray, dim: int, length: float, cutoff: float) -> np.ndarray:
+    m = np.ones(len(pos), dtype=bool)
+    for k in range(dim):
+        m &= (pos[:, k] > cutoff + 1e-12) & (pos[:, k] < length - cutoff - 1e-12)
+    if not m.any():
+        raise ValueError("kernel check: no interior particle; use a larger lattice")
+    return m
+
+
+# ---------------------------------------------------------------------------------------------
+# Poiseuille start-up flow (Morris, Fox & Zhu 1997, section 4.1)
+# ---------------------------------------------------------------------------------------------
+
+POIS_L, POIS_NU, POIS_F, POIS_RHO = 1.0e-3, 1.0e-6, 1.0e-4, 1000.0
+POIS_TIMES = (0.0225, 0.045, 0.1125, 0.225)
+POIS_STEADY_T = 0.9  # exp(-pi^2 nu t / L^2) = 1.4e-4 by then: steady, well inside the tolerance
+POIS_DUMP_S = 0.01125  # every output time is a multiple of it
+POIS_TOL = 0.02  # the issue's bound at 40 particles across
+
+
+def poiseuille_exact(y: np.ndarray, t: float, L=POIS_L, nu=POIS_NU, F=POIS_F, terms=200) -> np.ndarray:
+    """u(y, t) between no-slip plates at y = 0 and L, at rest at t = 0 (series solution)."""
+    u = F / (2 * nu) * y * (L - y)
+    for k in range(terms):
+        n = 2 * k + 1
+        u -= 4 * F * L * L / (nu * math.pi ** 3 * n ** 3) * np.sin(n * math.pi * y / L) * math.exp(
+            -n * n * math.pi ** 2 * nu * t / (L * L))
+    return u
+
+
+def _poiseuille_scene(n_across: int) -> VerifyScene:
+    dx = POIS_L / n_across
+    h = 1.3 * dx
+    nx = max(8, int(math.ceil(3 * 2 * h / dx)))  # periodic length: > 2 cutoffs
+    width = nx * dx
+    fluid = lattice(np.array([0.0, 0.0, 0.0]), np.array([width, POIS_L, 0.0]), dx, 2)
+    layers = int(math.ceil(2 * h / dx)) + 1
+    walls = []
+    # boundary rows at y = 0, -dx, ... and L, L + dx, ...: a row of zero-velocity particles acts as
+    # the no-slip plane (measured: with the rows at -dx/2, -3dx/2, ... the flow slips by 0.58 dx)
+    for k in range(layers):
+        for y in (-k * dx, POIS_L + k * dx):
+            xs = (np.arange(nx) + 0.5) * dx
+            walls.append(np.column_stack([xs, np.full(nx, y), np.zeros(nx)]))
+    wall = np.vstack(walls)
+    pos = np.vstack([fluid, wall])
+    types = np.concatenate([np.ones(len(fluid), dtype=int), np.full(len(wall), 2)])
+    c = 10 * POIS_F * POIS_L ** 2 / (8 * POIS_NU) * 100  # Mach 1e-3 at the steady centre-line speed
+    # the viscous limit 0.125 h^2 / nu binds (the acoustic one is ~100x larger); dt is shortened so
+    # that every output time (all multiples of POIS_DUMP_S) falls on a dumped step
+    nsub = int(math.ceil(POIS_DUMP_S / (0.125 * h * h / POIS_NU)))
+    dt = POIS_DUMP_S / nsub
+    return VerifyScene(
+        name=f"verify-poiseuille-{n_across}", dimension=2, spacing=dx, positions=pos, types=types,
+        velocities=np.zeros_like(pos), box=((0.0, width), (-(layers + 1) * dx, POIS_L + (layers + 1) * dx),
+                                            (-0.5 * dx, 0.5 * dx)),
+        boundary="p f p", types_of={"liquid": 1, "substrate": 2}, rho0=POIS_RHO, sound_speed=c,
+        kinematic_viscosity=POIS_NU, h=h, dt=dt, steps=steps_for(POIS_STEADY_T, dt), dump_every=nsub,
+        wall_r0_over_spacing=0.5,  # the repulsion vanishes at the fluid's own distance dx/2 from the wall
+        body_force=(POIS_F, (1.0, 0.0, 0.0)), sph=_sph("cubic", delta=0.1),
+    )
+
+
+def poiseuille(level: int, runs_root: Path) -> list[Result]:
+    s = _poiseuille_scene(level)
+    run_dir, info = run_scene(s, runs_root)
+    errs = []
+    for fr in iter_frames(run_dir / "dump.lammpstrj", dt_s=s.dt):
+        t = fr.time_s
+        target = [T for T in POIS_TIMES + (POIS_STEADY_T,) if abs(t - T) < 0.5 * POIS_DUMP_S]
+        if not target:
+            continue
+        liquid = fr.types == 1
+        y, u = fr.pos[liquid, 1], fr.vel[liquid, 0]
+        centre = np.abs(y - 0.5 * POIS_L) < 0.6 * s.spacing
+        u_sph = float(np.mean(u[centre]))
+        u_ex = float(np.mean(poiseuille_exact(y[centre], target[0])))
+        errs.append((target[0], abs(u_sph - u_ex) / abs(u_ex)))
+    if len(errs) < len(POIS_TIMES) + 1 or info["status"] != "ok":
+        return [_result("poiseuille", level, None, POIS_TOL, info["wall_time_s"],
+                        f"run {info['status']}; frames at {len(errs)} of {len(POIS_TIMES) + 1} times", s.spacing)]
+    worst = max(e for _, e in errs)
+    detail = "centre-line speed, relative error at t = " + ", ".join(f"{t:g} s: {e:.2%}" for t, e in errs)
+    return [_result("poiseuille", level, worst, POIS_TOL, info["wall_time_s"], detail, s.spacing)]
+
+
+# ---------------------------------------------------------------------------------------------
+# Elliptical drop (Monaghan 1994)
+# ---------------------------------------------------------------------------------------------
+
+ELL_R, ELL_A0, ELL_T, ELL_C, ELL_RHO = 1.0, 100.0, 0.0076, 1400.0, 1000.0
+ELL_TOL = 0.02  # the issue's bound
+
+
+def ellipse_exact(t_end: float = ELL_T, A0: float = ELL_A0, R: float = ELL_R, n: int = 200000) -> tuple[float, float]:
+    """(a, b) semi-axes at t_end: RK4 on A' = A^2 (a^2 - b^2)/(a^2 + b^2), a' = -A a, b = R^2/a."""
+    def rhs(y):
+        A, a = y
+        b = R * R / a
+        return np.array([A * A * (a * a - b * b) / (a * a + b * b), -A * a])
+    y = np.array([A0, R])
+    dt = t_end / n
+    for _ in range(n):
+        k1 = rhs(y)
+        k2 = rhs(y + 0.5 * dt * k1)
+        k3 = rhs(y + 0.5 * dt * k2)
+        k4 = rhs(y + dt * k3)
+        y = y + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return float(y[1]), float(R * R / y[1])
+
+
+def _ellipse_scene(n_radius: int) -> VerifyScene:
+    dx = ELL_R / n_radius
+    h = 1.3 * dx
+    n = n_radius + 1
+    i = np.arange(-n, n + 1) + 0.5
+    gx, gy = np.meshgrid(i * dx, i * dx)
+    pts = np.column_stack([gx.ravel(), gy.ravel()])
+    pts = pts[np.hypot(pts[:, 0], pts[:, 1]) <= ELL_R]
+    pos = np.column_stack([pts, np.zeros(len(pts))])
+    vel = np.column_stack([-ELL_A0 * pts[:, 0], ELL_A0 * pts[:, 1], np.zeros(len(pts))])
+    vmax = ELL_A0 * ELL_R * 3
+    dt = 0.25 * h / (ELL_C + vmax)
+    steps = steps_for(ELL_T, dt)
+    dt = ELL_T / steps
+    return VerifyScene(
+        name=f"verify-ellipse-{n_radius}", dimension=2, spacing=dx, positions=pos,
+        types=np.ones(len(pos), dtype=int), velocities=vel, box=((-4.0, 4.0), (-4.0, 4.0), (-0.5 * dx, 0.5 * dx)),
+        boundary="f f p", types_of={"liquid": 1}, rho0=ELL_RHO, sound_speed=ELL_C, kinematic_viscosity=0.0,
+        h=h, dt=dt, steps=steps, dump_every=steps, sph=_sph("cubic", delta=0.1),
+        limits={"max_density_variation": 0.2},
+    )
+
+
+def elliptical_drop(level: int, runs_root: Path) -> list[Result]:
+    """Semi-major axis from the second moment: a uniform ellipse has <y^2> = b^2 / 4."""
+    s = _ellipse_scene(level)
+    run_dir, info = run_scene(s, runs_root)
+    frames = list(iter_frames(run_dir / "dump.lammpstrj", dt_s=s.dt))
+    a_ex, b_ex = ellipse_exact()
+    if info["status"] != "ok" or abs(frames[-1].time_s - ELL_T) > 0.5 * s.dt:
+        return [_result("elliptical_drop", level, None, ELL_TOL, info["wall_time_s"], f"run {info['status']}",
+                        s.spacing)]
+    y = frames[-1].pos[:, 1]
+    b = 2.0 * math.sqrt(float(np.mean(y * y)))
+    err = abs(b - b_ex) / b_ex
+    return [_result("elliptical_drop", level, err, ELL_TOL, info["wall_time_s"],
+                    f"semi-major axis {b:.4f} m vs {b_ex:.4f} m (ODE) at t = {ELL_T} s", s.spacing)]
+
+
+PROBLEMS = {
+    "kernel": (kernel_moments, (20,), (20,)),
+    "poiseuille": (poiseuille, (10, 20, 40), (10,)),
+    "elliptical_drop": (elliptical_drop, (10, 20, 40), (10,)),
+}

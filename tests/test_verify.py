@@ -1,0 +1,70 @@
+"""Small versions of `make verify` (the full one runs finer levels and reports orders)."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from sphsplat.verify import problems
+from sphsplat.verify.__main__ import main as verify_main, observed_orders
+
+pytestmark = pytest.mark.lammps
+
+
+def test_kernel_sums_in_lammps_equal_exact_lattice_sums(tmp_path):
+    """The plugin's kernels (values through eq. 7, gradients through eq. 1) reproduce an
+    independent lattice sum of eq. 10 and of Lucy's kernel to round-off, in 2D and 3D."""
+    results = problems.kernel_moments(12, tmp_path)
+    code = [r for r in results if r.name.startswith("kernel_code")]
+    assert len(code) == 4 and all(r.passed for r in code), [(r.name, r.error) for r in code]
+    # the lattice sums themselves are reported against the issue's 1e-3 bound; the 2D integrals meet it
+    by = {r.name: r for r in results}
+    assert by["kernel_integral_2d_cubic"].passed and by["kernel_integral_2d_lucy"].passed
+
+
+def test_kernel_reference_normalisation():
+    """The reference sums are right: a fine lattice (h = 8 dx) integrates W to 1 and M to I."""
+    for dim in (2, 3):
+        n = 20
+        g = np.meshgrid(*([np.arange(-n, n + 1)] * dim), indexing="ij")
+        rel = np.column_stack([a.ravel() for a in g]).astype(float)
+        for kernel in ("cubic", "lucy"):
+            w, M = problems.kernel_reference(kernel, dim, 8.0, rel)
+            assert w == pytest.approx(1.0, abs=2e-3) and np.allclose(M, np.eye(dim), atol=5e-3)
+
+
+def test_elliptical_drop_coarse(tmp_path):
+    (r,) = problems.elliptical_drop(10, tmp_path)
+    assert r.passed, r.detail  # 2% of the ODE's semi-major axis
+
+
+def test_ellipse_ode_conserves_area_and_matches_monaghan():
+    a, b = problems.ellipse_exact(n=20000)
+    assert a * b == pytest.approx(1.0, rel=1e-9)
+    assert 1.9 < b < 2.0  # Monaghan (1994), Fig. 2: semi-major axis just under 2 at t = 0.0076 s
+
+
+def test_poiseuille_series_solution():
+    y = np.linspace(0, problems.POIS_L, 11)
+    steady = problems.POIS_F / (2 * problems.POIS_NU) * y * (problems.POIS_L - y)
+    assert np.allclose(problems.poiseuille_exact(y, 50.0), steady, rtol=1e-9, atol=1e-15)
+    assert np.allclose(problems.poiseuille_exact(y, 0.0), 0.0, atol=1e-3 * steady.max())
+
+
+def test_poiseuille_converges(tmp_path):
+    """The no-slip boundary's error shrinks with resolution (first order expected: the
+    effective no-slip plane sits a fraction of a spacing off; measured order ~0.8-0.9)."""
+    e10 = problems.poiseuille(10, tmp_path)[0].error
+    e20 = problems.poiseuille(20, tmp_path)[0].error
+    assert e10 is not None and e20 is not None
+    assert math.log(e10 / e20) / math.log(2) > 0.6
+
+
+def test_verify_quick_writes_report(tmp_path):
+    verify_main(["--quick", "--only", "elliptical_drop", "--runs-dir", str(tmp_path)])
+    d = tmp_path / "verify" / "latest"
+    data = json.loads((d / "verify.json").read_text())
+    assert data["results"] and (d / "report.md").exists() and (d / "convergence.png").exists()
+    assert observed_orders([{"name": "x", "resolution": 10, "error": 0.4},
+                            {"name": "x", "resolution": 20, "error": 0.1}])["x"]["order"] == pytest.approx(2.0)
