@@ -8,7 +8,7 @@ STAMP  := $(VENV)/.installed-$(shell cat pyproject.toml | cksum | cut -d' ' -f1)
 SPHSPLAT := $(VENV)/bin/sphsplat
 CASES  := case1 case2 case2_ra100
 
-.PHONY: venv plugin test $(CASES) study-length verify clean-venv
+.PHONY: venv plugin test $(CASES) study-length bench verify clean-venv
 
 venv: $(STAMP)
 
@@ -32,6 +32,11 @@ test: plugin
 # Case 1 with each reading of the paper's reference length (h, R, D): spread radius at 30 ms.
 study-length: plugin
 	$(VENV)/bin/python -m sphsplat.studies.length --np $(NP)
+
+# The plugin's sph/wcsph against the stock SPH styles on the case 1 scene: atom-steps/s/core,
+# timer breakdown, peak RSS per rank; writes runs/bench/<timestamp>/bench.json and report.md.
+bench: plugin
+	$(VENV)/bin/python -m sphsplat.studies.bench
 
 # verification against exact solutions: runs/verify/<timestamp>/{verify.json,report.md}
 verify: plugin

@@ -53,12 +53,13 @@ def test_poiseuille_series_solution():
 
 
 def test_poiseuille_converges(tmp_path):
-    """The no-slip boundary's error shrinks with resolution (first order expected: the
-    effective no-slip plane sits a fraction of a spacing off; measured order ~0.8-0.9)."""
+    """Centre-line speed within the issue's 2% already at 20 particles across, and the error
+    falls at least at first order (the boundary velocity is extrapolated to second order in
+    smooth flow; measured 1.7)."""
     e10 = problems.poiseuille(10, tmp_path)[0].error
-    e20 = problems.poiseuille(20, tmp_path)[0].error
-    assert e10 is not None and e20 is not None
-    assert math.log(e10 / e20) / math.log(2) > 0.6
+    r20 = problems.poiseuille(20, tmp_path)[0]
+    assert e10 is not None and r20.error is not None and r20.passed, r20.detail
+    assert math.log(e10 / r20.error) / math.log(2) > 1.0
 
 
 def test_verify_quick_writes_report(tmp_path):

@@ -29,9 +29,12 @@
    paper's eq. 3 with the reference density subtracted, so a free surface is at zero
    pressure) or Tait p = rho0 c^2 / 7 ((rho/rho0)^7 - 1).
    Optional boundary type (keyword boundary T): particles of type T take no part in
-   pressure and continuity; a fluid particle within the support feels only the Morris
-   drag towards their velocity (zero for a fixed substrate), which makes the wall
-   no-slip.  Their mass should be rho0 times their own volume.
+   pressure and continuity; a fluid particle within the support feels only the viscous
+   drag towards their velocity, which makes the wall no-slip.  That velocity is
+   extrapolated from the fluid (Adami, Hu & Adams 2012): v_b = 2 v_wall - sum_f v_f W_bf /
+   sum_f W_bf, v_wall = the boundary particle's own (zero for a fixed substrate), so the
+   no-slip plane lies midway between fluid and boundary particles.  Their mass should be
+   rho0 times their own volume.
    Uses the SPH package's atom style (rho, drho, vest) and its fix sph integrator.
 ------------------------------------------------------------------------- */
 
@@ -74,6 +77,7 @@ PairSPHWCSPH::PairSPHWCSPH(LAMMPS *lmp) : Pair(lmp)
   nmax = 0;
   rhosum = nullptr;
   eps = nullptr;
+  wallv = nullptr;
   comm_forward = 6;
   comm_reverse = 6;
   rho0 = soundspeed = nullptr;
@@ -84,6 +88,7 @@ PairSPHWCSPH::~PairSPHWCSPH()
 {
   memory->destroy(rhosum);
   memory->destroy(eps);
+  memory->destroy(wallv);
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
@@ -160,8 +165,10 @@ void PairSPHWCSPH::grow_work()
     nmax = atom->nmax;
     memory->destroy(rhosum);
     memory->destroy(eps);
+    memory->destroy(wallv);
     memory->create(rhosum, nmax, "pair:rhosum");
     memory->create(eps, nmax, 6, "pair:eps");
+    memory->create(wallv, nmax, 4, "pair:wallv");
   }
 }
 
@@ -255,11 +262,59 @@ void PairSPHWCSPH::compute_strain_rate()
   comm->forward_comm(this, 6);
 }
 
+/* Adami et al. (2012): the velocity a boundary particle shows the fluid */
+
+void PairSPHWCSPH::compute_wall_velocity()
+{
+  double **x = atom->x;
+  double **v = atom->vest;
+  int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const int newton_pair = force->newton_pair;
+  for (int i = 0; i < nall; i++)
+    for (int k = 0; k < 4; k++) wallv[i][k] = 0.0;
+
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    const int itype = type[i];
+    const int *jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const int jtype = type[j];
+      if ((itype == boundary_type) == (jtype == boundary_type)) continue;
+      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+      const double rsq = dx * dx + dy * dy + dz * dz;
+      if (rsq >= cutsq[itype][jtype]) continue;
+      const double w = kernel_w(sqrt(rsq), hsmooth[itype][jtype]);
+      const int b = (itype == boundary_type) ? i : j, f = (b == i) ? j : i;
+      if (b == i || newton_pair || j < nlocal) {
+        wallv[b][0] += v[f][0] * w;
+        wallv[b][1] += v[f][1] * w;
+        wallv[b][2] += v[f][2] * w;
+        wallv[b][3] += w;
+      }
+    }
+  }
+  commflag = COMM_WALLV;
+  if (newton_pair) comm->reverse_comm(this, 4);
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    if (type[i] != boundary_type) continue;
+    const double ws = wallv[i][3];
+    for (int k = 0; k < 3; k++) wallv[i][k] = 2.0 * v[i][k] - (ws > 0.0 ? wallv[i][k] / ws : 0.0);
+  }
+  comm->forward_comm(this, 4);
+}
+
 int PairSPHWCSPH::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_flag*/, int * /*pbc*/)
 {
   int m = 0;
   if (commflag == COMM_RHO) {
     for (int i = 0; i < n; i++) buf[m++] = atom->rho[list_[i]];
+  } else if (commflag == COMM_WALLV) {
+    for (int i = 0; i < n; i++)
+      for (int k = 0; k < 4; k++) buf[m++] = wallv[list_[i]][k];
   } else {
     for (int i = 0; i < n; i++)
       for (int k = 0; k < 6; k++) buf[m++] = eps[list_[i]][k];
@@ -272,6 +327,9 @@ void PairSPHWCSPH::unpack_forward_comm(int n, int first, double *buf)
   int m = 0;
   if (commflag == COMM_RHO) {
     for (int i = first; i < first + n; i++) atom->rho[i] = buf[m++];
+  } else if (commflag == COMM_WALLV) {
+    for (int i = first; i < first + n; i++)
+      for (int k = 0; k < 4; k++) wallv[i][k] = buf[m++];
   } else {
     for (int i = first; i < first + n; i++)
       for (int k = 0; k < 6; k++) eps[i][k] = buf[m++];
@@ -283,6 +341,9 @@ int PairSPHWCSPH::pack_reverse_comm(int n, int first, double *buf)
   int m = 0;
   if (commflag == COMM_RHO) {
     for (int i = first; i < first + n; i++) buf[m++] = rhosum[i];
+  } else if (commflag == COMM_WALLV) {
+    for (int i = first; i < first + n; i++)
+      for (int k = 0; k < 4; k++) buf[m++] = wallv[i][k];
   } else {
     for (int i = first; i < first + n; i++)
       for (int k = 0; k < 6; k++) buf[m++] = eps[i][k];
@@ -295,6 +356,9 @@ void PairSPHWCSPH::unpack_reverse_comm(int n, int *list_, double *buf)
   int m = 0;
   if (commflag == COMM_RHO) {
     for (int i = 0; i < n; i++) rhosum[list_[i]] += buf[m++];
+  } else if (commflag == COMM_WALLV) {
+    for (int i = 0; i < n; i++)
+      for (int k = 0; k < 4; k++) wallv[list_[i]][k] += buf[m++];
   } else {
     for (int i = 0; i < n; i++)
       for (int k = 0; k < 6; k++) eps[list_[i]][k] += buf[m++];
@@ -303,14 +367,15 @@ void PairSPHWCSPH::unpack_reverse_comm(int n, int *list_, double *buf)
 
 double PairSPHWCSPH::memory_usage()
 {
-  return Pair::memory_usage() + (double) nmax * 7 * sizeof(double);
+  return Pair::memory_usage() + (double) nmax * 11 * sizeof(double);
 }
 
 void PairSPHWCSPH::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
-  if (density == DENSITY_SUMMATION || visc == VISC_TENSOR) grow_work();
+  if (density == DENSITY_SUMMATION || visc == VISC_TENSOR || boundary_type) grow_work();
   if (density == DENSITY_SUMMATION) compute_summation_density();
+  if (boundary_type) compute_wall_velocity();
   if (visc == VISC_TENSOR) compute_strain_rate();
 
   double **x = atom->x;
@@ -356,7 +421,14 @@ void PairSPHWCSPH::compute(int eflag, int vflag)
       const bool wall_pair = (itype == boundary_type) != (jtype == boundary_type);
       if (boundary_type && itype == boundary_type && jtype == boundary_type) continue;
       const double pj_rho2 = pressure(rhoj, jtype) / (rhoj * rhoj);
-      const double dvx = vxi - v[j][0], dvy = vyi - v[j][1], dvz = vzi - v[j][2];
+      double dvx = vxi - v[j][0], dvy = vyi - v[j][1], dvz = vzi - v[j][2];
+      if (wall_pair) {    // the boundary shows its extrapolated velocity
+        const double *vi_ = (itype == boundary_type) ? wallv[i] : v[i];
+        const double *vj_ = (jtype == boundary_type) ? wallv[j] : v[j];
+        dvx = vi_[0] - vj_[0];
+        dvy = vi_[1] - vj_[1];
+        dvz = vi_[2] - vj_[2];
+      }
       const double xv = dx * dvx + dy * dvy + dz * dvz;
       const double eta2 = 0.01 * h * h;
 

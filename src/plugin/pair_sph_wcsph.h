@@ -38,13 +38,14 @@ class PairSPHWCSPH : public Pair {
   enum { EOS_LINEAR = 0, EOS_TAIT = 1 };
   enum { VISC_MORRIS = 0, VISC_TENSOR = 1 };
   enum { DENSITY_CONTINUITY = 0, DENSITY_SUMMATION = 1 };
-  enum { COMM_RHO = 0, COMM_EPS = 1 };
+  enum { COMM_RHO = 0, COMM_EPS = 1, COMM_WALLV = 2 };
   int visc;               // VISC_MORRIS (laminar, Morris 1997) or VISC_TENSOR (paper eqs. 8-9)
   int density;            // DENSITY_CONTINUITY (eq. 1) or DENSITY_SUMMATION (eq. 7)
   int commflag;           // what pack/unpack currently move
   int nmax;               // allocated length of the per-atom work arrays
   double *rhosum;         // eq. 7 accumulator
   double **eps;           // strain-rate tensor eq. 9, 6 components xx yy zz xy xz yz
+  double **wallv;         // boundary particles: sum_f v_f W, sum_f W, then the extrapolated velocity
   int kernel;             // CUBIC or LUCY
   int eos;                // EOS_LINEAR or EOS_TAIT
   double delta;           // delta-SPH density diffusion coefficient (0: off)
@@ -60,6 +61,7 @@ class PairSPHWCSPH : public Pair {
   void grow_work();
   void compute_summation_density();
   void compute_strain_rate();
+  void compute_wall_velocity();
   void allocate();
 };
 

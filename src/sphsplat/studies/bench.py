@@ -308,18 +308,17 @@ def summarize(variant: str, case: dict, derived: dict, scene: str, fluid: int, n
 
 
 def compare_to_stock(entries: list[dict]) -> None:
-    """Add speedup_vs_stock and memory_ratio_vs_stock (per stock style, same np) to the plugin entries."""
+    """Add speedup_vs_stock and memory_ratio_vs_stock (per stock style, same np) to the plugin
+    entries; None where either side failed (an early stop says nothing of speed or peak memory)."""
+    def ratio(a: dict, b: dict, key: str) -> float | None:
+        return a[key] / b[key] if a["status"] == b["status"] == "ok" and a[key] and b[key] else None
+
     for e in entries:
         if e["sph_style"] != "wcsph":
             continue
         stock = [s for s in entries if s["sph_style"] != "wcsph" and s["np"] == e["np"]]
-        e["speedup_vs_stock"] = {
-            s["style"]: (e["atom_steps_per_s_per_core"] / s["atom_steps_per_s_per_core"]
-                         if e["atom_steps_per_s_per_core"] and s["atom_steps_per_s_per_core"] else None)
-            for s in stock}
-        e["memory_ratio_vs_stock"] = {
-            s["style"]: (e["peak_rss_mb"] / s["peak_rss_mb"] if e["peak_rss_mb"] and s["peak_rss_mb"] else None)
-            for s in stock}
+        e["speedup_vs_stock"] = {s["style"]: ratio(e, s, "atom_steps_per_s_per_core") for s in stock}
+        e["memory_ratio_vs_stock"] = {s["style"]: ratio(e, s, "peak_rss_mb") for s in stock}
         ratios = [r for r in e["memory_ratio_vs_stock"].values() if r is not None]
         e["memory_goal_met"] = bool(ratios) and max(ratios) <= MEMORY_GOAL_RATIO
 
@@ -331,6 +330,16 @@ def compare_to_stock(entries: list[dict]) -> None:
 def _pct(e: dict, section: str) -> float | None:
     t = e["timer"] or {}
     return t.get(section, {}).get("total_pct")
+
+
+def _data_share_note(entries: list[dict]) -> list[str]:
+    """A caveat when the peak RSS is mostly code: then the memory ratio barely sees the data."""
+    shares = [e["lammps_memory_mb"] / e["peak_rss_mb"] for e in entries if e["lammps_memory_mb"] and e["peak_rss_mb"]]
+    if not shares or max(shares) >= 0.5:
+        return []
+    return [f"LAMMPS's data is at most {max(shares):.0%} of the peak RSS here: the memory ratio mostly compares "
+            "code and libraries, and a finer spacing (--set resolution.spacing_m=2.5e-5) weighs the data "
+            "more.", ""]
 
 
 def write_report(path: Path, bench: dict) -> None:
@@ -378,6 +387,7 @@ def write_report(path: Path, bench: dict) -> None:
         "Peak RSS: ru_maxrss of the LAMMPS binary (the largest rank) per repetition, the maximum over the "
         "repetitions; it includes the code and shared libraries (liblammps, MPI), which is most of it. "
         "LAMMPS mem: LAMMPS's own 'Per MPI rank memory allocation' (max rank; its data structures only).", "",
+        *_data_share_note(entries),
         f"Machine: {m['nproc']} cores, {m['cpu_model']}; {bench['lammps_version']}; load average "
         f"(1/5/15 min) {'/'.join(f'{x:.2f}' for x in bench['load_average_start'])} at the start, "
         f"{'/'.join(f'{x:.2f}' for x in bench['load_average_end'])} at the end.",
@@ -481,7 +491,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"bench folder: {out}")
     failed = [e for e in entries if e["status"] != "ok"]
     for e in failed:
-        print(f"bench: {e['style']} np {e['np']} failed: {e['status']} ({e['diagnosis']})", file=sys.stderr)
+        print(f"bench: {e['style']} np {e['np']}: {e['status']} ({e['diagnosis']})", file=sys.stderr)
     return EXIT_RUN if failed else 0
 
 

@@ -207,12 +207,12 @@ def _poiseuille_scene(n_across: int) -> VerifyScene:
     nx = max(8, int(math.ceil(3 * 2 * h / dx)))  # periodic length: > 2 cutoffs
     width = nx * dx
     fluid = lattice(np.array([0.0, 0.0, 0.0]), np.array([width, POIS_L, 0.0]), dx, 2)
-    layers = int(math.ceil(2 * h / dx)) + 1
+    layers = int(math.ceil(2 * h / dx))
     walls = []
-    # boundary rows at y = 0, -dx, ... and L, L + dx, ...: a row of zero-velocity particles acts as
-    # the no-slip plane (measured: with the rows at -dx/2, -3dx/2, ... the flow slips by 0.58 dx)
+    # the lattice continued below 0 and above L (Morris et al.); with the boundary velocity
+    # extrapolated from the fluid (sph/wcsph keyword boundary) the no-slip planes are y = 0 and L
     for k in range(layers):
-        for y in (-k * dx, POIS_L + k * dx):
+        for y in (-(k + 0.5) * dx, POIS_L + (k + 0.5) * dx):
             xs = (np.arange(nx) + 0.5) * dx
             walls.append(np.column_stack([xs, np.full(nx, y), np.zeros(nx)]))
     wall = np.vstack(walls)
@@ -229,7 +229,7 @@ def _poiseuille_scene(n_across: int) -> VerifyScene:
                                             (-0.5 * dx, 0.5 * dx)),
         boundary="p f p", types_of={"liquid": 1, "substrate": 2}, rho0=POIS_RHO, sound_speed=c,
         kinematic_viscosity=POIS_NU, h=h, dt=dt, steps=steps_for(POIS_STEADY_T, dt), dump_every=nsub,
-        wall_r0_over_spacing=0.5,  # the repulsion vanishes at the fluid's own distance dx/2 from the wall
+        wall_r0_over_spacing=1.0,  # the repulsion vanishes at the lattice distance dx
         body_force=(POIS_F, (1.0, 0.0, 0.0)), sph=_sph("cubic", delta=0.1),
     )
 
