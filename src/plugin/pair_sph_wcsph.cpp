@@ -18,6 +18,10 @@
      (a first pass over pairs builds eps; it is summed over ghosts and sent back to them)
    density summation (keyword density summation; the paper's eq. 7):
        rho_i = sum_j m_j W_ij (self included), recomputed every step; drho stays zero
+   heat conduction (optional 7th pair_coeff argument k, W/m/K, per type; Cleary & Monaghan
+   1999), with T = esph / cv of the SPH atom style:
+       desph_i/dt += m_j 4 k_i k_j / (k_i + k_j) (T_i - T_j) F_ij / (rho_i rho_j)
+     pairwise antisymmetric, so sum_i m_i esph_i is conserved; boundary particles conduct too.
    Optional tensile-instability correction (Monaghan 2000; keyword tensile eps dp):
        m_i dv_i/dt += -m_i m_j (R_i + R_j) (W(r)/W(dp))^4 F_ij x_ij,
        R_i = eps |p_i| / rho_i^2 where p_i < 0, else 0
@@ -80,7 +84,8 @@ PairSPHWCSPH::PairSPHWCSPH(LAMMPS *lmp) : Pair(lmp)
   wallv = nullptr;
   comm_forward = 6;
   comm_reverse = 6;
-  rho0 = soundspeed = nullptr;
+  rho0 = soundspeed = conductivity = nullptr;
+  heat = 0;
   cut = hsmooth = viscosity = nullptr;
 }
 
@@ -97,6 +102,7 @@ PairSPHWCSPH::~PairSPHWCSPH()
     memory->destroy(viscosity);
     memory->destroy(rho0);
     memory->destroy(soundspeed);
+    memory->destroy(conductivity);
   }
 }
 
@@ -383,6 +389,9 @@ void PairSPHWCSPH::compute(int eflag, int vflag)
   double **v = atom->vest;
   double *rho = atom->rho;
   double *drho = atom->drho;
+  double *esph = atom->esph;
+  double *desph = atom->desph;
+  double *cv = atom->cv;
   double *mass = atom->mass;
   int *type = atom->type;
   const int nlocal = atom->nlocal;
@@ -480,11 +489,23 @@ void PairSPHWCSPH::compute(int eflag, int vflag)
       }
       drhoi += di;
 
+      double dei = 0.0, dej = 0.0;
+      if (heat) {
+        const double ki = conductivity[itype], kj = conductivity[jtype];
+        if (ki > 0.0 && kj > 0.0) {
+          const double q = 4.0 * ki * kj / (ki + kj) * (esph[i] / cv[i] - esph[j] / cv[j]) * F / (rhoi * rhoj);
+          dei = mj * q;
+          dej = -mi * q;
+          desph[i] += dei;
+        }
+      }
+
       if (newton_pair || j < nlocal) {
         f[j][0] -= fx;
         f[j][1] -= fy;
         f[j][2] -= fz;
         drho[j] += dj;
+        desph[j] += dej;
       }
       if (evflag) ev_tally(i, j, nlocal, newton_pair, 0.0, 0.0, fpair, dx, dy, dz);
     }
@@ -550,15 +571,16 @@ void PairSPHWCSPH::settings(int narg, char **arg)
 }
 
 /* ----------------------------------------------------------------------
-   pair_coeff I J rho0 c mu h
-   rho0 (kg/m^3) and c (m/s) are taken per type from the I types; mu is the
+   pair_coeff I J rho0 c mu h [k]
+   rho0 (kg/m^3), c (m/s) and the conductivity k (W/m/K) are taken per type from the I types; mu is the
    dynamic viscosity (Pa s) and h the smoothing length (m) of the pair; the
    cutoff is the kernel support 2h.
 ------------------------------------------------------------------------- */
 
 void PairSPHWCSPH::coeff(int narg, char **arg)
 {
-  if (narg != 6) error->all(FLERR, "Incorrect args for pair_coeff sph/wcsph: expected I J rho0 c mu h");
+  if (narg != 6 && narg != 7)
+    error->all(FLERR, "Incorrect args for pair_coeff sph/wcsph: expected I J rho0 c mu h [k]");
   if (!allocated) allocate();
   int ilo, ihi, jlo, jhi;
   utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
@@ -567,6 +589,8 @@ void PairSPHWCSPH::coeff(int narg, char **arg)
   const double c_one = utils::numeric(FLERR, arg[3], false, lmp);
   const double mu_one = utils::numeric(FLERR, arg[4], false, lmp);
   const double h_one = utils::numeric(FLERR, arg[5], false, lmp);
+  const double k_one = (narg == 7) ? utils::numeric(FLERR, arg[6], false, lmp) : -1.0;
+  if (narg == 7 && k_one < 0.0) error->all(FLERR, "pair_coeff sph/wcsph: expected k >= 0");
   if (rho0_one <= 0.0 || c_one <= 0.0 || mu_one < 0.0 || h_one <= 0.0)
     error->all(FLERR, "pair_coeff sph/wcsph: expected rho0 > 0, c > 0, mu >= 0, h > 0");
 
@@ -574,6 +598,8 @@ void PairSPHWCSPH::coeff(int narg, char **arg)
   for (int i = ilo; i <= ihi; i++) {
     rho0[i] = rho0_one;
     soundspeed[i] = c_one;
+    if (k_one >= 0.0) conductivity[i] = k_one;
+    if (k_one > 0.0) heat = 1;
     for (int j = MAX(jlo, i); j <= jhi; j++) {
       viscosity[i][j] = mu_one;
       hsmooth[i][j] = h_one;
@@ -624,5 +650,7 @@ void PairSPHWCSPH::allocate()
   memory->create(hsmooth, n, n, "pair:hsmooth");
   memory->create(viscosity, n, n, "pair:viscosity");
   memory->create(rho0, n, "pair:rho0");
+  memory->create(conductivity, n, "pair:conductivity");
+  for (int i = 0; i < n; i++) conductivity[i] = 0.0;
   memory->create(soundspeed, n, "pair:soundspeed");
 }

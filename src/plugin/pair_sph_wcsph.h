@@ -55,6 +55,8 @@ class PairSPHWCSPH : public Pair {
   double pfloor;          // pressure floor (Pa): p = max(p, pfloor); -inf: none
   int boundary_type;      // atom type of boundary particles (no-slip drag only), 0: none
   double *rho0, *soundspeed;   // per type
+  double *conductivity;        // per type thermal conductivity (W/m/K); 0 everywhere: no heat term
+  int heat;                    // 1 if any conductivity > 0
   double **cut, **hsmooth, **viscosity;  // per type pair: support radius, h, dynamic viscosity
 
   double pressure(double rho, int type) const;
