@@ -18,6 +18,8 @@
      (a first pass over pairs builds eps; it is summed over ghosts and sent back to them)
    density summation (keyword density summation; the paper's eq. 7):
        rho_i = sum_j m_j W_ij (self included), recomputed every step; drho stays zero
+   enthalpy model (keyword latent L Tm): esph is the specific enthalpy; T = esph/cv below
+     cv Tm, Tm while the latent heat L is released, (esph - L)/cv above
    heat conduction (optional 7th pair_coeff argument k, W/m/K, per type; Cleary & Monaghan
    1999), with T = esph / cv of the SPH atom style:
        desph_i/dt += m_j 4 k_i k_j / (k_i + k_j) (T_i - T_j) F_ij / (rho_i rho_j)
@@ -71,7 +73,10 @@ PairSPHWCSPH::PairSPHWCSPH(LAMMPS *lmp) : Pair(lmp)
   eos = EOS_LINEAR;
   delta = 0.0;
   alpha = 0.0;
-  boundary_type = 0;
+  isbnd = nullptr;
+  nboundary = 0;
+  latent = 0.0;
+  tmelt = 0.0;
   pfloor = -HUGE_VAL;
   tensile_eps = 0.0;
   tensile_dp = 0.0;
@@ -94,6 +99,7 @@ PairSPHWCSPH::~PairSPHWCSPH()
   memory->destroy(rhosum);
   memory->destroy(eps);
   memory->destroy(wallv);
+  memory->destroy(isbnd);
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
@@ -149,6 +155,17 @@ double PairSPHWCSPH::kernel_dwdr(double r, double h) const
   return -12.0 * b * u * (1.0 - u) * (1.0 - u) / sup;
 }
 
+/* temperature of specific enthalpy e: solid below cv Tm, Tm through the latent heat, liquid above */
+
+double PairSPHWCSPH::temperature(double e, double c) const
+{
+  if (latent <= 0.0) return e / c;
+  const double es = c * tmelt;
+  if (e <= es) return e / c;
+  if (e < es + latent) return tmelt;
+  return (e - latent) / c;
+}
+
 double PairSPHWCSPH::pressure(double rho, int type) const
 {
   const double c2 = soundspeed[type] * soundspeed[type];
@@ -194,13 +211,13 @@ void PairSPHWCSPH::compute_summation_density()
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
     const int itype = type[i];
-    if (itype == boundary_type) continue;
+    if (isbnd[itype]) continue;
     rhosum[i] += mass[itype] * kernel_w(0.0, hsmooth[itype][itype]);
     const int *jlist = list->firstneigh[i];
     for (int jj = 0; jj < list->numneigh[i]; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
       const int jtype = type[j];
-      if (jtype == boundary_type) continue;
+      if (isbnd[jtype]) continue;
       const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
       const double rsq = dx * dx + dy * dy + dz * dz;
       if (rsq >= cutsq[itype][jtype]) continue;
@@ -213,7 +230,7 @@ void PairSPHWCSPH::compute_summation_density()
   if (newton_pair) comm->reverse_comm(this, 1);
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
-    if (type[i] != boundary_type) rho[i] = rhosum[i];
+    if (!isbnd[type[i]]) rho[i] = rhosum[i];
   }
   comm->forward_comm(this, 1);
 }
@@ -257,9 +274,9 @@ void PairSPHWCSPH::compute_strain_rate()
       e[4] = -F * (uz * dx + ux * dz);
       e[5] = -F * (uz * dy + uy * dz);
       const double Vj = mass[jtype] / rho[j], Vi = mass[itype] / rho[i];
-      if (itype != boundary_type)
+      if (!isbnd[itype])
         for (int k = 0; k < 6; k++) eps[i][k] += Vj * e[k];
-      if ((newton_pair || j < nlocal) && jtype != boundary_type)
+      if ((newton_pair || j < nlocal) && !isbnd[jtype])
         for (int k = 0; k < 6; k++) eps[j][k] += Vi * e[k];
     }
   }
@@ -288,12 +305,12 @@ void PairSPHWCSPH::compute_wall_velocity()
     for (int jj = 0; jj < list->numneigh[i]; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
       const int jtype = type[j];
-      if ((itype == boundary_type) == (jtype == boundary_type)) continue;
+      if (isbnd[itype] == isbnd[jtype]) continue;
       const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
       const double rsq = dx * dx + dy * dy + dz * dz;
       if (rsq >= cutsq[itype][jtype]) continue;
       const double w = kernel_w(sqrt(rsq), hsmooth[itype][jtype]);
-      const int b = (itype == boundary_type) ? i : j, f = (b == i) ? j : i;
+      const int b = isbnd[itype] ? i : j, f = (b == i) ? j : i;
       if (b == i || newton_pair || j < nlocal) {
         wallv[b][0] += v[f][0] * w;
         wallv[b][1] += v[f][1] * w;
@@ -306,7 +323,7 @@ void PairSPHWCSPH::compute_wall_velocity()
   if (newton_pair) comm->reverse_comm(this, 4);
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
-    if (type[i] != boundary_type) continue;
+    if (!isbnd[type[i]]) continue;
     const double ws = wallv[i][3];
     for (int k = 0; k < 3; k++) wallv[i][k] = 2.0 * v[i][k] - (ws > 0.0 ? wallv[i][k] / ws : 0.0);
   }
@@ -379,9 +396,9 @@ double PairSPHWCSPH::memory_usage()
 void PairSPHWCSPH::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
-  if (density == DENSITY_SUMMATION || visc == VISC_TENSOR || boundary_type) grow_work();
+  if (density == DENSITY_SUMMATION || visc == VISC_TENSOR || nboundary) grow_work();
   if (density == DENSITY_SUMMATION) compute_summation_density();
-  if (boundary_type) compute_wall_velocity();
+  if (nboundary) compute_wall_velocity();
   if (visc == VISC_TENSOR) compute_strain_rate();
 
   double **x = atom->x;
@@ -427,13 +444,22 @@ void PairSPHWCSPH::compute(int eflag, int vflag)
       const double F = kernel_dwdr(r, h) / r;    // grad_i W_ij = F x_ij, F < 0
       const double mj = mass[jtype];
       const double rhoj = rho[j];
-      const bool wall_pair = (itype == boundary_type) != (jtype == boundary_type);
-      if (boundary_type && itype == boundary_type && jtype == boundary_type) continue;
+      const bool wall_pair = isbnd[itype] != isbnd[jtype];
+      if (isbnd[itype] && isbnd[jtype]) {    // boundary-boundary: conduction only
+        if (heat && conductivity[itype] > 0.0 && conductivity[jtype] > 0.0) {
+          const double ki = conductivity[itype], kj = conductivity[jtype];
+          const double q = 4.0 * ki * kj / (ki + kj) *
+              (temperature(esph[i], cv[i]) - temperature(esph[j], cv[j])) * F / (rhoi * rhoj);
+          desph[i] += mj * q;
+          if (newton_pair || j < nlocal) desph[j] -= mi * q;
+        }
+        continue;
+      }
       const double pj_rho2 = pressure(rhoj, jtype) / (rhoj * rhoj);
       double dvx = vxi - v[j][0], dvy = vyi - v[j][1], dvz = vzi - v[j][2];
       if (wall_pair) {    // the boundary shows its extrapolated velocity
-        const double *vi_ = (itype == boundary_type) ? wallv[i] : v[i];
-        const double *vj_ = (jtype == boundary_type) ? wallv[j] : v[j];
+        const double *vi_ = isbnd[itype] ? wallv[i] : v[i];
+        const double *vj_ = isbnd[jtype] ? wallv[j] : v[j];
         dvx = vi_[0] - vj_[0];
         dvy = vi_[1] - vj_[1];
         dvz = vi_[2] - vj_[2];
@@ -493,7 +519,7 @@ void PairSPHWCSPH::compute(int eflag, int vflag)
       if (heat) {
         const double ki = conductivity[itype], kj = conductivity[jtype];
         if (ki > 0.0 && kj > 0.0) {
-          const double q = 4.0 * ki * kj / (ki + kj) * (esph[i] / cv[i] - esph[j] / cv[j]) * F / (rhoi * rhoj);
+          const double q = 4.0 * ki * kj / (ki + kj) * (temperature(esph[i], cv[i]) - temperature(esph[j], cv[j])) * F / (rhoi * rhoj);
           dei = mj * q;
           dej = -mi * q;
           desph[i] += dei;
@@ -520,12 +546,16 @@ void PairSPHWCSPH::compute(int eflag, int vflag)
 
 /* ----------------------------------------------------------------------
    pair_style sph/wcsph cubic|lucy [eos linear|tait] [delta d] [alpha a] [viscosity morris|tensor] [density continuity|summation]
-                   [tensile eps dp] [pfloor P] [boundary T]
+                   [tensile eps dp] [pfloor P] [boundary T ...] [latent L Tm]
 ------------------------------------------------------------------------- */
 
 void PairSPHWCSPH::settings(int narg, char **arg)
 {
   if (narg < 1) error->all(FLERR, "Illegal pair_style sph/wcsph command: expected a kernel (cubic or lucy)");
+  memory->destroy(isbnd);
+  memory->create(isbnd, atom->ntypes + 1, "pair:isbnd");
+  for (int t = 0; t <= atom->ntypes; t++) isbnd[t] = 0;
+  nboundary = 0;
   if (strcmp(arg[0], "cubic") == 0) kernel = CUBIC;
   else if (strcmp(arg[0], "lucy") == 0) kernel = LUCY;
   else error->all(FLERR, "Unknown sph/wcsph kernel {}: expected cubic or lucy", arg[0]);
@@ -557,9 +587,22 @@ void PairSPHWCSPH::settings(int narg, char **arg)
     } else if (strcmp(arg[iarg], "pfloor") == 0) {
       pfloor = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
     } else if (strcmp(arg[iarg], "boundary") == 0) {
-      boundary_type = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
-      if (boundary_type < 1 || boundary_type > atom->ntypes)
-        error->all(FLERR, "sph/wcsph boundary type {} is not an atom type", boundary_type);
+      // one or more types
+      int k = iarg + 1;
+      while (k < narg && utils::is_integer(arg[k])) {
+        const int t = utils::inumeric(FLERR, arg[k], false, lmp);
+        if (t < 1 || t > atom->ntypes) error->all(FLERR, "sph/wcsph boundary type {} is not an atom type", t);
+        if (!isbnd[t]) nboundary++;
+        isbnd[t] = 1;
+        k++;
+      }
+      iarg = k - 2;
+    } else if (strcmp(arg[iarg], "latent") == 0) {
+      if (iarg + 3 > narg) error->all(FLERR, "pair_style sph/wcsph latent needs L and Tm");
+      latent = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      tmelt = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+      if (latent < 0.0 || tmelt <= 0.0) error->all(FLERR, "sph/wcsph latent: expected L >= 0 and Tm > 0");
+      iarg += 1;
     } else if (strcmp(arg[iarg], "alpha") == 0) {
       alpha = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (alpha < 0.0) error->all(FLERR, "sph/wcsph alpha {} must be >= 0", alpha);

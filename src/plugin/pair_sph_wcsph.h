@@ -53,13 +53,16 @@ class PairSPHWCSPH : public Pair {
   double tensile_eps;     // Monaghan (2000) tensile-instability correction epsilon (0: off)
   double tensile_dp;      // its reference spacing (the initial particle spacing)
   double pfloor;          // pressure floor (Pa): p = max(p, pfloor); -inf: none
-  int boundary_type;      // atom type of boundary particles (no-slip drag only), 0: none
+  int *isbnd;             // per type: 1 if boundary particles (no-slip drag, heat only)
+  int nboundary;          // number of boundary types
+  double latent, tmelt;   // latent heat (J/kg) and melting point (K) of the enthalpy model; latent 0: none
   double *rho0, *soundspeed;   // per type
   double *conductivity;        // per type thermal conductivity (W/m/K); 0 everywhere: no heat term
   int heat;                    // 1 if any conductivity > 0
   double **cut, **hsmooth, **viscosity;  // per type pair: support radius, h, dynamic viscosity
 
   double pressure(double rho, int type) const;
+  double temperature(double e, double cv) const;
   void grow_work();
   void compute_summation_density();
   void compute_strain_rate();
