@@ -14,6 +14,25 @@ from typing import Any
 import numpy as np
 
 
+#: Values accepted for ``thermal.mode``.
+THERMAL_MODES = ("front", "enthalpy")
+
+
+@dataclass(frozen=True)
+class Droplet:
+    """One droplet of a multi-droplet run (``case.json`` ``droplets`` entry).
+
+    Atoms with ``first_atom_id <= id <= last_atom_id`` came from this droplet
+    (they keep their id when they turn solid).
+    """
+
+    id: int
+    center_m: np.ndarray  # (3,) m, centre at release
+    release_time_s: float
+    first_atom_id: int
+    last_atom_id: int
+
+
 @dataclass(frozen=True)
 class Case:
     """The resolved case, SI units (see ``case.json``)."""
@@ -28,13 +47,15 @@ class Case:
     droplet_center_m: np.ndarray  # (3,)
     substrate_kind: str  # "smooth" | "rough"
     surface_polyline_m: np.ndarray  # (M, 2): x, height; x non-decreasing
-    types: dict[str, int]  # role -> LAMMPS type ("liquid", "substrate", maybe "oxide")
+    types: dict[str, int]  # role -> LAMMPS type ("liquid", "substrate", maybe "oxide", "solid")
     masses_kg: dict[int, float]  # LAMMPS type -> particle mass
     dt_s: float
     dump_every_steps: int
     snapshot_ms: tuple[float, ...]
     wall_r0_m: float
     paper: dict[str, Any] = field(default_factory=dict)
+    droplets: tuple[Droplet, ...] = ()  # multi-droplet runs only; () for a single droplet
+    thermal: dict[str, Any] = field(default_factory=dict)  # case.json "thermal", {} without
 
     @property
     def fluid_types(self) -> tuple[int, ...]:
@@ -42,8 +63,32 @@ class Case:
         return tuple(self.types[r] for r in ("liquid", "oxide") if r in self.types)
 
     @property
+    def droplet_types(self) -> tuple[int, ...]:
+        """Types of the droplet material: liquid, oxide and solid, those the case has.
+
+        The splat is made of these (not of the substrate); without a solid type
+        this equals :attr:`fluid_types`.
+        """
+        return tuple(self.types[r] for r in ("liquid", "oxide", "solid") if r in self.types)
+
+    @property
     def oxide_type(self) -> int | None:
         return self.types.get("oxide")
+
+    @property
+    def solid_type(self) -> int | None:
+        """Type of solidified droplet particles; None for a run without solidification."""
+        return self.types.get("solid")
+
+    @property
+    def multi_droplet(self) -> bool:
+        return len(self.droplets) > 0
+
+    @property
+    def front_K_m2_s(self) -> float | None:
+        """K of the analytic front s(t) = sqrt(2 K t) (``thermal.front_K_m2_s``), or None."""
+        value = self.thermal.get("front_K_m2_s")
+        return None if value is None else float(value)
 
     @property
     def horizontal_axes(self) -> tuple[int, ...]:
@@ -98,6 +143,59 @@ def _polyline(value: Any, path: Path) -> np.ndarray:
     return line
 
 
+def _droplets(data: dict, path: Path) -> tuple[Droplet, ...]:
+    raw = data.get("droplets")
+    if raw is None:
+        return ()
+    if not isinstance(raw, list) or not raw:
+        raise ValueError(f"{path}: field 'droplets' must be a non-empty list of droplets, got {raw!r}")
+    out = []
+    for i, d in enumerate(raw):
+        name = f"droplets[{i}]"
+        if not isinstance(d, dict):
+            raise ValueError(f"{path}: field {name!r} must be an object, got {d!r}")
+        for key in ("id", "center_m", "release_time_s", "first_atom_id", "last_atom_id"):
+            if key not in d:
+                raise ValueError(f"{path}: missing field '{name}.{key}'")
+        ints = {}
+        for key in ("id", "first_atom_id", "last_atom_id"):
+            v = d[key]
+            if isinstance(v, bool) or not isinstance(v, int) or v < 1:
+                raise ValueError(f"{path}: field '{name}.{key}' must be a positive integer, got {v!r}")
+            ints[key] = v
+        if ints["last_atom_id"] < ints["first_atom_id"]:
+            raise ValueError(
+                f"{path}: field '{name}': last_atom_id {ints['last_atom_id']} < first_atom_id "
+                f"{ints['first_atom_id']}"
+            )
+        center = np.asarray(d["center_m"], dtype=float)
+        if center.shape != (3,):
+            raise ValueError(f"{path}: field '{name}.center_m' must have 3 components, got {d['center_m']!r}")
+        t = d["release_time_s"]
+        if isinstance(t, bool) or not isinstance(t, (int, float)) or not t >= 0:
+            raise ValueError(f"{path}: field '{name}.release_time_s' must be a number >= 0, got {t!r}")
+        out.append(Droplet(ints["id"], center, float(t), ints["first_atom_id"], ints["last_atom_id"]))
+    if len({d.id for d in out}) != len(out):
+        raise ValueError(f"{path}: field 'droplets': ids {[d.id for d in out]} are not unique")
+    ranges = sorted((d.first_atom_id, d.last_atom_id, d.id) for d in out)
+    for (_, hi, a), (lo, _, b) in zip(ranges, ranges[1:]):
+        if lo <= hi:
+            raise ValueError(f"{path}: field 'droplets': atom id ranges of droplets {a} and {b} overlap")
+    return tuple(out)
+
+
+def _thermal(data: dict, path: Path) -> dict[str, Any]:
+    thermal = data.get("thermal") or {}
+    if not isinstance(thermal, dict):
+        raise ValueError(f"{path}: field 'thermal' must be an object, got {thermal!r}")
+    mode = thermal.get("mode")
+    if mode is not None and mode not in THERMAL_MODES:
+        raise ValueError(f"{path}: field 'thermal.mode' must be one of {THERMAL_MODES}, got {mode!r}")
+    if thermal.get("front_K_m2_s") is not None:
+        _positive(data, "thermal.front_K_m2_s", path)
+    return thermal
+
+
 def load_case(path: str | Path) -> Case:
     """Load and validate ``case.json`` at ``path``."""
     path = Path(path)
@@ -116,9 +214,17 @@ def load_case(path: str | Path) -> Case:
         raise ValueError(
             f"{path}: field 'vertical_axis' must be in 0..{dimension - 1}, got {vertical!r}"
         )
-    center = np.asarray(_get(data, "droplet.center_m", path), dtype=float)
-    if center.shape != (3,):
-        raise ValueError(f"{path}: field 'droplet.center_m' must have 3 components, got {center}")
+    droplets = _droplets(data, path)
+    if droplets and "droplet" not in data:
+        # Multi-droplet run without a "droplet" block: the first droplet stands in
+        # (its centre is the impact axis of spread_radius).
+        center = droplets[0].center_m
+        radius = float(data["droplets"][0].get("radius_m", float("nan")))
+    else:
+        center = np.asarray(_get(data, "droplet.center_m", path), dtype=float)
+        if center.shape != (3,):
+            raise ValueError(f"{path}: field 'droplet.center_m' must have 3 components, got {center}")
+        radius = _positive(data, "droplet.radius_m", path)
     kind = _get(data, "substrate.kind", path)
     if kind not in ("smooth", "rough"):
         raise ValueError(f"{path}: field 'substrate.kind' must be smooth or rough, got {kind!r}")
@@ -132,6 +238,8 @@ def load_case(path: str | Path) -> Case:
             raise ValueError(f"{path}: field 'types.{role}' must be a positive integer, got {t!r}")
         types[role] = t
     masses = {t: _positive(data, f"masses_kg.{t}", path) for t in types.values()}
+    if len(set(types.values())) != len(types):
+        raise ValueError(f"{path}: field 'types' gives two roles the same type: {types}")
 
     snapshot_ms = _get(data, "output.snapshot_ms", path)
     if not isinstance(snapshot_ms, list) or not all(
@@ -154,7 +262,7 @@ def load_case(path: str | Path) -> Case:
         spacing_m=_positive(data, "spacing_m", path),
         rho0_kg_m3=_positive(data, "rho0_kg_m3", path),
         vertical_axis=vertical,
-        droplet_radius_m=_positive(data, "droplet.radius_m", path),
+        droplet_radius_m=radius,
         droplet_center_m=center,
         substrate_kind=kind,
         surface_polyline_m=_polyline(_get(data, "substrate.surface_polyline_m", path), path),
@@ -165,4 +273,6 @@ def load_case(path: str | Path) -> Case:
         snapshot_ms=tuple(float(t) for t in snapshot_ms),
         wall_r0_m=_positive(data, "wall_r0_m", path),
         paper=paper,
+        droplets=droplets,
+        thermal=_thermal(data, path),
     )

@@ -16,8 +16,13 @@ against MDAnalysis 2.11 by ``tests/test_postproc_dumps.py``):
   break it. The small subclass :class:`_IndexedDumpReader` skips those items,
   keeps the dumped time, and takes frame offsets from a header scan.
 * The reader refuses frames whose atom count differs from the first frame;
-  atoms lost through the box (``thermo_modify lost ignore``) do exactly that,
-  so the subclass resizes its timestep per frame.
+  atoms lost through the box (``thermo_modify lost ignore``) and droplets
+  inserted later in the run (multi-droplet cases) do exactly that, so the
+  subclass resizes its timestep per frame.
+* Optional per-atom columns (:data:`OPTIONAL_COLUMNS`: ``T`` temperature in K,
+  ``fl`` liquid fraction, written by thermal cases) are requested per frame,
+  only when the frame's ``ITEM: ATOMS`` line names them (the reader warns about
+  requested columns that are absent).
 
 A truncated last frame (run killed while writing) is dropped with a warning.
 """
@@ -35,6 +40,11 @@ from MDAnalysis.coordinates.LAMMPS import DumpReader
 #: Per-atom columns the dump must carry (``ITEM: ATOMS id type x y z vx vy vz rho``).
 REQUIRED_COLUMNS = ("id", "type", "x", "y", "z", "vx", "vy", "vz", "rho")
 
+#: Per-atom columns read when present (thermal cases:
+#: ``ITEM: ATOMS id type x y z vx vy vz rho T fl``): ``T`` in K, ``fl`` liquid
+#: fraction (1 liquid, 0 solid). Other extra columns are ignored.
+OPTIONAL_COLUMNS = ("T", "fl")
+
 #: Header items LAMMPS may write before ``ITEM: TIMESTEP``; each has one value line.
 _PREFIX_ITEMS = ("ITEM: UNITS", "ITEM: TIME")
 
@@ -51,6 +61,9 @@ class Frame:
         pos: (N, 3) float64 positions in m, as dumped (no box shift).
         vel: (N, 3) float64 velocities in m/s.
         rho: (N,) float64 densities in kg/m^3.
+        T: (N,) float64 temperatures in K, or None when the dump has no ``T`` column.
+        fl: (N,) float64 liquid fractions (1 liquid, 0 solid), or None when the
+            dump has no ``fl`` column.
     """
 
     step: int
@@ -60,6 +73,8 @@ class Frame:
     pos: np.ndarray
     vel: np.ndarray
     rho: np.ndarray
+    T: np.ndarray | None = None
+    fl: np.ndarray | None = None
 
     @property
     def n_atoms(self) -> int:
@@ -75,6 +90,12 @@ class FrameHeader:
     step: int
     time_s: float | None  # value of ITEM: TIME, None if not dumped
     n_atoms: int
+    columns: tuple[str, ...] = REQUIRED_COLUMNS  # per-atom columns of ITEM: ATOMS, in order
+
+    @property
+    def optional_columns(self) -> tuple[str, ...]:
+        """The :data:`OPTIONAL_COLUMNS` this frame carries."""
+        return tuple(c for c in OPTIONAL_COLUMNS if c in self.columns)
 
 
 class _TruncatedFrame(Exception):
@@ -139,7 +160,7 @@ def _read_header(f, path: Path, offset: int) -> FrameHeader:
         )
     for _ in range(n_atoms):
         _readline(f)
-    return FrameHeader(offset, prefix_lines, step, time_s, n_atoms)
+    return FrameHeader(offset, prefix_lines, step, time_s, n_atoms, tuple(columns))
 
 
 def scan_dump(path: str | Path) -> list[FrameHeader]:
@@ -199,6 +220,7 @@ class _IndexedDumpReader(DumpReader):
                 self.ts = self._Timestep(header.n_atoms, **self._ts_kwargs)
                 self.ts.frame = index - 1
             self._current_n_atoms = header.n_atoms
+            self._additional_columns = [*REQUIRED_COLUMNS, *header.optional_columns]
         return super()._read_next_timestep()
 
 
@@ -255,6 +277,8 @@ class DumpTrajectory:
         index %= self.n_frames
         ts = self._reader[index]
         data = ts.data
+        # ts.data may keep a column of an earlier frame: trust this frame's header only.
+        extra = {c: np.array(data[c], dtype=np.float64) for c in self.headers[index].optional_columns}
         return Frame(
             step=int(data["step"]),
             time_s=self._time_s(self.headers[index]),
@@ -263,6 +287,8 @@ class DumpTrajectory:
             pos=np.column_stack([data["x"], data["y"], data["z"]]),
             vel=np.column_stack([data["vx"], data["vy"], data["vz"]]),
             rho=np.array(data["rho"], dtype=np.float64),
+            T=extra.get("T"),
+            fl=extra.get("fl"),
         )
 
     def frames(self, indices: Iterable[int] | None = None) -> Iterator[Frame]:
@@ -305,12 +331,13 @@ def write_dump(
     box: np.ndarray,
     with_time: bool = False,
 ) -> None:
-    """Write frames as a LAMMPS text dump, ``ITEM: ATOMS id type x y z vx vy vz rho``.
+    """Write frames as a LAMMPS text dump, ``ITEM: ATOMS id type x y z vx vy vz rho [T] [fl]``.
 
     The layout is that of LAMMPS ``dump custom`` (with ``dump_modify time yes``
     when ``with_time``); values are written with 17 significant digits, so a
     round trip through :class:`DumpTrajectory` is exact. ``box`` is (3, 2):
-    lower and upper bound per axis. Useful for small synthetic or subset dumps.
+    lower and upper bound per axis. ``T`` and ``fl`` columns are written for
+    the frames that carry them. Useful for small synthetic or subset dumps.
     """
     box = np.asarray(box, dtype=float).reshape(3, 2)
     with open(path, "w", encoding="utf-8") as f:
@@ -320,7 +347,9 @@ def write_dump(
             f.write(f"ITEM: TIMESTEP\n{frame.step}\nITEM: NUMBER OF ATOMS\n{frame.n_atoms}\n")
             f.write("ITEM: BOX BOUNDS pp pp pp\n")
             f.writelines(f"{lo:.17g} {hi:.17g}\n" for lo, hi in box)
-            f.write("ITEM: ATOMS " + " ".join(REQUIRED_COLUMNS) + "\n")
+            extra = [getattr(frame, c) for c in OPTIONAL_COLUMNS if getattr(frame, c) is not None]
+            names = [*REQUIRED_COLUMNS, *(c for c in OPTIONAL_COLUMNS if getattr(frame, c) is not None)]
+            f.write("ITEM: ATOMS " + " ".join(names) + "\n")
             for i in range(frame.n_atoms):
-                values = (*frame.pos[i], *frame.vel[i], frame.rho[i])
+                values = (*frame.pos[i], *frame.vel[i], frame.rho[i], *(col[i] for col in extra))
                 f.write(f"{frame.ids[i]} {frame.types[i]} " + " ".join(f"{v:.17g}" for v in values) + "\n")

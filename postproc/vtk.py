@@ -3,7 +3,8 @@
 Each frame becomes ``frame_<step>.vtu``: the particles as points, one VTK
 vertex cell per point (so ParaView renders them without a Glyph filter), and
 point data ``id`` (int32), ``type`` (int32), ``rho`` (float64, kg/m^3) and
-``velocity`` (float64 3-vector, m/s); coordinates in m. ``series.pvd`` lists
+``velocity`` (float64 3-vector, m/s), plus ``T`` (K) and ``fl`` (liquid
+fraction) for frames that carry them (thermal cases); coordinates in m. ``series.pvd`` lists
 the frames with ``timestep`` = simulated time in s. ParaView opens the
 ``.pvd``; OVITO opens either the ``.pvd`` or the ``frame_*.vtu`` files.
 """
@@ -30,15 +31,19 @@ def _int32(values: np.ndarray, name: str, step: int) -> np.ndarray:
 def frame_mesh(frame: Frame) -> meshio.Mesh:
     """The meshio point cloud of one frame (points + vertex cells + point data)."""
     n = frame.n_atoms
+    point_data = {
+        "id": _int32(frame.ids, "id", frame.step),
+        "type": _int32(frame.types, "type", frame.step),
+        "rho": frame.rho,
+        "velocity": frame.vel,
+    }
+    for name in ("T", "fl"):
+        if getattr(frame, name) is not None:
+            point_data[name] = getattr(frame, name)
     return meshio.Mesh(
         points=frame.pos,
         cells=[("vertex", np.arange(n, dtype=np.int64).reshape(n, 1))],
-        point_data={
-            "id": _int32(frame.ids, "id", frame.step),
-            "type": _int32(frame.types, "type", frame.step),
-            "rho": frame.rho,
-            "velocity": frame.vel,
-        },
+        point_data=point_data,
     )
 
 

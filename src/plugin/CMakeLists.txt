@@ -19,6 +19,7 @@ find_package(MPI REQUIRED COMPONENTS CXX)
 add_library(sphsplatplugin MODULE
   sphsplatplugin.cpp
   pair_sph_wcsph.cpp
+  fix_sph_capture.cpp
 )
 target_include_directories(sphsplatplugin PRIVATE "${LAMMPS_INCLUDE_DIR}")
 target_compile_definitions(sphsplatplugin PRIVATE LAMMPS_SMALLBIG)

@@ -5,6 +5,7 @@
 ------------------------------------------------------------------------- */
 
 #include "lammps.h"
+#include "fix_sph_capture.h"
 #include "pair_sph_wcsph.h"
 
 extern "C" {
@@ -37,6 +38,11 @@ static Pair *pair_sph_wcsph_creator(LAMMPS *lmp)
   return new PairSPHWCSPH(lmp);
 }
 
+static Fix *fix_sph_capture_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixSPHCapture(lmp, argc, argv);
+}
+
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
 {
   lammpsplugin_t plugin;
@@ -49,5 +55,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "sph/wcsph";
   plugin.info = "sphsplat weakly compressible SPH pair style (cubic B-spline or Lucy)";
   plugin.creator.v1 = (lammpsplugin_factory1 *) &pair_sph_wcsph_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.style = "fix";
+  plugin.name = "sph/capture";
+  plugin.info = "sphsplat solidification capture fix (paper's front or enthalpy)";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_sph_capture_creator;
   (*register_plugin)(&plugin, lmp);
 }

@@ -31,9 +31,10 @@ def _env() -> jinja2.Environment:
     )
 
 
-def sph_pair(case: dict, derived: dict, boundary_type: int | None = None) -> tuple[str, str, str]:
-    """(pair style, its settings, pair_coeff arguments) of the fluid-fluid SPH interaction;
-    ``boundary_type``: the substrate type of a no-slip wall, if any."""
+def sph_pair(case: dict, derived: dict, boundary_types: list[int] | None = None,
+             thermal: dict | None = None) -> tuple[str, str, str]:
+    """(pair style, its settings, pair_coeff arguments) of the SPH interaction;
+    ``boundary_types``: the wall types of a no-slip or conducting wall, if any."""
     style = case["sph"]["style"]
     sph = case["sph"]
     if style == "wcsph":
@@ -43,8 +44,10 @@ def sph_pair(case: dict, derived: dict, boundary_type: int | None = None) -> tup
             settings += f" tensile {sph['tensile_correction']!r} {case['resolution']['spacing_m']!r}"
         if sph["pressure_floor_Pa"] is not None:
             settings += f" pfloor {sph['pressure_floor_Pa']!r}"
-        if boundary_type is not None:
-            settings += f" boundary {boundary_type}"
+        if boundary_types:
+            settings += " boundary " + " ".join(str(t) for t in boundary_types)
+        if thermal and thermal["mode"] == "enthalpy":
+            settings += f" latent {thermal['latent_J_kg']!r} {thermal['T_melt_K']!r}"
         args = (f"{case['fluid']['density_kg_m3']!r} {derived['sound_speed_m_s']!r} "
                 f"{derived['dynamic_viscosity_Pa_s']!r} {derived['smoothing_length_m']!r}")
         return "sph/wcsph", settings, args
@@ -63,15 +66,65 @@ def sph_pair(case: dict, derived: dict, boundary_type: int | None = None) -> tup
     raise ValueError(f"sph.style {style!r} has no deck partial")
 
 
+def interaction_table(case: dict, derived: dict, types: dict[str, int], thermal: dict | None) -> dict:
+    """The pair style line, every pair_coeff and the neighbour exclusions of a scene.
+
+    Fluid types (liquid, oxide) interact by SPH.  Wall types (substrate, and solid in a
+    solidifying scene: solid is substrate to the liquid) repel the fluid with eq. 13; with a
+    no-slip or conducting wall they also take part in sph/wcsph as boundary particles.  Wall
+    pairs exist only where heat flows through them (solid-solid, solid-substrate, and
+    substrate-substrate when the substrate conducts); the other wall pairs are excluded from
+    the neighbour lists."""
+    fluid = [types[k] for k in ("liquid", "oxide") if k in types]
+    walls = [types[k] for k in ("substrate", "solid") if k in types]
+    heat = bool(thermal) and thermal["mode"] == "enthalpy"
+    noslip = bool(walls) and (case["wall"]["slip"] == "no-slip" or heat)
+    style, settings, args = sph_pair(case, derived, walls if noslip else None, thermal)
+    k = dict.fromkeys(types.values(), None)
+    if heat:
+        k.update({types["liquid"]: thermal["k_liquid_W_mK"], types["solid"]: thermal["k_solid_W_mK"],
+                  types["substrate"]: thermal["k_substrate_W_mK"]})
+        if "oxide" in types:
+            k[types["oxide"]] = thermal["k_liquid_W_mK"]
+
+    def sph_args(a: int) -> str:  # per-type rho0, c, k are taken from the first type of a pair
+        return args + (f" {k[a]!r}" if heat else "")
+
+    coeffs, excluded = [], []
+    for a, b in itertools.combinations_with_replacement(sorted(fluid + walls), 2):
+        if a in fluid and b in fluid:
+            coeffs.append((a, b, style, sph_args(a)))
+        elif (a in fluid) != (b in fluid):
+            w = derived["wall"]
+            coeffs.append((a, b, "mie/cut", f"{w['mie_epsilon_J']!r} {w['mie_sigma_m']!r} 12 4 {w['r0_m']!r}"))
+            if noslip:
+                coeffs.append((a, b, style, sph_args(a)))
+        else:
+            sub = types.get("substrate")
+            conducts = heat and not (a == b == sub and thermal["substrate"] == "fixed")
+            if conducts:
+                coeffs.append((a, b, style, sph_args(a)))
+            else:
+                coeffs.append((a, b, "none", ""))
+                excluded.append((a, b))
+    if walls:
+        kind = "hybrid/overlay" if noslip else "hybrid"
+        line = f"{kind} {style}{' ' + settings if settings else ''} mie/cut {derived['wall']['r0_m']!r}"
+    else:
+        line = f"{style}{' ' + settings if settings else ''}"
+        coeffs = [(a, b, "", c) for a, b, _, c in coeffs]
+    return {"pair_style": line, "pair_coeffs": coeffs, "excluded_pairs": excluded, "noslip": noslip,
+            "sph_pair_style": style}
+
+
 def context(case: dict, derived: dict, scene_info: dict, types: dict[str, int], files: dict[str, str],
             case_file: str, plugin_library: Path | None = None, *, boundary: str | None = None,
-            body_force: tuple[float, tuple[float, float, float]] | None = None) -> dict:
+            body_force: tuple[float, tuple[float, float, float]] | None = None,
+            thermal: dict | None = None) -> dict:
     """Everything the deck template reads.  ``boundary`` (LAMMPS boundary flags) and
     ``body_force`` (magnitude, unit vector) default to a droplet scene's: fixed walls,
-    gravity along -y."""
-    fluid_types = [types["liquid"]] + ([types["oxide"]] if "oxide" in types else [])
-    noslip = case["wall"]["slip"] == "no-slip" and "substrate" in types
-    style, settings, args = sph_pair(case, derived, types["substrate"] if noslip else None)
+    gravity along -y.  ``thermal`` (a solidifying scene): mode, T_melt_K, latent_J_kg,
+    per-phase conductivities, substrate fixed or conducting, front_K_m2_s."""
     thermo_every = max(1, min(20, derived["dump_every_steps"] // 5))  # fine: max density variation is read from it
     return {
         "case": case,
@@ -81,18 +134,15 @@ def context(case: dict, derived: dict, scene_info: dict, types: dict[str, int], 
         "files": files,
         "version": __version__,
         "case_file": case_file,
-        "fluid_types": fluid_types,
-        "fluid_pairs": list(itertools.combinations_with_replacement(fluid_types, 2)),
+        "fluid_types": [types[k] for k in ("liquid", "oxide") if k in types],
         "boundary": boundary or ("f f p" if case["dimension"] == 2 else "f f f"),
         "body_force": body_force or (case["gravity_m_s2"], (0.0, -1.0, 0.0)),
-        "sph_pair_style": style,
-        "sph_pair_settings": settings,
-        "noslip": noslip,
         "plugin_path": str(plugin_library) if plugin_library else None,
-        "sph_pair_args": args,
+        "thermal": thermal,
         "neighbor_skin": 0.5 * case["resolution"]["spacing_m"],
         "thermo_every": thermo_every,
         "watch_every": 10,
+        **interaction_table(case, derived, types, thermal),
     }
 
 
