@@ -110,10 +110,11 @@ def interaction_table(case: dict, derived: dict, types: dict[str, int], thermal:
     if walls:
         kind = "hybrid/overlay" if noslip else "hybrid"
         line = f"{kind} {style}{' ' + settings if settings else ''} mie/cut {derived['wall']['r0_m']!r}"
-    else:
+        lines = [" ".join(str(v) for v in c if v != "") for c in coeffs]
+    else:  # a single pair style: no sub-style names
         line = f"{style}{' ' + settings if settings else ''}"
-        coeffs = [(a, b, "", c) for a, b, _, c in coeffs]
-    return {"pair_style": line, "pair_coeffs": coeffs, "excluded_pairs": excluded, "noslip": noslip,
+        lines = [f"{a} {b} {c}" for a, b, _, c in coeffs]
+    return {"pair_style": line, "pair_coeffs": lines, "excluded_pairs": excluded, "noslip": noslip,
             "sph_pair_style": style}
 
 
