@@ -1,4 +1,4 @@
-"""Headless matplotlib figures of a run: snapshot panel and spread radius history.
+"""Headless matplotlib figures of a run: snapshot panel, spread radius, solidification front.
 
 Figures are built on :class:`matplotlib.figure.Figure` directly (Agg
 rendering, no pyplot state), so this works without a display and from threads.
@@ -31,13 +31,28 @@ class ParticleStyle:
     zorder: int
 
 
-#: Style per particle role: substrate dark, liquid small grey, oxide larger black.
+#: Style per particle role: substrate dark, liquid small grey, oxide larger black,
+#: solid large black (the paper's Figs. 3-7).
 ROLE_STYLE: dict[str, ParticleStyle] = {
     "substrate": ParticleStyle("#2b3550", 0.85, 1),
     "liquid": ParticleStyle("0.62", 0.45, 2),
     "oxide": ParticleStyle("black", 0.9, 3),
+    "solid": ParticleStyle("black", 0.9, 3),
     "other": ParticleStyle("tab:blue", 0.6, 2),
 }
+
+#: Replaces a role's style when the case also has a solid type: the paper draws
+#: solid black, so oxide (black in Figs. 3-5) turns orange to stay apart from it.
+WITH_SOLID_STYLE: dict[str, ParticleStyle] = {
+    "oxide": ParticleStyle("#d95f02", 0.7, 4),
+}
+
+
+def role_style(role: str, types: Mapping[str, int]) -> ParticleStyle:
+    """Style of ``role`` in a case with these roles (:data:`ROLE_STYLE`, :data:`WITH_SOLID_STYLE`)."""
+    if "solid" in types and role in WITH_SOLID_STYLE:
+        return WITH_SOLID_STYLE[role]
+    return ROLE_STYLE[role]
 
 
 def _new_figure(width_in: float, height_in: float) -> Figure:
@@ -77,7 +92,7 @@ def _draw_particles(ax, frame: Frame, case: Case, marker_pt: float) -> None:
     """Scatter the frame's particles by role; ``marker_pt`` = one spacing in points."""
     keep, xy = _plane(frame, case)
     for role, mask in _roles(frame, case.types).items():
-        style = ROLE_STYLE[role]
+        style = role_style(role, case.types)
         sel = mask & keep
         ax.scatter(
             xy[sel, 0], xy[sel, 1], s=(style.diameter * marker_pt) ** 2, c=style.color,
@@ -90,13 +105,14 @@ def _no_data(ax, message: str) -> None:
 
 
 def _snapshot_limits(frames: Sequence[Frame], case: Case) -> tuple[np.ndarray, np.ndarray]:
-    """Common (lower, upper) plot corners in mm: the fluid's horizontal extent over
-    all frames, padded by 10 spacings or 10 % of that extent, and heights of
-    everything drawn inside that window, padded by 2 spacings."""
+    """Common (lower, upper) plot corners in mm: the droplet material's (liquid,
+    oxide, solid) horizontal extent over all frames, padded by 10 spacings or
+    10 % of that extent, and heights of everything drawn inside that window,
+    padded by 2 spacings."""
     planes = [_plane(f, case) for f in frames]
     every = np.concatenate([xy[keep] for keep, xy in planes])
     fluid = np.concatenate(
-        [xy[keep & np.isin(f.types, case.fluid_types)] for f, (keep, xy) in zip(frames, planes)]
+        [xy[keep & np.isin(f.types, case.droplet_types)] for f, (keep, xy) in zip(frames, planes)]
     )
     ref = fluid if len(fluid) else every
     spacing = case.spacing_m * MM
@@ -107,9 +123,10 @@ def _snapshot_limits(frames: Sequence[Frame], case: Case) -> tuple[np.ndarray, n
 
 
 def plot_snapshots(frames: Sequence[Frame], case: Case, path: str | Path) -> Path:
-    """Snapshot panel in the style of the paper's Figs. 3-5; returns the PNG path.
+    """Snapshot panel in the style of the paper's Figs. 3-7; returns the PNG path.
 
-    One row per frame (in the given order), common limits around the fluid
+    Particles by role (:func:`role_style`: solid large black, liquid small grey,
+    substrate dark). One row per frame (in the given order), common limits around the fluid
     (:func:`_snapshot_limits`), equal aspect, axes in mm, title = frame time in ms.
     """
     if not frames:
@@ -179,4 +196,56 @@ def plot_spread_radius(
         ax.set_title(title)
     if ax.get_legend_handles_labels()[0]:
         ax.legend(loc="lower right")
+    return _save(fig, path)
+
+
+def plot_front_height(
+    front_mean_mm: Sequence[Sequence[float]],
+    front_max_mm: Sequence[Sequence[float]],
+    solid_fraction: Sequence[Sequence[float]],
+    path: str | Path,
+    front_K_m2_s: float | None = None,
+    contact_ms: float | None = None,
+    title: str = "",
+) -> Path:
+    """Solidification front height and solid fraction against time (two panels).
+
+    Top: front height, mean and max over the columns (``[[t_ms, h_mm], ...]``,
+    NaN before any solid), with the analytic front ``s(t) = sqrt(2 K (t - t_c))``
+    (dashed red) when ``front_K_m2_s`` (K) and ``contact_ms`` (t_c, first frame
+    with a solid particle) are given. Bottom: solid fraction. Returns the PNG path.
+    """
+    fig = _new_figure(FIG_WIDTH_IN * 0.8, 5.6)
+    ax_h, ax_f = fig.subplots(2, 1, sharex=True, height_ratios=(3, 2))
+    mean = np.asarray(front_mean_mm, dtype=float).reshape(-1, 2)
+    peak = np.asarray(front_max_mm, dtype=float).reshape(-1, 2)
+    frac = np.asarray(solid_fraction, dtype=float).reshape(-1, 2)
+    dark = ROLE_STYLE["substrate"].color
+    if np.isfinite(mean[:, 1]).any():
+        ax_h.plot(mean[:, 0], mean[:, 1], "-o", color=dark, markersize=2.5, linewidth=1.2,
+                  label="front height, mean over columns")
+        ax_h.plot(peak[:, 0], peak[:, 1], "-", color="0.55", linewidth=1.0, label="front height, max")
+    else:
+        _no_data(ax_h, "no solid particle in the dump")
+    if front_K_m2_s is not None and contact_ms is not None and len(mean):
+        t = np.linspace(contact_ms, float(np.nanmax(mean[:, 0])), 200)
+        s_mm = np.sqrt(2.0 * front_K_m2_s * (t - contact_ms) / MS) * MM
+        ax_h.plot(t, s_mm, "--", color="tab:red", linewidth=1.2,
+                  label=f"s = sqrt(2 K t), K = {front_K_m2_s:.3g} m$^2$/s")
+    ax_h.set_ylabel("front height (mm)")
+    ax_h.set_ylim(bottom=0)
+    ax_h.grid(alpha=0.3)
+    if ax_h.get_legend_handles_labels()[0]:
+        ax_h.legend(loc="lower right", fontsize="small")
+    if title:
+        ax_h.set_title(title)
+    if len(frac):
+        ax_f.plot(frac[:, 0], frac[:, 1], "-", color=dark, linewidth=1.2)
+    else:
+        _no_data(ax_f, "no frames in the dump")
+    ax_f.set_ylabel("solid fraction")
+    ax_f.set_ylim(0, 1.05)
+    ax_f.set_xlabel("time (ms)")
+    ax_f.set_xlim(left=0)
+    ax_f.grid(alpha=0.3)
     return _save(fig, path)

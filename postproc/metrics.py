@@ -6,6 +6,13 @@ is the coordinate index opposite to gravity (1 in 2D, 2 in 3D); the
 surface polyline is an (M, 2) array of ``[x, height]`` points with x
 non-decreasing (a repeated x is a vertical step); it describes a profile that
 varies along x only (in 3D it is extruded along y).
+
+Solidification metrics work on *columns*: vertical strips one particle spacing
+wide, centred at ``x0 + k * spacing`` (k integer), so column ``k`` holds the
+particles with ``x0 + (k - 1/2) s <= x < x0 + (k + 1/2) s``
+(:func:`column_index`). With ``x0`` a particle centre (the splat's leftmost
+particle), a lattice of spacing ``s`` puts every particle at a column centre,
+away from the edges, so float round-off cannot move a particle across one.
 """
 
 from __future__ import annotations
@@ -30,6 +37,15 @@ PORE_GRID_DIVISIONS = 5
 PORE_WALL_EXCLUSION = 0.5
 #: A pore sample is filled if a fluid particle is within this times the spacing.
 PORE_FILL_RADIUS = 1.0
+#: Good thermal contact: a solid particle at most this many spacings above the
+#: surface (:func:`contact_fraction`).
+CONTACT_FACTOR = 1.5
+#: Bonded contact between splats: solid particles of two droplets closer than
+#: this many spacings (:func:`splat_boundaries`).
+BOND_FACTOR = 1.5
+#: Unbonded: the lowest solid layer more than this many spacings above what it
+#: rests on (:func:`unbonded_edge_length`).
+GAP_FACTOR = 1.5
 
 
 def fluid_mask(types: np.ndarray, fluid_types: Sequence[int]) -> np.ndarray:
@@ -283,3 +299,241 @@ def pore_area_fraction(
         return 1.0
     dist, _ = cKDTree(fluid).query(samples, k=1, distance_upper_bound=PORE_FILL_RADIUS * spacing)
     return float(np.count_nonzero(~np.isfinite(dist)) / len(samples))
+
+
+# -- solidification -----------------------------------------------------------
+
+
+def column_index(x: np.ndarray, x0: float, spacing: float) -> np.ndarray:
+    """Column of each ``x``: ``k = floor((x - x0) / spacing + 1/2)`` (int64).
+
+    Column ``k`` is centred at ``x0 + k * spacing`` and one spacing wide.
+    """
+    if not spacing > 0:
+        raise ValueError(f"spacing must be positive, got {spacing!r}")
+    return np.floor((np.asarray(x, dtype=float) - x0) / spacing + 0.5).astype(np.int64)
+
+
+def solid_fraction(types: np.ndarray, solid_type: int, droplet_types: Sequence[int]) -> float:
+    """Solidified share of the droplet material present.
+
+    ``count(type == solid_type) / count(type in droplet_types)``, where
+    ``droplet_types`` are the liquid, oxide and solid types (substrate
+    excluded); particles not yet inserted are simply not present. NaN when no
+    droplet particle is present.
+    """
+    types = np.asarray(types)
+    n = int(np.count_nonzero(fluid_mask(types, droplet_types)))
+    if n == 0:
+        return float("nan")
+    return float(np.count_nonzero(types == solid_type) / n)
+
+
+def _column_keys(pos: np.ndarray, axes: Sequence[int], origin: np.ndarray, spacing: float):
+    """(unique column keys (C, len(axes)), column label per particle (N,))."""
+    keys = np.column_stack([column_index(pos[:, a], o, spacing) for a, o in zip(axes, origin)])
+    return np.unique(keys, axis=0, return_inverse=True)
+
+
+def front_height(
+    solid_pos: np.ndarray,
+    polyline: np.ndarray,
+    spacing: float,
+    vertical_axis: int,
+    horizontal_axes: Sequence[int] = (0,),
+    origin: Sequence[float] | None = None,
+) -> tuple[float, float]:
+    """Height of the solidification front above the substrate surface: (mean, max).
+
+    Definition: the solid particles are binned into columns one ``spacing``
+    wide (:func:`column_index`; 2D: strips along x; 3D: square cells over the
+    horizontal axes), centred at ``origin + k * spacing`` per horizontal axis
+    (``origin`` defaults to the smallest coordinate of the solid particles on
+    each axis; pass the splat's, so that the columns are the splat's footprint
+    columns). For each column that holds solid::
+
+        height_k = (max vertical coordinate of its solid particles + spacing / 2)
+                   - h(x_k)
+
+    with ``h`` the surface polyline (:func:`surface_height`) at the column
+    centre's x. Returns ``(mean_k height_k, max_k height_k)``; (NaN, NaN) when
+    there is no solid particle. A block of n solid rows whose lowest centres
+    sit half a spacing above a flat surface has height n spacings.
+    """
+    pos = np.asarray(solid_pos, dtype=float).reshape(-1, 3)
+    if len(pos) == 0:
+        return float("nan"), float("nan")
+    axes = list(horizontal_axes)
+    origin = pos[:, axes].min(axis=0) if origin is None else np.asarray(origin, dtype=float)
+    keys, label = _column_keys(pos, axes, origin, spacing)
+    top = np.full(len(keys), -np.inf)
+    np.maximum.at(top, label, pos[:, vertical_axis])
+    x_centre = origin[0] + keys[:, 0] * spacing  # axes[0] is x, along which the profile varies
+    heights = top + 0.5 * spacing - surface_height(polyline, x_centre)
+    return float(heights.mean()), float(heights.max())
+
+
+@dataclass(frozen=True)
+class Contact:
+    """Result of :func:`contact_fraction`: shares of footprint columns in good contact."""
+
+    fraction: float  # whole footprint
+    centre: float  # inner half of the footprint radius
+    edge: float  # outer half
+    columns: int  # footprint columns
+    contact_columns: int
+
+
+def contact_fraction(
+    splat_pos: np.ndarray,
+    splat_is_solid: np.ndarray,
+    polyline: np.ndarray,
+    spacing: float,
+    vertical_axis: int,
+    contact: float = CONTACT_FACTOR,
+) -> Contact:
+    """Share of the splat footprint where solid sits on the substrate (2D, columns along x).
+
+    Definition:
+
+    * footprint: the columns ``k = 0..K`` (:func:`column_index` with
+      ``x0 = x_min``), ``x_min``/``x_max`` the smallest/largest x of the splat's
+      particle centres (all of them, liquid, oxide and solid) and
+      ``K = column_index(x_max)``: ``K + 1`` columns, width ``(K + 1) * spacing``;
+    * column k is in good contact when it holds a solid particle i with
+      ``y_i - h(x_i) <= contact * spacing`` (``h`` the surface polyline at the
+      particle's own x, :func:`surface_height`; default 1.5 spacings);
+    * ``fraction`` = contact columns / (K + 1);
+    * centre and edge: with the footprint centre ``x_m = (x_min + x_max) / 2``
+      and radius ``R = (K + 1) * spacing / 2``, column k (centre
+      ``x_min + k * spacing``) is a centre column when ``|x_k - x_m| < R / 2``,
+      i.e. ``|4k - 2K| < K + 1`` (evaluated in integers), an edge column
+      otherwise; ``centre`` and ``edge`` are the contact shares of those
+      columns (NaN when there are none).
+
+    All NaN (and 0 columns) for an empty splat; 0 when it holds no solid.
+    """
+    pos = np.asarray(splat_pos, dtype=float).reshape(-1, 3)
+    solid = np.asarray(splat_is_solid, dtype=bool)
+    if len(pos) == 0:
+        nan = float("nan")
+        return Contact(nan, nan, nan, 0, 0)
+    x = pos[:, 0]
+    x_min = float(x.min())
+    n_cols = int(column_index(x.max(), x_min, spacing)) + 1
+    k_all = np.arange(n_cols)
+    is_centre = np.abs(4 * k_all - 2 * (n_cols - 1)) < n_cols
+    sp = pos[solid]
+    close = sp[:, vertical_axis] - surface_height(polyline, sp[:, 0]) <= contact * spacing
+    touching = np.zeros(n_cols, dtype=bool)
+    touching[column_index(sp[close, 0], x_min, spacing)] = True
+
+    def share(cols: np.ndarray) -> float:
+        return float(touching[cols].sum() / cols.sum()) if cols.any() else float("nan")
+
+    return Contact(
+        fraction=float(touching.sum() / n_cols),
+        centre=share(is_centre),
+        edge=share(~is_centre),
+        columns=n_cols,
+        contact_columns=int(touching.sum()),
+    )
+
+
+def droplet_labels(ids: np.ndarray, ranges: Sequence[tuple[int, int, int]]) -> np.ndarray:
+    """Droplet of each atom id: ``ranges`` are ``(droplet_id, first_atom_id, last_atom_id)``.
+
+    An atom belongs to the droplet whose inclusive id range holds it; 0 (int64)
+    when none does (substrate, or atoms outside every range).
+    """
+    ids = np.asarray(ids, dtype=np.int64)
+    out = np.zeros(ids.shape, dtype=np.int64)
+    for droplet, first, last in ranges:
+        out[(ids >= first) & (ids <= last)] = droplet
+    return out
+
+
+def splat_boundaries(
+    solid_pos: np.ndarray, solid_droplet: np.ndarray, spacing: float, bond: float = BOND_FACTOR
+) -> int:
+    """Bonded contacts between splats: solid pairs of different droplets that touch.
+
+    ``count of pairs {i, j}`` of solid particles with ``|r_i - r_j| < bond * spacing``
+    (strictly; default 1.5 spacings, which takes in lattice neighbours at 1 and
+    sqrt(2) spacings) and ``droplet_i != droplet_j``, both nonzero
+    (:func:`droplet_labels`; particles of no droplet are not counted).
+    """
+    pos = np.asarray(solid_pos, dtype=float).reshape(-1, 3)
+    label = np.asarray(solid_droplet, dtype=np.int64)
+    if len(pos) < 2:
+        return 0
+    cutoff = bond * spacing
+    pairs = cKDTree(pos).query_pairs(r=cutoff, output_type="ndarray")
+    if len(pairs) == 0:
+        return 0
+    a, b = pairs[:, 0], pairs[:, 1]
+    dist = np.linalg.norm(pos[a] - pos[b], axis=1)
+    keep = (dist < cutoff) & (label[a] != label[b]) & (label[a] != 0) & (label[b] != 0)
+    return int(np.count_nonzero(keep))
+
+
+def unbonded_edge_length(
+    solid_pos: np.ndarray,
+    solid_droplet: np.ndarray,
+    polyline: np.ndarray,
+    spacing: float,
+    vertical_axis: int,
+    x0: float | None = None,
+    gap: float = GAP_FACTOR,
+) -> float:
+    """Length of footprint (m) where a splat's lowest solid layer does not touch what it rests on (2D).
+
+    Definition: solid particles are binned into columns along x
+    (:func:`column_index`, ``x0`` defaults to the smallest solid x). In each
+    column, for each droplet d with solid there (labels from
+    :func:`droplet_labels`; one label for a single-droplet run), take its lowest
+    solid particle L (vertical coordinate ``y_L``, x ``x_L``). What it rests on
+    is the highest of the substrate surface ``h(x_L)`` (:func:`surface_height`)
+    and the solid particles of *other* droplets in the same column below it
+    (``y_j < y_L``). The pair (column, d) is unbonded when
+    ``y_L - support > gap * spacing`` (default 1.5). Returns
+    ``spacing * number of unbonded (column, droplet) pairs``; 0 without solid.
+    For a single droplet this is the solid columns that are not in contact in
+    the sense of :func:`contact_fraction`.
+    """
+    pos = np.asarray(solid_pos, dtype=float).reshape(-1, 3)
+    label = np.asarray(solid_droplet, dtype=np.int64)
+    if len(pos) == 0:
+        return 0.0
+    x, y = pos[:, 0], pos[:, vertical_axis]
+    col = column_index(x, float(x.min()) if x0 is None else x0, spacing)
+    unbonded = 0
+    for k in np.unique(col):
+        in_col = np.flatnonzero(col == k)
+        for d in np.unique(label[in_col]):
+            own = in_col[label[in_col] == d]
+            low = own[np.argmin(y[own])]
+            support = float(surface_height(polyline, [x[low]])[0])
+            others = in_col[(label[in_col] != d) & (y[in_col] < y[low])]
+            if len(others):
+                support = max(support, float(y[others].max()))
+            if y[low] - support > gap * spacing:
+                unbonded += 1
+    return float(unbonded * spacing)
+
+
+def solidification_time(
+    times: Sequence[float], liquid_left: Sequence[int], eligible: Sequence[bool] | None = None
+) -> float:
+    """First time at which no liquid particle remains: ``min t_i with liquid_left_i == 0``.
+
+    ``liquid_left`` is the count of liquid-type particles in the splat per frame;
+    frames with ``eligible`` False are skipped (multi-droplet runs: before every
+    droplet is released and present). Same unit as ``times``; NaN if never.
+    """
+    times = np.asarray(times, dtype=float)
+    done = np.asarray(liquid_left) == 0
+    if eligible is not None:
+        done &= np.asarray(eligible, dtype=bool)
+    hit = np.flatnonzero(done)
+    return float(times[hit[0]]) if hit.size else float("nan")
