@@ -1,4 +1,4 @@
-"""Analyze one run folder: metrics.json, snapshot and spread-radius PNGs, VTU series.
+"""Analyze one run folder: metrics.json, snapshot, spread-radius (and front) PNGs, VTU series.
 
 Usage: ``python -m sphsplat.postproc.analyze RUN_DIR`` re-analyzes a run, with
 the driver's measurements read from ``RUN_DIR/run_info.json`` when present.
@@ -6,6 +6,15 @@ the driver's measurements read from ``RUN_DIR/run_info.json`` when present.
 Inputs in the run folder: ``case.json`` (required), ``dump.lammpstrj`` and
 ``log.lammps`` (either may be missing or cut short: what is there is used, and
 the metrics that need the missing part are null).
+
+Droplet material is liquid, oxide and (solidifying runs) solid particles; the
+splat is its largest connected piece (link 1.5 spacings). Runs whose
+``case.json`` types have ``"solid"`` also get the solidification metrics
+(:func:`solid_frame_metrics`, :func:`final_solid_metrics`) and
+``front_height.png``. In those metrics, the *region* is the splat for a
+single-droplet run and, for a multi-droplet run (``droplets`` in case.json),
+the deposit: every piece holding a solid particle (droplets still in flight
+and liquid debris are left out).
 """
 
 from __future__ import annotations
@@ -16,7 +25,7 @@ import math
 import sys
 import warnings
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -25,7 +34,7 @@ import numpy as np
 from . import metrics as m
 from .case import Case, load_case
 from .dumps import DumpTrajectory, Frame
-from .figures import plot_snapshots, plot_spread_radius
+from .figures import plot_front_height, plot_snapshots, plot_spread_radius
 from .logs import ThermoLog, read_thermo
 from .vtk import VtuSeriesWriter
 
@@ -36,6 +45,7 @@ RUN_INFO_FILE = "run_info.json"
 METRICS_FILE = "metrics.json"
 SNAPSHOTS_PNG = "snapshots.png"
 SPREAD_PNG = "spread_radius.png"
+FRONT_PNG = "front_height.png"
 VTK_DIR = "vtk"
 
 #: Time at which the spread radius is compared with the paper.
@@ -69,30 +79,94 @@ def select_snapshot_frames(
 
 @dataclass(frozen=True)
 class FrameAnalysis:
-    """Per-frame quantities of the fluid (liquid + oxide) particles."""
+    """Per-frame quantities of the droplet material (liquid + oxide + solid particles)."""
 
     time_ms: float
-    fluid_pos: np.ndarray  # (n, 3) m
-    fluid_types: np.ndarray  # (n,)
-    pieces: m.Pieces  # pieces of the fluid; splat = pieces.largest
-    spread_radius_m: float  # NaN without fluid
+    pos: np.ndarray  # (n, 3) m, droplet material
+    types: np.ndarray  # (n,)
+    droplet: np.ndarray  # (n,) droplet id (multi-droplet runs; 1 for a single droplet; 0: none)
+    pieces: m.Pieces  # pieces of the droplet material; splat = pieces.largest
+    spread_radius_m: float  # NaN without droplet material
     penetrated: int
-    fluid_mass_kg: float  # sum m_i over fluid
-    fluid_volume_m3: float  # sum m_i / rho_i over fluid
+    mass_kg: dict[int, float]  # droplet id -> sum m_i
+    volume_m3: dict[int, float]  # droplet id -> sum m_i / rho_i
+    solid: dict[str, Any] | None = None  # solid_frame_metrics(), solidifying runs only
+
+
+def droplet_ranges(case: Case) -> list[tuple[int, int, int]]:
+    """(droplet id, first atom id, last atom id) of each droplet of a multi-droplet run."""
+    return [(d.id, d.first_atom_id, d.last_atom_id) for d in case.droplets]
+
+
+def solid_region(a: FrameAnalysis, case: Case) -> np.ndarray:
+    """Mask (over the droplet material) of the region the solid metrics look at.
+
+    Single droplet: the splat (largest piece). Multi-droplet: the deposit, every
+    piece that holds at least one solid particle.
+    """
+    if not case.multi_droplet:
+        return a.pieces.largest
+    solid_pieces = np.unique(a.pieces.labels[a.types == case.solid_type])
+    return np.isin(a.pieces.labels, solid_pieces)
+
+
+def solid_frame_metrics(a: FrameAnalysis, case: Case) -> dict[str, Any]:
+    """Per-frame solidification quantities of a frame (region: :func:`solid_region`).
+
+    ``solid_fraction``: :func:`metrics.solid_fraction` over all droplet material
+    present; ``front_mean_m``/``front_max_m``: :func:`metrics.front_height` of
+    the region's solid particles, columns anchored at the region's leftmost
+    particle; ``n_solid``: solid particles in the frame; ``liquid_left``:
+    liquid-type particles in the splat (single droplet) or in the whole frame
+    (multi-droplet); ``eligible``: whether this frame may count as fully
+    solidified (multi-droplet: time >= the last release time and every droplet
+    has atoms in the frame; always True for a single droplet).
+    """
+    solid = a.types == case.solid_type
+    region = solid_region(a, case)
+    origin = a.pos[region][:, list(case.horizontal_axes)].min(axis=0) if region.any() else None
+    mean, peak = m.front_height(
+        a.pos[region & solid], case.surface_polyline_m, case.spacing_m, case.vertical_axis,
+        case.horizontal_axes, origin,
+    )
+    liquid = a.types == case.types["liquid"]
+    if case.multi_droplet:
+        liquid_left = int(liquid.sum())
+        present = set(np.unique(a.droplet).tolist())
+        eligible = (a.time_ms * 1e-3 >= max(d.release_time_s for d in case.droplets) * (1 - _TIME_SLACK)
+                    and all(d.id in present for d in case.droplets))
+    else:
+        liquid_left = int((liquid & a.pieces.largest).sum())
+        eligible = True
+    return {
+        "solid_fraction": m.solid_fraction(a.types, case.solid_type, case.droplet_types),
+        "front_mean_m": mean,
+        "front_max_m": peak,
+        "n_solid": int(solid.sum()),
+        "liquid_left": liquid_left,
+        "eligible": bool(eligible),
+    }
 
 
 def analyze_frame(frame: Frame, case: Case) -> FrameAnalysis:
-    """Fluid pieces, spread radius, penetration count, fluid mass and volume of one frame."""
-    fluid = m.fluid_mask(frame.types, case.fluid_types)
-    pos, types, rho = frame.pos[fluid], frame.types[fluid], frame.rho[fluid]
+    """Pieces, spread radius, penetration count, mass and volume (per droplet) of one frame."""
+    material = m.fluid_mask(frame.types, case.droplet_types)
+    pos, types, rho = frame.pos[material], frame.types[material], frame.rho[material]
+    if case.multi_droplet:
+        droplet = m.droplet_labels(frame.ids[material], droplet_ranges(case))
+    else:
+        droplet = np.ones(len(types), dtype=np.int64)
     pieces = m.find_pieces(pos, m.LINK_FACTOR * case.spacing_m)
     mass = np.zeros(len(types))
-    for t in case.fluid_types:
+    for t in case.droplet_types:
         mass[types == t] = case.masses_kg[t]
-    return FrameAnalysis(
+    volume = mass / rho
+    groups = np.unique(droplet)
+    a = FrameAnalysis(
         time_ms=frame.time_s * 1e3,
-        fluid_pos=pos,
-        fluid_types=types,
+        pos=pos,
+        types=types,
+        droplet=droplet,
         pieces=pieces,
         spread_radius_m=m.spread_radius(
             pos[pieces.largest], case.droplet_center_m, case.horizontal_axes
@@ -100,13 +174,20 @@ def analyze_frame(frame: Frame, case: Case) -> FrameAnalysis:
         penetrated=int(
             m.penetrated_mask(pos, case.surface_polyline_m, case.vertical_axis, case.spacing_m).sum()
         ),
-        fluid_mass_kg=float(mass.sum()),
-        fluid_volume_m3=float(np.sum(mass / rho)),
+        mass_kg={int(g): float(mass[droplet == g].sum()) for g in groups},
+        volume_m3={int(g): float(volume[droplet == g].sum()) for g in groups},
     )
+    if case.solid_type is not None:
+        a = replace(a, solid=solid_frame_metrics(a, case))
+    return a
 
 
 def final_frame_metrics(a: FrameAnalysis, case: Case, notes: list[str]) -> dict[str, Any]:
-    """Metrics of the last frame: fragments, penetrated, oxide front, pores."""
+    """Metrics of the last frame: fragments, penetrated, oxide front, pores.
+
+    The pores are the valleys under the splat with no droplet material (liquid,
+    oxide or solid) within one spacing.
+    """
     splat = a.pieces.largest
     out: dict[str, Any] = {
         "fragments": a.pieces.count,
@@ -116,19 +197,52 @@ def final_frame_metrics(a: FrameAnalysis, case: Case, notes: list[str]) -> dict[
     }
     if case.oxide_type is not None:
         out["oxide_front_fraction"] = m.oxide_front_fraction(
-            a.fluid_pos[splat], a.fluid_types[splat] == case.oxide_type,
+            a.pos[splat], a.types[splat] == case.oxide_type,
             case.droplet_center_m, case.horizontal_axes, a.spread_radius_m,
         )
     if case.substrate_kind == "rough" and math.isfinite(a.spread_radius_m):
         if case.dimension == 2:
             xc = case.droplet_center_m[0]
             out["pore_area_fraction"] = m.pore_area_fraction(
-                case.surface_polyline_m, a.fluid_pos,
+                case.surface_polyline_m, a.pos,
                 (xc - a.spread_radius_m, xc + a.spread_radius_m),
                 case.spacing_m, case.wall_r0_m, case.dimension, case.vertical_axis,
             )
         else:
             notes.append("pore_area_fraction not computed: implemented for 2D only")
+    return out
+
+
+def final_solid_metrics(a: FrameAnalysis, case: Case, notes: list[str]) -> dict[str, Any]:
+    """Solidification metrics of the last frame (region: :func:`solid_region`).
+
+    ``contact_fraction``, ``contact_fraction_centre``, ``contact_fraction_edge``
+    (:func:`metrics.contact_fraction` of the region), ``unbonded_edge_length_mm``
+    (:func:`metrics.unbonded_edge_length` of the region's solid, columns
+    anchored at the region's leftmost particle), all 2D only; and, for
+    multi-droplet runs, ``splat_boundaries`` (:func:`metrics.splat_boundaries`
+    over all solid particles of the frame).
+    """
+    out: dict[str, Any] = dict.fromkeys((
+        "contact_fraction", "contact_fraction_centre", "contact_fraction_edge",
+        "unbonded_edge_length_mm", "splat_boundaries"))
+    solid = a.types == case.solid_type
+    region = solid_region(a, case)
+    if case.dimension == 2:
+        c = m.contact_fraction(a.pos[region], solid[region], case.surface_polyline_m,
+                               case.spacing_m, case.vertical_axis)
+        out.update(contact_fraction=c.fraction, contact_fraction_centre=c.centre,
+                   contact_fraction_edge=c.edge)
+        if region.any():
+            x0 = float(a.pos[region, 0].min())
+            out["unbonded_edge_length_mm"] = 1e3 * m.unbonded_edge_length(
+                a.pos[region & solid], a.droplet[region & solid], case.surface_polyline_m,
+                case.spacing_m, case.vertical_axis, x0=x0,
+            )
+    else:
+        notes.append("contact_fraction and unbonded_edge_length not computed: implemented for 2D only")
+    if case.multi_droplet:
+        out["splat_boundaries"] = m.splat_boundaries(a.pos[solid], a.droplet[solid], case.spacing_m)
     return out
 
 
@@ -173,6 +287,38 @@ def _json_safe(value: Any) -> Any:
     return value
 
 
+def _mass_errors(first: dict[int, float], first_volume: dict[int, float], last: FrameAnalysis):
+    """Relative change of droplet mass and volume, each droplet against its first frame.
+
+    ``sum_d last_d / sum_d first_d - 1`` over the droplets seen so far, where
+    ``first_d`` is droplet d's value in the first frame that has it (a droplet
+    inserted later is not a mass gain) and ``last_d`` its value in the last
+    frame (0 if it has gone). A single droplet: last frame against first frame.
+    """
+    m0, v0 = sum(first.values()), sum(first_volume.values())
+    m1 = sum(last.mass_kg.get(d, 0.0) for d in first)
+    v1 = sum(last.volume_m3.get(d, 0.0) for d in first)
+    return _relative_change(m0, m1), _relative_change(v0, v1)
+
+
+def _solid_series(out: dict[str, Any], analyses: list[tuple[float, dict[str, Any]]]) -> None:
+    """Fill the series and times of the solidification metrics from per-frame results."""
+    out["solid_fraction"] = [[t, s["solid_fraction"]] for t, s in analyses]
+    out["front_height_mm"] = [[t, s["front_mean_m"] * 1e3] for t, s in analyses]
+    out["front_height_max_mm"] = [[t, s["front_max_m"] * 1e3] for t, s in analyses]
+    times = [t for t, _ in analyses]
+    out["first_solid_ms"] = next((t for t, s in analyses if s["n_solid"] > 0), None)
+    out["solidification_time_ms"] = m.solidification_time(
+        times, [s["liquid_left"] for _, s in analyses], [s["eligible"] for _, s in analyses])
+
+
+SOLID_KEYS = (
+    "solid_fraction", "front_height_mm", "front_height_max_mm", "first_solid_ms",
+    "solidification_time_ms", "contact_fraction", "contact_fraction_centre",
+    "contact_fraction_edge", "unbonded_edge_length_mm", "splat_boundaries",
+)
+
+
 def _stream_dump(
     dump_path: Path, case: Case, vtk_dir: Path, notes: list[str]
 ) -> tuple[dict[str, Any], list[Frame]]:
@@ -188,7 +334,11 @@ def _stream_dump(
         "mass_error": None, "volume_error": None,
         "fragments": None, "penetrated": None, "oxide_front_fraction": None, "pore_area_fraction": None,
     }
+    if case.solid_type is not None:
+        out.update({k: [] if k in ("solid_fraction", "front_height_mm", "front_height_max_mm") else None
+                    for k in SOLID_KEYS})
     snapshots: list[Frame] = []
+    solid: list[tuple[float, dict[str, Any]]] = []
     with VtuSeriesWriter(vtk_dir) as vtk:
         if not dump_path.exists():
             notes.append(f"no {dump_path.name}: dump metrics not computed")
@@ -196,16 +346,22 @@ def _stream_dump(
         with DumpTrajectory(dump_path, case.dt_s) as traj:
             times = traj.times_s
             keep = set(select_snapshot_frames(times, case.snapshot_ms, case.dump_interval_s))
-            first = last = None
+            first_mass: dict[int, float] = {}
+            first_volume: dict[int, float] = {}
+            last = None
             for index, frame in enumerate(traj):
                 vtk.add(frame)
                 a = analyze_frame(frame, case)
                 out["spread_radius_mm"].append([a.time_ms, a.spread_radius_m * 1e3])
                 out["fragments_series"].append([a.time_ms, a.pieces.count])
                 out["penetrated_series"].append([a.time_ms, a.penetrated])
+                if a.solid is not None:
+                    solid.append((a.time_ms, a.solid))
                 if index in keep:
                     snapshots.append(frame)
-                first = a if first is None else first
+                for d in a.mass_kg:
+                    first_mass.setdefault(d, a.mass_kg[d])
+                    first_volume.setdefault(d, a.volume_m3[d])
                 last = a
     if last is None:
         return out, snapshots
@@ -215,14 +371,17 @@ def _stream_dump(
     ref = nearest_frame(times, REFERENCE_TIME_S, case.dump_interval_s)
     if ref is not None:
         out["spread_radius_30ms_mm"] = out["spread_radius_mm"][ref][1]
-    out["mass_error"] = _relative_change(first.fluid_mass_kg, last.fluid_mass_kg)
-    out["volume_error"] = _relative_change(first.fluid_volume_m3, last.fluid_volume_m3)
+    out["mass_error"], out["volume_error"] = _mass_errors(first_mass, first_volume, last)
     out.update(final_frame_metrics(last, case, notes))
+    if case.solid_type is not None:
+        _solid_series(out, solid)
+        out.update(final_solid_metrics(last, case, notes))
     return out, snapshots
 
 
 def analyze_run(run_dir: str | Path, run_info: Mapping[str, Any]) -> dict[str, Any]:
-    """Analyze ``run_dir``; write metrics.json, snapshots.png, spread_radius.png, vtk/.
+    """Analyze ``run_dir``; write metrics.json, snapshots.png, spread_radius.png, vtk/
+    (and front_height.png for a solidifying run).
 
     ``run_info`` (the driver's measurements: status, wall_time_s, np, returncode,
     ...) is copied into the metrics; a key that clashes with a measured metric is
@@ -255,6 +414,11 @@ def analyze_run(run_dir: str | Path, run_info: Mapping[str, Any]) -> dict[str, A
 
     plot_snapshots(snapshots, case, run_dir / SNAPSHOTS_PNG)
     plot_spread_radius(measured["spread_radius_mm"], run_dir / SPREAD_PNG, case.paper, title=case.name)
+    if case.solid_type is not None:
+        plot_front_height(
+            measured["front_height_mm"], measured["front_height_max_mm"], measured["solid_fraction"],
+            run_dir / FRONT_PNG, case.front_K_m2_s, measured["first_solid_ms"], title=case.name,
+        )
 
     measured["notes"] = notes
     metrics: dict[str, Any] = dict(run_info)

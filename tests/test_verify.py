@@ -69,3 +69,26 @@ def test_verify_quick_writes_report(tmp_path):
     assert data["results"] and (d / "report.md").exists() and (d / "convergence.png").exists()
     assert observed_orders([{"name": "x", "resolution": 10, "error": 0.4},
                             {"name": "x", "resolution": 20, "error": 0.1}])["x"]["order"] == pytest.approx(2.0)
+
+
+def test_neumann_root():
+    for st in (0.1, 0.5, 1.0):
+        lam = problems.neumann_lambda(st)
+        assert lam * math.exp(lam * lam) * math.erf(lam) == pytest.approx(st / math.sqrt(math.pi), rel=1e-12)
+    assert problems.neumann_lambda(0.5) == pytest.approx(0.4648, abs=1e-4)  # tabulated value
+
+
+def test_stefan_enthalpy_capture_converges(tmp_path):
+    """Enthalpy capture against the Neumann solution: the error falls with resolution (first
+    order or better: the wall's temperature plane and the one-particle-wide front); the
+    full `make verify` meets the issue's 3% at 50 particles (measured 1.7%)."""
+    e12 = problems.stefan(12, tmp_path)
+    e25 = problems.stefan(25, tmp_path)
+    for a, b in zip(e12, e25):
+        assert a.error is not None and b.error is not None, (a.detail, b.detail)
+        assert math.log(a.error / b.error) / math.log(25 / 12) > 1.0
+
+
+def test_front_mode_follows_eq6(tmp_path):
+    (r,) = problems.front_mode(12, tmp_path)
+    assert r.passed, r.detail  # within one particle spacing at every output time

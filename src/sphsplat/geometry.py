@@ -37,6 +37,8 @@ class Scene:
     droplet_center: np.ndarray  # (3,)
     box: tuple[tuple[float, float], tuple[float, float], tuple[float, float]]
     info: dict = field(default_factory=dict)
+    esph: np.ndarray | None = None  # (N,) specific energy/enthalpy J/kg; None: 0
+    cv: np.ndarray | None = None  # (N,) specific heat J/kg/K; None: 1
 
 
 
@@ -210,7 +212,10 @@ def write_data(scene: Scene, path: Path, rho0: float, masses: dict[int, float], 
     lines += [f"{t} {masses[t]!r}" for t in range(1, ntypes + 1)]
     lines += ["", "Atoms # sph", ""]
     ids = np.arange(1, n + 1)
-    body = [f"{i} {t} {rho0!r} 0 1 {x!r} {y!r} {z!r}"
-            for i, t, (x, y, z) in zip(ids, scene.types, scene.positions.tolist())]
+    n_ = len(scene.types)
+    esph = np.zeros(n_) if scene.esph is None else scene.esph
+    cv = np.ones(n_) if scene.cv is None else scene.cv
+    body = [f"{i} {t} {rho0!r} {e!r} {c!r} {x!r} {y!r} {z!r}"
+            for i, t, e, c, (x, y, z) in zip(ids, scene.types, esph.tolist(), cv.tolist(), scene.positions.tolist())]
     vel = [f"{i} {vx!r} {vy!r} {vz!r}" for i, (vx, vy, vz) in zip(ids, scene.velocities.tolist())]
     path.write_text("\n".join(lines + body + ["", "Velocities", ""] + vel) + "\n")

@@ -321,8 +321,128 @@ def elliptical_drop(level: int, runs_root: Path) -> list[Result]:
                     f"semi-major axis {b:.4f} m vs {b_ex:.4f} m (ODE) at t = {ELL_T} s", s.spacing)]
 
 
+# ---------------------------------------------------------------------------------------------
+# One-phase Stefan problem (Neumann): liquid at the melting point above a wall held cold
+# ---------------------------------------------------------------------------------------------
+
+STEFAN_DEPTH = 5.0e-4  # final solid depth (m)
+STEFAN_RHO, STEFAN_CV, STEFAN_K = 7000.0, 500.0, 30.0  # alpha = 8.6e-6 m^2/s (a molten-metal order)
+STEFAN_TM, STEFAN_DT = 505.0, 100.0  # melting point and wall undercooling (K)
+STEFAN_TOL = 0.03  # the issue's bound at 50 particles over the final depth
+
+
+def neumann_lambda(st: float) -> float:
+    """Root of lambda exp(lambda^2) erf(lambda) = St / sqrt(pi) (bisection; increasing in lambda)."""
+    f = lambda lam: lam * math.exp(lam * lam) * math.erf(lam) - st / math.sqrt(math.pi)
+    lo, hi = 1e-9, 5.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if f(mid) < 0 else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
+def stefan_front(t, st: float) -> np.ndarray:
+    alpha = STEFAN_K / (STEFAN_RHO * STEFAN_CV)
+    return 2.0 * neumann_lambda(st) * np.sqrt(alpha * np.asarray(t))
+
+
+def _stefan_scene(level: int, st: float, mode: str = "enthalpy") -> VerifyScene:
+    dx = STEFAN_DEPTH / level
+    h = 1.3 * dx
+    nx = max(8, int(math.ceil(6 * h / dx)))
+    height = 1.5 * STEFAN_DEPTH
+    width = nx * dx
+    liquid = lattice(np.zeros(3), np.array([width, height, 0.0]), dx, 2)
+    layers = int(math.ceil(2 * h / dx))
+    wall = np.vstack([np.column_stack([(np.arange(nx) + 0.5) * dx, np.full(nx, -(k + 0.5) * dx), np.zeros(nx)])
+                      for k in range(layers)])
+    pos = np.vstack([liquid, wall])
+    types = np.concatenate([np.ones(len(liquid), dtype=int), np.full(len(wall), 2)])
+    latent = STEFAN_CV * STEFAN_DT / st
+    alpha = STEFAN_K / (STEFAN_RHO * STEFAN_CV)
+    t_end = (STEFAN_DEPTH / (2 * neumann_lambda(st))) ** 2 / alpha
+    nout = 8
+    steps_per_out = int(math.ceil(t_end / nout / (0.1 * h * h / alpha)))  # dt within 0.1 h^2 / alpha
+    dt = t_end / nout / steps_per_out
+    esph = np.concatenate([np.full(len(liquid), STEFAN_CV * STEFAN_TM + latent),  # liquid at Tm
+                           np.full(len(wall), STEFAN_CV * (STEFAN_TM - STEFAN_DT))])  # wall held cold
+    thermal = {"mode": mode, "T_melt_K": STEFAN_TM, "latent_J_kg": latent, "k_liquid_W_mK": STEFAN_K,
+               "k_solid_W_mK": STEFAN_K, "k_substrate_W_mK": STEFAN_K, "substrate": "fixed",
+               "T_substrate_K": STEFAN_TM - STEFAN_DT,
+               # front mode: K chosen so that eq. 6's sqrt(2 K t) is the Neumann front 2 lambda sqrt(alpha t)
+               "front_K_m2_s": 2 * neumann_lambda(st) ** 2 * alpha,
+               "front_K_definition": "2 lambda^2 alpha, the Neumann solution's"}
+    return VerifyScene(
+        name=f"verify-{'stefan' if mode == 'enthalpy' else 'front'}-St{st:g}-{level}", dimension=2, spacing=dx, positions=pos, types=types,
+        velocities=np.zeros_like(pos), box=((0.0, width), (-(layers + 1) * dx, height + dx), (-0.5 * dx, 0.5 * dx)),
+        boundary="p f p", types_of={"liquid": 1, "substrate": 2, "solid": 3}, rho0=STEFAN_RHO,
+        sound_speed=0.1 * h / dt,
+        kinematic_viscosity=0.0, h=h, dt=dt, steps=nout * steps_per_out, dump_every=steps_per_out,
+        sph=_sph("cubic"), thermal=thermal, esph=esph, cv=np.full(len(pos), STEFAN_CV),
+        # a pure conduction problem: the liquid is held in place (its enthalpy still integrated)
+        extra_deck=("unfix           integrate\n"
+                    "fix             integrate fluid sph/stationary\n"
+                    f"dump            stefan all custom {steps_per_out} stefan.lammpstrj id type x y z f_capture[2]\n"
+                    "dump_modify     stefan colname f_capture[2] fl sort id format float %.12g"),
+    )
+
+
+def stefan(level: int, runs_root: Path) -> list[Result]:
+    """Front = solid depth: sum over particles of (1 - liquid fraction) V_i / width, so partly
+    frozen particles count in part (the enthalpy method's front is smeared over one particle)."""
+    out = []
+    for st in (0.1, 0.5, 1.0):
+        s = _stefan_scene(level, st)
+        run_dir, info = run_scene(s, runs_root)
+        width = (s.box[0][1] - s.box[0][0])
+        u = mda.Universe(str(run_dir / "stefan.lammpstrj"), format="LAMMPSDUMP", additional_columns=["fl"])
+        errs = []
+        for ts in u.trajectory:
+            t = ts.data["step"] * s.dt if "step" in ts.data else ts.frame * s.dump_every * s.dt
+            keep = (u.atoms.types.astype(int) != 2)
+            fl = np.asarray(ts.data["fl"])[keep]
+            depth = float(np.sum(1.0 - fl) * s.spacing ** 2 / width)
+            if ts.frame >= 2:  # from a quarter of the run on: earlier the front is under 2 particles deep
+                ex = float(stefan_front(t, st))
+                errs.append((t, abs(depth - ex) / ex))
+        ok = info["status"] == "ok" and len(errs) >= 6
+        err = max(e for _, e in errs) if ok else None
+        detail = (f"St = {st}: solid depth vs 2 lambda sqrt(alpha t), lambda = {neumann_lambda(st):.4f}; "
+                  f"worst of {len(errs)} times" if ok else f"St = {st}: run {info['status']}")
+        out.append(_result(f"stefan_St{st:g}", level, err, STEFAN_TOL, info["wall_time_s"], detail, s.spacing))
+    return out
+
+
+def front_mode(level: int, runs_root: Path) -> list[Result]:
+    """The paper's capture (eq. 6) on the Stefan column: the solid's top follows
+    s(t) = sqrt(2 K t) measured from the cold surface (the top wall row) to within one spacing.
+    Error: max over output times of |solid depth - s(t)| / spacing (tolerance 1)."""
+    st = 0.5
+    s = _stefan_scene(level, st, mode="front")
+    run_dir, info = run_scene(s, runs_root)
+    width = s.box[0][1] - s.box[0][0]
+    u = mda.Universe(str(run_dir / "stefan.lammpstrj"), format="LAMMPSDUMP", additional_columns=["fl"])
+    worst, n = 0.0, 0
+    for ts in u.trajectory:
+        if ts.frame == 0:
+            continue
+        t = ts.frame * s.dump_every * s.dt
+        # the topology's types are those of frame 0; the solid flag comes with each frame (fl = 0)
+        solid = (np.asarray(ts.data["fl"]) == 0.0) & (u.atoms.types.astype(int) != 2)
+        depth = float(np.count_nonzero(solid)) * s.spacing ** 2 / width  # solid layers x spacing
+        s_ex = float(np.sqrt(2 * s.thermal["front_K_m2_s"] * t)) - 0.5 * s.spacing  # from the top wall row
+        worst = max(worst, abs(depth - s_ex) / s.spacing)
+        n += 1
+    ok = info["status"] == "ok" and n >= 6
+    return [_result("front_mode", level, worst if ok else None, 1.0, info["wall_time_s"],
+                    f"max |solid depth - sqrt(2 K t)| in spacings over {n} times (K = 2 lambda^2 alpha, St = {st})",
+                    s.spacing)]
+
+
 PROBLEMS = {
     "kernel": (kernel_moments, (20,), (20,)),
     "poiseuille": (poiseuille, (10, 20, 40), (10,)),
     "elliptical_drop": (elliptical_drop, (10, 20, 40), (10,)),
+    "stefan": (stefan, (12, 25, 50), (12,)),
+    "front_mode": (front_mode, (12, 25, 50), (12,)),
 }

@@ -43,6 +43,9 @@ class VerifyScene:
     extra_deck: str = ""  # lines appended before the run (extra dumps for a problem)
     limits: dict = field(default_factory=dict)
     wall_r0_over_spacing: float = 1.0  # the 12-4 repulsion's range, for scenes with walls
+    thermal: dict | None = None  # a solidifying scene (see render.context)
+    esph: np.ndarray | None = None
+    cv: np.ndarray | None = None
 
 
 def base_case(name: str, dimension: int, spacing: float, rho0: float, sph: dict) -> dict:
@@ -83,7 +86,8 @@ def run_scene(s: VerifyScene, runs_root: Path, np_: int = 1) -> tuple[Path, dict
     case["limits"].update(s.limits)
     d = derived_for(s)
     masses = {t: d["particle_mass_kg"] for t in s.types_of.values()}
-    scene = geometry.Scene(s.positions, s.types, s.velocities, np.zeros((2, 2)), np.zeros(3), s.box, {})
+    scene = geometry.Scene(s.positions, s.types, s.velocities, np.zeros((2, 2)), np.zeros(3), s.box, {},
+                           esph=s.esph, cv=s.cv)
     geometry.write_data(scene, run_dir / runner.FILES["data"], s.rho0, masses, len(s.types_of))
     info = {"droplet_particles": int(np.count_nonzero(s.types != s.types_of.get("substrate", -1))),
             "liquid_particles": int(np.count_nonzero(s.types == s.types_of["liquid"])),
@@ -91,7 +95,7 @@ def run_scene(s: VerifyScene, runs_root: Path, np_: int = 1) -> tuple[Path, dict
             "substrate_particles": int(np.count_nonzero(s.types == s.types_of.get("substrate", -1)))}
     lib = plugin.build() if case["sph"]["style"] == "wcsph" else None
     ctx = render.context(case, d, info, s.types_of, runner.FILES, f"sphsplat.verify ({s.name})", lib,
-                         boundary=s.boundary, body_force=s.body_force)
+                         boundary=s.boundary, body_force=s.body_force, thermal=s.thermal)
     deck = render.render_deck(ctx)
     if s.extra_deck:
         deck = deck.replace("\nrun ", "\n" + s.extra_deck.rstrip() + "\n\nrun ", 1)
