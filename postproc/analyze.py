@@ -250,7 +250,8 @@ def log_metrics(log: ThermoLog, rho0: float) -> dict[str, Any]:
     """steps, particles, lost_particles, max_density_variation from the thermo rows.
 
     ``steps`` = last Step; ``particles`` = Atoms of the first row;
-    ``lost_particles`` = v_nfluid of the first row - v_nfluid of the last row;
+    ``lost_particles`` = v_nfluid of the first row - v_nfluid of the last row, less the
+    particles captured into the solid in between (v_nsolid, solidifying runs);
     ``max_density_variation`` = max over rows of
     ``max(v_rhomax / rho0 - 1, 1 - v_rhomin / rho0)``. None without rows.
     """
@@ -260,10 +261,14 @@ def log_metrics(log: ThermoLog, rho0: float) -> dict[str, Any]:
     # max|rho/rho0 - 1| over {rhomax, rhomin} equals max(rhomax/rho0 - 1, 1 - rhomin/rho0)
     # whenever rhomin <= rhomax, so the array metric is reused on the extremes.
     extremes = np.concatenate([log.column("v_rhomax"), log.column("v_rhomin")])
+    lost = nfluid[0] - nfluid[-1]
+    if any("v_nsolid" in r for r in log.runs):
+        nsolid = log.column("v_nsolid")
+        lost -= nsolid[-1] - nsolid[0]
     return {
         "steps": int(step[-1]),
         "particles": int(atoms[0]),
-        "lost_particles": int(nfluid[0] - nfluid[-1]),
+        "lost_particles": int(lost),
         "max_density_variation": m.density_variation(extremes, rho0),
     }
 

@@ -231,12 +231,13 @@ def plot_front_height(
         t = np.linspace(contact_ms, float(np.nanmax(mean[:, 0])), 200)
         s_mm = np.sqrt(2.0 * front_K_m2_s * (t - contact_ms) / MS) * MM
         ax_h.plot(t, s_mm, "--", color="tab:red", linewidth=1.2,
-                  label=f"s = sqrt(2 K t), K = {front_K_m2_s:.3g} m$^2$/s")
+                  label=f"s = sqrt(2 K (t - t$_c$)), K = {front_K_m2_s:.3g} m$^2$/s, "
+                        f"t$_c$ = {contact_ms:.3g} ms (first solid)")
     ax_h.set_ylabel("front height (mm)")
     ax_h.set_ylim(bottom=0)
     ax_h.grid(alpha=0.3)
     if ax_h.get_legend_handles_labels()[0]:
-        ax_h.legend(loc="lower right", fontsize="small")
+        ax_h.legend(loc="upper left", fontsize="small")
     if title:
         ax_h.set_title(title)
     if len(frac):

@@ -193,3 +193,88 @@ def test_no_warnings_on_clean_dump(dump):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         assert len(list(iter_frames(dump, 1e-5))) == 2
+
+
+# -- thermal columns (T, fl) and droplets inserted later ------------------------
+
+THERMAL_TEXT = """\
+ITEM: TIMESTEP
+0
+ITEM: NUMBER OF ATOMS
+2
+ITEM: BOX BOUNDS ff ff pp
+-3.0e-03 3.0e-03
+-5.0e-04 4.0e-03
+-2.5e-05 2.5e-05
+ITEM: ATOMS id type x y z vx vy vz rho T fl
+2 2 -2.5e-03 -2.5e-05 0 0 0 0 6980 300 0
+1 1 1.0e-04 2.5e-05 0 0 -0.22 0 6980.5 1400.25 1
+ITEM: TIMESTEP
+50
+ITEM: NUMBER OF ATOMS
+4
+ITEM: BOX BOUNDS ff ff pp
+-3.0e-03 3.0e-03
+-5.0e-04 4.0e-03
+-2.5e-05 2.5e-05
+ITEM: ATOMS id type x y z vx vy vz rho T fl
+3 1 2.0e-04 1.5e-03 0 0 -0.3 0 6980 1500 1
+1 3 1.0e-04 2.5e-05 0 0 0 0 6981 1290.5 0
+4 1 2.5e-04 1.5e-03 0 0 -0.3 0 6980 1500 0.75
+2 2 -2.5e-03 -2.5e-05 0 0 0 0 6980 300 0
+"""
+
+
+def test_thermal_columns_and_inserted_atoms(tmp_path):
+    path = tmp_path / "thermal.lammpstrj"
+    path.write_text(THERMAL_TEXT)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no "additional columns not present" warning either
+        with DumpTrajectory(path, dt_s=1e-5) as traj:
+            first, second = traj.frames()
+            again = traj.read(0)  # random access back to the smaller frame
+    np.testing.assert_array_equal(first.T, [1400.25, 300.0])
+    np.testing.assert_array_equal(first.fl, [1.0, 0.0])
+    # a droplet of two atoms (ids 3, 4) appears in the second frame
+    assert second.ids.tolist() == [1, 2, 3, 4] and second.types.tolist() == [3, 2, 1, 1]
+    np.testing.assert_array_equal(second.T, [1290.5, 300.0, 1500.0, 1500.0])
+    np.testing.assert_array_equal(second.fl, [0.0, 0.0, 1.0, 0.75])
+    np.testing.assert_array_equal(second.rho, [6981.0, 6980.0, 6980.0, 6980.0])
+    assert again.n_atoms == 2 and again.T.tolist() == [1400.25, 300.0]
+    assert first.T.dtype == np.float64
+
+
+def test_dump_without_thermal_columns_gives_none(dump, tmp_path):
+    frame = next(iter_frames(dump, 1e-5))
+    assert frame.T is None and frame.fl is None
+    # A frame without T after frames with it: no stale T from the reader's buffers.
+    mixed = tmp_path / "mixed.lammpstrj"
+    mixed.write_text(THERMAL_TEXT + LAMMPS_TEXT)
+    frames = list(iter_frames(mixed, 1e-5))
+    assert [f.T is None for f in frames] == [False, False, True, True]
+
+
+def test_write_dump_round_trip_with_thermal_columns(tmp_path):
+    rng = np.random.default_rng(3)
+
+    def frame(step, ids, with_t):
+        n = len(ids)
+        return Frame(step, step * 1e-5, np.asarray(ids), np.ones(n, int), rng.random((n, 3)), rng.random((n, 3)),
+                     6980 + rng.random(n), T=1300 + 100 * rng.random(n) if with_t else None,
+                     fl=rng.random(n) if with_t else None)
+
+    # The last frame has no T but the atom count of the one before it, so the reader
+    # reuses its buffers: its T must still come out None, not the earlier frame's.
+    frames = [frame(0, [2, 1], True), frame(50, [1, 2, 3, 5, 4], True), frame(100, [5, 4, 3, 2, 1], False)]
+    path = tmp_path / "rt.lammpstrj"
+    write_dump(path, frames, box=[[0, 1], [0, 1], [0, 1]])
+    assert "ITEM: ATOMS id type x y z vx vy vz rho T fl" in path.read_text()
+    back = list(iter_frames(path, 1e-5))
+    for got, want in zip(back, frames):
+        order = np.argsort(want.ids)
+        if want.T is None:
+            assert got.T is None and got.fl is None
+        else:
+            np.testing.assert_array_equal(got.T, want.T[order])
+            np.testing.assert_array_equal(got.fl, want.fl[order])
+        np.testing.assert_array_equal(got.pos, want.pos[order])

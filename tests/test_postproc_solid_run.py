@@ -3,7 +3,6 @@ type, thermal block and droplets list; dumps with T and fl columns and a droplet
 later; the metrics, snapshot and front-height figures."""
 
 import json
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -313,3 +312,19 @@ def test_front_height_plot_draws_the_analytic_front(tmp_path):
     assert colour_pixels(without, ROLE_STYLE["substrate"].color) > 100  # the simulated curves
     empty = imread(plot_front_height([], [], [], tmp_path / "e.png", K_FRONT, None))
     assert empty.shape[2] in (3, 4)
+
+
+def test_3d_solid_run_front_in_cells_contact_not_computed(tmp_path):
+    case = case_dict(dimension=3, vertical_axis=2)
+    case["droplet"]["center_m"] = [0.0, 0.0, 20 * S]
+    i, j, k = np.meshgrid(np.arange(-3, 4), np.arange(-3, 4), np.arange(3), indexing="ij")
+    pos = np.column_stack([i.ravel() * S, j.ravel() * S, (k.ravel() + 0.5) * S])
+    types = np.where(k.ravel() <= 1, SOL, LIQ)  # two solid layers under a liquid one
+    n = len(pos)
+    frame = Frame(0, 0.0, np.arange(1, n + 1), types, pos, np.zeros((n, 3)), np.full(n, RHO0))
+    run = write_run(tmp_path, case, [frame])
+    out = analyze_run(run, {})
+    assert out["front_height_mm"] == [[0.0, pytest.approx(2 * S * 1e3, rel=1e-12)]]
+    assert out["solid_fraction"][0][1] == pytest.approx(2 / 3, rel=1e-12)
+    assert out["contact_fraction"] is None and out["unbonded_edge_length_mm"] is None
+    assert "contact_fraction and unbonded_edge_length not computed: implemented for 2D only" in out["notes"]

@@ -46,3 +46,15 @@ def test_ids_beyond_int32_are_refused(tmp_path):
     frame = Frame(0, 0.0, np.array([1, 2, 2**31]), frame.types, frame.pos, frame.vel, frame.rho)
     with pytest.raises(ValueError, match="step 0: id values do not fit in int32"):
         VtuSeriesWriter(tmp_path).add(frame)
+
+
+def test_thermal_columns_are_written_when_present(tmp_path):
+    frame = make_frame(0, 5, 3)
+    thermal = Frame(10, 1e-4, frame.ids, frame.types, frame.pos, frame.vel, frame.rho,
+                    T=np.linspace(1300, 1400, 5), fl=np.array([1, 0.5, 0, 0, 1.0]))
+    with VtuSeriesWriter(tmp_path) as writer:
+        plain, hot = writer.add(frame), writer.add(thermal)
+    assert "T" not in meshio.read(plain).point_data
+    data = meshio.read(hot).point_data
+    np.testing.assert_array_equal(data["T"], thermal.T)
+    np.testing.assert_array_equal(data["fl"], thermal.fl)

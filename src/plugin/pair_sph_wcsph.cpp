@@ -34,6 +34,9 @@
    Equation of state: linear p = c^2 (rho - rho0) (artificial compressibility; the
    paper's eq. 3 with the reference density subtracted, so a free surface is at zero
    pressure) or Tait p = rho0 c^2 / 7 ((rho/rho0)^7 - 1).
+   Frozen types (keyword frozen T ...): boundary particles as above that keep their pressure
+   (from their density, frozen at capture) and continuity with the fluid, so liquid meeting
+   a solidified particle is held off by pressure, as by the liquid it was.
    Optional boundary type (keyword boundary T): particles of type T take no part in
    pressure and continuity; a fluid particle within the support feels only the viscous
    drag towards their velocity, which makes the wall no-slip.  That velocity is
@@ -305,7 +308,7 @@ void PairSPHWCSPH::compute_wall_velocity()
     for (int jj = 0; jj < list->numneigh[i]; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
       const int jtype = type[j];
-      if (isbnd[itype] == isbnd[jtype]) continue;
+      if ((isbnd[itype] != 0) == (isbnd[jtype] != 0)) continue;
       const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
       const double rsq = dx * dx + dy * dy + dz * dz;
       if (rsq >= cutsq[itype][jtype]) continue;
@@ -444,7 +447,9 @@ void PairSPHWCSPH::compute(int eflag, int vflag)
       const double F = kernel_dwdr(r, h) / r;    // grad_i W_ij = F x_ij, F < 0
       const double mj = mass[jtype];
       const double rhoj = rho[j];
-      const bool wall_pair = isbnd[itype] != isbnd[jtype];
+      const bool wall_pair = (isbnd[itype] != 0) != (isbnd[jtype] != 0);
+      // a frozen (solidified) particle keeps its pressure and continuity with the fluid
+      const bool pressured = wall_pair && (isbnd[itype] == FROZEN || isbnd[jtype] == FROZEN);
       if (isbnd[itype] && isbnd[jtype]) {    // boundary-boundary: conduction only
         if (heat && conductivity[itype] > 0.0 && conductivity[jtype] > 0.0) {
           const double ki = conductivity[itype], kj = conductivity[jtype];
@@ -468,7 +473,7 @@ void PairSPHWCSPH::compute(int eflag, int vflag)
       const double eta2 = 0.01 * h * h;
 
       // pressure, optional artificial viscosity: force along x_ij (none from a wall)
-      double fpair = wall_pair ? 0.0 : -mi * mj * (pi_rho2 + pj_rho2) * F;
+      double fpair = (wall_pair && !pressured) ? 0.0 : -mi * mj * (pi_rho2 + pj_rho2) * F;
       if (tensile_eps > 0.0 && !wall_pair) {
         const double Rj = pj_rho2 < 0.0 ? -tensile_eps * pj_rho2 : 0.0;
         if (Ri + Rj > 0.0) {
@@ -505,8 +510,9 @@ void PairSPHWCSPH::compute(int eflag, int vflag)
       fzi += fz;
 
       // continuity, and delta-SPH diffusion of density (none with summation density)
-      const bool by_continuity = !wall_pair && density == DENSITY_CONTINUITY;
-      double di = by_continuity ? mj * F * xv : 0.0, dj = by_continuity ? mi * F * xv : 0.0;
+      const bool by_continuity = (!wall_pair || pressured) && density == DENSITY_CONTINUITY;
+      double di = (by_continuity && !isbnd[itype]) ? mj * F * xv : 0.0;
+      double dj = (by_continuity && !isbnd[jtype]) ? mi * F * xv : 0.0;
       if (delta > 0.0 && by_continuity) {
         const double cij = 0.5 * (soundspeed[itype] + soundspeed[jtype]);
         const double psi = 2.0 * delta * h * cij * (rhoj - rhoi) * (-F);
@@ -546,7 +552,7 @@ void PairSPHWCSPH::compute(int eflag, int vflag)
 
 /* ----------------------------------------------------------------------
    pair_style sph/wcsph cubic|lucy [eos linear|tait] [delta d] [alpha a] [viscosity morris|tensor] [density continuity|summation]
-                   [tensile eps dp] [pfloor P] [boundary T ...] [latent L Tm]
+                   [tensile eps dp] [pfloor P] [boundary T ...] [frozen T ...] [latent L Tm]
 ------------------------------------------------------------------------- */
 
 void PairSPHWCSPH::settings(int narg, char **arg)
@@ -586,14 +592,14 @@ void PairSPHWCSPH::settings(int narg, char **arg)
       iarg += 1;
     } else if (strcmp(arg[iarg], "pfloor") == 0) {
       pfloor = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-    } else if (strcmp(arg[iarg], "boundary") == 0) {
+    } else if (strcmp(arg[iarg], "boundary") == 0 || strcmp(arg[iarg], "frozen") == 0) {
       // one or more types
       int k = iarg + 1;
       while (k < narg && utils::is_integer(arg[k])) {
         const int t = utils::inumeric(FLERR, arg[k], false, lmp);
         if (t < 1 || t > atom->ntypes) error->all(FLERR, "sph/wcsph boundary type {} is not an atom type", t);
         if (!isbnd[t]) nboundary++;
-        isbnd[t] = 1;
+        isbnd[t] = (strcmp(arg[iarg], "frozen") == 0) ? FROZEN : WALL;
         k++;
       }
       iarg = k - 2;

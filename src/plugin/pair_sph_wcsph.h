@@ -39,6 +39,7 @@ class PairSPHWCSPH : public Pair {
   enum { VISC_MORRIS = 0, VISC_TENSOR = 1 };
   enum { DENSITY_CONTINUITY = 0, DENSITY_SUMMATION = 1 };
   enum { COMM_RHO = 0, COMM_EPS = 1, COMM_WALLV = 2 };
+  enum { FLUID = 0, WALL = 1, FROZEN = 2 };
   int visc;               // VISC_MORRIS (laminar, Morris 1997) or VISC_TENSOR (paper eqs. 8-9)
   int density;            // DENSITY_CONTINUITY (eq. 1) or DENSITY_SUMMATION (eq. 7)
   int commflag;           // what pack/unpack currently move
@@ -53,7 +54,7 @@ class PairSPHWCSPH : public Pair {
   double tensile_eps;     // Monaghan (2000) tensile-instability correction epsilon (0: off)
   double tensile_dp;      // its reference spacing (the initial particle spacing)
   double pfloor;          // pressure floor (Pa): p = max(p, pfloor); -inf: none
-  int *isbnd;             // per type: 1 if boundary particles (no-slip drag, heat only)
+  int *isbnd;             // per type: FLUID, WALL (no-slip drag, heat) or FROZEN (also pressure)
   int nboundary;          // number of boundary types
   double latent, tmelt;   // latent heat (J/kg) and melting point (K) of the enthalpy model; latent 0: none
   double *rho0, *soundspeed;   // per type

@@ -92,6 +92,25 @@ DEFAULTS: dict[str, Any] = {
         "max_density_variation": 0.10,  # the watchdog stops the run beyond this
     },
     "paper": {},
+    # solidification (paper cases 3, 4, 6); absent or null: none
+    "thermal": None,
+}
+
+#: Fields of a `thermal` section (all required unless a default is given here).
+THERMAL_DEFAULTS: dict[str, Any] = {
+    "mode": "front",  # front: the paper's eq. 6 capture; enthalpy: conduction with latent heat
+    "material": "",  # what the numbers are for (the paper names none)
+    "T_melt_K": None,
+    "latent_J_kg": None,
+    "cp_J_kgK": None,
+    "k_liquid_W_mK": None,
+    "k_solid_W_mK": None,
+    "T_initial_K": None,  # the droplet's temperature at release
+    "T_substrate_K": None,
+    "substrate": "fixed",  # fixed: held at T_substrate_K; conducting: heats up (enthalpy mode)
+    "k_substrate_W_mK": None,
+    "substrate_cp_J_kgK": None,
+    "stop_when_solid": True,  # end the run once no liquid is left
 }
 
 REFERENCE_LENGTHS = ("h", "R", "D")
@@ -104,7 +123,7 @@ PROFILES = ("square", "sine", "triangle")
 
 
 #: Top-level fields whose content is free-form (not merged against DEFAULTS).
-FREE_FORM = ("name", "paper")
+FREE_FORM = ("name", "paper", "thermal")
 
 
 def _merge(base: dict, over: dict, path: str = "") -> dict:
@@ -278,9 +297,49 @@ def validate(case: dict) -> dict:
         raise CaseError(f"field 'domain.height_m' = {c['domain']['height_m']!r}: expected at least 2.2 droplet "
                         f"radii ({2.2 * r:g} m) to hold the droplet")
     _num(c, "limits.max_density_variation")
+    if c["thermal"] is not None:
+        c["thermal"] = validate_thermal(c["thermal"], c)
     if not isinstance(c["paper"], dict):
         raise CaseError(f"field 'paper' = {c['paper']!r}: expected a mapping of reference values")
     return c
+
+
+def validate_thermal(raw: Any, case: dict) -> dict:
+    if not isinstance(raw, dict):
+        raise CaseError(f"field 'thermal' = {raw!r}: expected a mapping of thermal fields, or null")
+    t = _merge(THERMAL_DEFAULTS, raw, "thermal.")
+    if t["mode"] not in ("front", "enthalpy"):
+        raise CaseError(f"field 'thermal.mode' = {t['mode']!r}: expected front or enthalpy")
+    if t["substrate"] not in ("fixed", "conducting"):
+        raise CaseError(f"field 'thermal.substrate' = {t['substrate']!r}: expected fixed or conducting")
+    if t["substrate"] == "conducting" and t["mode"] != "enthalpy":
+        raise CaseError("field 'thermal.substrate' = 'conducting' with thermal.mode = 'front': the paper's "
+                        "front capture has no heat conduction; use thermal.mode: enthalpy")
+    holder = {"thermal": t}
+    for key in ("T_melt_K", "latent_J_kg", "cp_J_kgK", "k_liquid_W_mK", "k_solid_W_mK", "T_initial_K",
+                "T_substrate_K"):
+        if t[key] is None:
+            raise CaseError(f"field 'thermal.{key}' is missing: expected a positive number")
+        _num(holder, f"thermal.{key}")
+    for key, fallback in (("k_substrate_W_mK", "k_solid_W_mK"), ("substrate_cp_J_kgK", "cp_J_kgK")):
+        if t[key] is None:
+            t[key] = t[fallback]
+        _num(holder, f"thermal.{key}")
+    if t["T_substrate_K"] >= t["T_melt_K"]:
+        raise CaseError(f"field 'thermal.T_substrate_K' = {t['T_substrate_K']!r}: expected below "
+                        f"thermal.T_melt_K ({t['T_melt_K']!r}) or nothing solidifies")
+    if t["T_initial_K"] < t["T_melt_K"]:
+        raise CaseError(f"field 'thermal.T_initial_K' = {t['T_initial_K']!r}: expected at least thermal.T_melt_K "
+                        f"({t['T_melt_K']!r}): the droplet arrives molten")
+    if case["wall"]["slip"] != "no-slip":
+        raise CaseError("field 'wall.slip' = 'free' with a thermal section: solidifying cases need wall.slip: no-slip "
+                        "(the solid is substrate to the liquid)")
+    if case["sph"]["style"] != "wcsph":
+        raise CaseError(f"field 'sph.style' = {case['sph']['style']!r} with a thermal section: solidification "
+                        "needs sph.style: wcsph (the plugin)")
+    if not isinstance(t["stop_when_solid"], bool):
+        raise CaseError(f"field 'thermal.stop_when_solid' = {t['stop_when_solid']!r}: expected true or false")
+    return t
 
 
 def set_override(raw: dict, assignment: str) -> None:

@@ -23,6 +23,8 @@ from .postproc.metrics import measured_Ra
 def type_map(case: dict) -> dict[str, int]:
     """LAMMPS atom types of a scene: only the kinds it has (no oxide type without oxide)."""
     kinds = ["liquid"] + (["oxide"] if case["droplet"]["oxide_layer"] else []) + ["substrate"]
+    if case.get("thermal"):
+        kinds.append("solid")
     return {k: i + 1 for i, k in enumerate(kinds)}
 
 
@@ -190,6 +192,12 @@ def build_scene(case: dict, derived: dict) -> Scene:
     vel[:n_d, 1] = -derived["impact_velocity_m_s"]
     zhalf = 0.5 * dx
     box = ((-W, W), (surf[:, 1].min() - thick - 2 * dx, H), (-zhalf, zhalf))
+    esph = cv = None
+    th = case.get("thermal")
+    if th:  # specific enthalpy: cp T below the melting point, + latent heat once molten
+        cv = np.concatenate([np.full(n_d, th["cp_J_kgK"]), np.full(n_w, th["substrate_cp_J_kgK"])])
+        esph = np.concatenate([np.full(n_d, th["cp_J_kgK"] * th["T_initial_K"] + th["latent_J_kg"]),
+                               np.full(n_w, th["substrate_cp_J_kgK"] * th["T_substrate_K"])])
     info = {"droplet_particles": n_d,
             "liquid_particles": int(np.count_nonzero(dtypes == types_of["liquid"])),
             "oxide_particles": int(np.count_nonzero(dtypes == types_of.get("oxide", -1))),
@@ -199,7 +207,7 @@ def build_scene(case: dict, derived: dict) -> Scene:
     if case["substrate"]["kind"] == "rough":
         info["measured_Ra_m"] = float(measured_Ra(surf))
         info["profile_amplitude_m"] = profile_amplitude(case["substrate"]["profile"], case["substrate"]["Ra_m"])
-    return Scene(pos, types, vel, surf, center, box, info)
+    return Scene(pos, types, vel, surf, center, box, info, esph=esph, cv=cv)
 
 
 def write_data(scene: Scene, path: Path, rho0: float, masses: dict[int, float], ntypes: int) -> None:

@@ -17,6 +17,8 @@ CFL_ACOUSTIC = 0.25
 CFL_VISCOUS = 0.125
 #: Coefficient of the body-force limit dt <= C sqrt(h / |g|) (Monaghan 1992).
 CFL_FORCE = 0.25
+#: Coefficient of the explicit conduction limit dt <= C h^2 / alpha (Cleary & Monaghan 1999 use 0.1).
+CFL_THERMAL = 0.1
 #: Fraction of one radian of the wall oscillation per step, dt <= C / omega (velocity Verlet is
 #: stable below 2/omega; 0.25/omega keeps the bounce off the wall accurate).
 CFL_WALL = 0.25
@@ -141,12 +143,15 @@ def derive(case: dict) -> dict:
     eps, sigma = mie_from_paper(D, r0, mass)
     r_min = wall_closest_approach(v_max, D, r0)
 
+    thermal = thermal_numbers(case, nu, h) if case.get("thermal") else None
     limits = {
         "acoustic": CFL_ACOUSTIC * h / (c + v_max),
         "viscous": CFL_VISCOUS * h * h / nu if nu > 0 else math.inf,
         "body_force": CFL_FORCE * math.sqrt(h / g) if g > 0 else math.inf,
         "wall": CFL_WALL / math.sqrt(wall_stiffness(r_min, D, r0)),
     }
+    if thermal and thermal["mode"] == "enthalpy":
+        limits["thermal"] = CFL_THERMAL * h * h / thermal["alpha_max_m2_s"]
     binding = min(limits, key=limits.get)
     dt_limit = limits[binding]
     dt_given = case["time"]["dt_s"]
@@ -176,6 +181,8 @@ def derive(case: dict) -> dict:
         "CFL": {"value": dt * (c + v_max) / h, "definition": "dt (c + V_max) / h"},
         "resolution_R_over_dx": {"value": R / dx, "definition": "droplet radius / particle spacing"},
     }
+    if thermal:
+        numbers.update(thermal.pop("numbers"))
     return {
         "reference_length_m": L,
         "impact_velocity_m_s": V0,
@@ -198,4 +205,39 @@ def derive(case: dict) -> dict:
         "steps": steps,
         "dump_every_steps": dump_every,
         "numbers": numbers,
+        "thermal": thermal,
+    }
+
+
+def thermal_numbers(case: dict, nu: float, h: float) -> dict:
+    """Thermal diffusivities, the paper's Ja, Pr and ks/kl, and eq. 6's front constant.
+
+    Eq. 5 in dimensionless form, ds/dt = Ja/(Re Pr) (ks/kl) / s, becomes with lengths L and
+    times L/V0 (Re Pr = V0 L / alpha_l):  ds/dt = K / s,  K = Ja (k_s/k_l) alpha_l
+    = k_s (T_f - T_s) / (rho h_fs),  so s(t) = sqrt(2 K t)."""
+    t = case["thermal"]
+    rho = case["fluid"]["density_kg_m3"]
+    alpha_l = t["k_liquid_W_mK"] / (rho * t["cp_J_kgK"])
+    alpha_s = t["k_solid_W_mK"] / (rho * t["cp_J_kgK"])
+    alpha_sub = t["k_substrate_W_mK"] / (rho * t["substrate_cp_J_kgK"])
+    ja = t["cp_J_kgK"] * (t["T_melt_K"] - t["T_substrate_K"]) / t["latent_J_kg"]
+    ratio = t["k_solid_W_mK"] / t["k_liquid_W_mK"]
+    K = ja * ratio * alpha_l
+    return {
+        "mode": t["mode"], "T_melt_K": t["T_melt_K"], "latent_J_kg": t["latent_J_kg"],
+        "k_liquid_W_mK": t["k_liquid_W_mK"], "k_solid_W_mK": t["k_solid_W_mK"],
+        "k_substrate_W_mK": t["k_substrate_W_mK"], "substrate": t["substrate"],
+        "T_substrate_K": t["T_substrate_K"], "T_initial_K": t["T_initial_K"],
+        "alpha_liquid_m2_s": alpha_l, "alpha_solid_m2_s": alpha_s, "alpha_substrate_m2_s": alpha_sub,
+        "alpha_max_m2_s": max(alpha_l, alpha_s, alpha_sub if t["substrate"] == "conducting" else 0.0),
+        "front_K_m2_s": K,
+        "front_K_definition": "Ja (k_s/k_l) alpha_l = k_s (T_f - T_s) / (rho h_fs), eq. 6",
+        "stop_when_solid": t["stop_when_solid"],
+        "numbers": {
+            "Ja": {"value": ja, "definition": "cp (T_f - T_s) / h_fs (the paper's Jakob number)"},
+            "Pr": {"value": nu / alpha_l, "definition": "nu / alpha_l, alpha_l = k_l / (rho cp)"},
+            "ks_over_kl": {"value": ratio, "definition": "k_solid / k_liquid"},
+            "front_time_per_mm2_ms": {"value": 1e-6 / (2 * K) * 1e3,
+                                      "definition": "time for eq. 6's front to reach 1 mm: (1 mm)^2 / (2 K), ms"},
+        },
     }

@@ -32,9 +32,10 @@ def _env() -> jinja2.Environment:
 
 
 def sph_pair(case: dict, derived: dict, boundary_types: list[int] | None = None,
-             thermal: dict | None = None) -> tuple[str, str, str]:
+             thermal: dict | None = None, frozen_types: list[int] | None = None) -> tuple[str, str, str]:
     """(pair style, its settings, pair_coeff arguments) of the SPH interaction;
-    ``boundary_types``: the wall types of a no-slip or conducting wall, if any."""
+    ``boundary_types``: the wall types of a no-slip or conducting wall, if any;
+    ``frozen_types``: solidified types (boundary particles that keep their pressure)."""
     style = case["sph"]["style"]
     sph = case["sph"]
     if style == "wcsph":
@@ -46,6 +47,8 @@ def sph_pair(case: dict, derived: dict, boundary_types: list[int] | None = None,
             settings += f" pfloor {sph['pressure_floor_Pa']!r}"
         if boundary_types:
             settings += " boundary " + " ".join(str(t) for t in boundary_types)
+        if frozen_types:
+            settings += " frozen " + " ".join(str(t) for t in frozen_types)
         if thermal and thermal["mode"] == "enthalpy":
             settings += f" latent {thermal['latent_J_kg']!r} {thermal['T_melt_K']!r}"
         args = (f"{case['fluid']['density_kg_m3']!r} {derived['sound_speed_m_s']!r} "
@@ -77,9 +80,11 @@ def interaction_table(case: dict, derived: dict, types: dict[str, int], thermal:
     the neighbour lists."""
     fluid = [types[k] for k in ("liquid", "oxide") if k in types]
     walls = [types[k] for k in ("substrate", "solid") if k in types]
+    frozen = [types["solid"]] if "solid" in types else []
     heat = bool(thermal) and thermal["mode"] == "enthalpy"
     noslip = bool(walls) and (case["wall"]["slip"] == "no-slip" or heat)
-    style, settings, args = sph_pair(case, derived, walls if noslip else None, thermal)
+    substrate = [types["substrate"]] if "substrate" in types else []
+    style, settings, args = sph_pair(case, derived, substrate if noslip else None, thermal, frozen)
     k = dict.fromkeys(types.values(), None)
     if heat:
         k.update({types["liquid"]: thermal["k_liquid_W_mK"], types["solid"]: thermal["k_solid_W_mK"],
@@ -95,9 +100,10 @@ def interaction_table(case: dict, derived: dict, types: dict[str, int], thermal:
         if a in fluid and b in fluid:
             coeffs.append((a, b, style, sph_args(a)))
         elif (a in fluid) != (b in fluid):
-            w = derived["wall"]
-            coeffs.append((a, b, "mie/cut", f"{w['mie_epsilon_J']!r} {w['mie_sigma_m']!r} 12 4 {w['r0_m']!r}"))
-            if noslip:
+            if a not in frozen and b not in frozen:  # solid holds the liquid off by pressure instead
+                w = derived["wall"]
+                coeffs.append((a, b, "mie/cut", f"{w['mie_epsilon_J']!r} {w['mie_sigma_m']!r} 12 4 {w['r0_m']!r}"))
+            if noslip or a in frozen or b in frozen:
                 coeffs.append((a, b, style, sph_args(a)))
         else:
             sub = types.get("substrate")

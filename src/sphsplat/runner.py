@@ -74,7 +74,7 @@ def prepare(case: dict, case_file: str, run_dir: Path) -> dict:
     if case["sph"]["style"] == "wcsph":
         from . import plugin
         lib = plugin.build()
-    ctx = render.context(case, derived, scene.info, types, FILES, case_file, lib)
+    ctx = render.context(case, derived, scene.info, types, FILES, case_file, lib, thermal=derived["thermal"])
     (run_dir / FILES["deck"]).write_text(render.render_deck(ctx))
     resolved = {
         **case,
@@ -93,6 +93,7 @@ def prepare(case: dict, case_file: str, run_dir: Path) -> dict:
         "substrate": {**case["substrate"], "surface_m": 0.0,
                       "surface_polyline_m": scene.surface_polyline.tolist()},
         "output": {"dump_every_steps": derived["dump_every_steps"], "snapshot_ms": case["time"]["snapshot_ms"]},
+        "thermal": derived["thermal"],
     }
     (run_dir / "case.json").write_text(json.dumps(resolved, indent=2))
     return resolved
@@ -110,6 +111,9 @@ def read_ending(run_dir: Path, returncode: int) -> dict:
     log = run_dir / FILES["log"]
     text = log.read_text(errors="replace") if log.exists() else ""
     m = HALT_RE.search(text)
+    if m and m.group(1) == "solidified":
+        return {"status": "ok", "diagnosis": f"stopped at step {m.group(2)}: no liquid left (all solid)",
+                "failed_step": None}
     if m:
         fix, step, value = m.groups()
         what = fix.removeprefix("watch_")

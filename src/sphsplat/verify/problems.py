@@ -371,7 +371,7 @@ def _stefan_scene(level: int, st: float, mode: str = "enthalpy") -> VerifyScene:
                "T_substrate_K": STEFAN_TM - STEFAN_DT,
                # front mode: K chosen so that eq. 6's sqrt(2 K t) is the Neumann front 2 lambda sqrt(alpha t)
                "front_K_m2_s": 2 * neumann_lambda(st) ** 2 * alpha,
-               "front_K_definition": "2 lambda^2 alpha, the Neumann solution's"}
+               "front_K_definition": "2 lambda^2 alpha, the Neumann solution's", "stop_when_solid": False}
     return VerifyScene(
         name=f"verify-{'stefan' if mode == 'enthalpy' else 'front'}-St{st:g}-{level}", dimension=2, spacing=dx, positions=pos, types=types,
         velocities=np.zeros_like(pos), box=((0.0, width), (-(layers + 1) * dx, height + dx), (-0.5 * dx, 0.5 * dx)),
