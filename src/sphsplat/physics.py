@@ -166,8 +166,9 @@ def derive(case: dict) -> dict:
                 + ", ".join(f"{k} {v:.3g} s" for k, v in limits.items())
                 + "); set time.force_dt: true to run anyway")
     end = case["time"]["end_s"]
-    steps = int(math.ceil(end / dt - 1e-9))
     dump_every = max(1, int(round(case["time"]["output_every_s"] / dt)))
+    # whole dump intervals, so that the last dumped frame is the end time
+    steps = int(math.ceil(end / dt / dump_every - 1e-9)) * dump_every
 
     numbers = {
         "Re_paper": {"value": V0 * L / nu, "definition": f"V0 L / nu with L = {nums['reference_length']} "
