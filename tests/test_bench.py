@@ -56,11 +56,11 @@ def test_parse_log_of_a_run_that_never_looped():
 
 
 @pytest.mark.lammps
-def test_bench_json_schema_and_consistency(tmp_path):
+def test_bench_json_schema_and_consistency(tmp_path, monkeypatch):
     steps = 200
-    assert bench.main(["--steps", str(steps), "--reps", "1", "--np", "1", "--runs-dir", str(tmp_path)]
-                      + sets(COARSE)) == 0
-    out = tmp_path / "bench" / "latest"
+    monkeypatch.chdir(tmp_path)  # a relative --runs-dir, as `make bench` gives
+    assert bench.main(["--steps", str(steps), "--reps", "1", "--np", "1", "--runs-dir", "runs"] + sets(COARSE)) == 0
+    out = tmp_path / "runs" / "bench" / "latest"
     data = json.loads((out / "bench.json").read_text())
     assert (out / "report.md").exists()
     assert data["machine"]["nproc"] >= 1 and data["lammps_version"].startswith("LAMMPS")

@@ -7,8 +7,9 @@
      the paper's eqs. 5-6: after liquid touches the cold surface of a column (substrate or
      earlier solid, types "cold"), the front in that column rises as s(t) = sqrt(2 K t) above
      where the contact was made, and every liquid particle whose centre it passes becomes
-     solid (the paper's jumps).  Columns are B wide (x in 2D, x-y in 3D); contact means a
-     liquid particle within C above the column's cold top.  A column without liquid ends its
+     solid (the paper's jumps).  Columns are B wide (x in 2D, x-y in 3D); contact means the
+     column's lowest liquid particle within C above the cold top of the column or of a
+     neighbouring column (liquid resting on a neighbour's solid over a gap touches it too).  A column without liquid ends its
      front, so a later droplet starts a new one on the solid it finds.  In dimensional form
      eq. 6 is s^2 = 2 Ja (k_s/k_l) alpha_l t, i.e. K = k_s (T_f - T_s) / (rho h_fs).
    mode enthalpy Tm L
@@ -240,7 +241,17 @@ void FixSPHCapture::front_step(std::vector<int> &hit)
       front[c] = -BIG;
       continue;
     }
-    if (!active[c] && top[c] > -BIG && lmin[c] - top[c] <= contact) {
+    // contact: the column's lowest liquid within `contact` of the cold top of this column or of
+    // a neighbouring one (liquid resting on a neighbour's solid, over a gap, touches it too)
+    const int cx = static_cast<int>(c) % nbx, cy = static_cast<int>(c) / nbx;
+    double near_top = -BIG;
+    for (int oy = (nby > 1 ? -1 : 0); oy <= (nby > 1 ? 1 : 0); oy++)
+      for (int ox = -1; ox <= 1; ox++) {
+        const int x_ = cx + ox, y_ = cy + oy;
+        if (x_ < 0 || x_ >= nbx || y_ < 0 || y_ >= nby) continue;
+        near_top = std::max(near_top, top[static_cast<size_t>(y_) * nbx + x_]);
+      }
+    if (!active[c] && top[c] > -BIG && lmin[c] - near_top <= contact) {
       active[c] = 1;
       y0[c] = top[c];
       t0[c] = t;

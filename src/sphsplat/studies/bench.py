@@ -188,10 +188,11 @@ def _mb(kb: int | None) -> float | None:
 
 def run_repetition(run_dir: Path, np_: int, steps: int) -> dict:
     """Run one prepared folder through the wrapper; its timing, memory and how it ended."""
+    run_dir = run_dir.resolve()
     cmd, env = binary_command(np_)
     t0 = time.perf_counter()
     proc = subprocess.run([sys.executable, "-S", "-c", WRAPPER, str(run_dir), runner.FILES["screen"], *cmd],
-                          cwd=run_dir, env=env, capture_output=True, text=True)
+                          env=env, capture_output=True, text=True)
     wall = time.perf_counter() - t0
     try:
         child = json.loads(proc.stdout.strip().splitlines()[-1])
@@ -460,7 +461,8 @@ def main(argv: list[str] | None = None) -> int:
     scene = Path(args.case).stem + (f" ({', '.join(args.overrides)})" if args.overrides else "")
     entries = [summarize(v, *cases[v], scene, fluid[v], n, args.steps, reps[v, n], args.reps) for v, n in keys]
     compare_to_stock(entries)
-    first_log = next(((out / r["run_dir"] / runner.FILES["log"]) for rs in reps.values() for r in rs), None)
+    logs = (out / r["run_dir"] / runner.FILES["log"] for rs in reps.values() for r in rs)
+    first_log = next((log for log in logs if log.exists()), None)
     case0, d0 = cases[DT_FROM]
     bench = {
         "created": datetime.now().isoformat(timespec="seconds"),

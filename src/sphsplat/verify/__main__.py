@@ -66,18 +66,25 @@ def main(argv: list[str] | None = None) -> int:
     out = study_dir(root, "verify")
     scratch = out / "runs"
     results = []
-    for name, (fn, levels, quick_levels) in PROBLEMS.items():
+    for name, (fn, levels, quick_levels, judged_at) in PROBLEMS.items():
         if args.only and name not in args.only:
             continue
         for level in (quick_levels if args.quick else levels):
             for r in fn(level, scratch):
-                results.append(r.as_dict())
+                d = r.as_dict()
+                # a bound stated at one resolution judges that level; the others only feed the order
+                d["judged"] = judged_at is None or level == judged_at
+                if not d["judged"]:
+                    d["passed"] = None
+                results.append(d)
+                verdict = "pass" if d["passed"] else ("FAIL" if d["judged"] else "(order only)")
                 print(f"{r.name:34s} level {r.resolution:<6g} error {r.error if r.error is None else f'{r.error:.3e}'}"
-                      f"  tol {r.tolerance:g}  {'pass' if r.passed else 'FAIL'}", flush=True)
+                      f"  tol {r.tolerance:g}  {verdict}", flush=True)
     orders = observed_orders(results)
     (out / "verify.json").write_text(json.dumps({"results": results, "orders": orders}, indent=2))
     plot(results, out / "convergence.png")
-    rows = [[r["name"], r["resolution"], r["error"], r["tolerance"], "pass" if r["passed"] else "FAIL",
+    rows = [[r["name"], r["resolution"], r["error"], r["tolerance"],
+             "pass" if r["passed"] else ("FAIL" if r["judged"] else "order only"),
              r["wall_time_s"], r["detail"]] for r in results]
     report = ["# Verification", "", markdown_table(["problem", "level", "error", "tolerance", "result",
                                                     "wall time (s)", "what"], rows), "",
@@ -87,9 +94,11 @@ def main(argv: list[str] | None = None) -> int:
                               for k, v in orders.items()]),
               "", "![convergence](convergence.png)", ""]
     (out / "report.md").write_text("\n".join(report))
-    failed = [r["name"] for r in results if not r["passed"]]
+    judged = [r for r in results if r["judged"]]
+    failed = [r["name"] for r in judged if not r["passed"]]
     print(f"verification folder: {out}")
-    print(f"within tolerance: {len(results) - len(failed)} of {len(results)}" + (f" (outside: {', '.join(failed)})" if failed else ""))
+    print(f"within tolerance: {len(judged) - len(failed)} of {len(judged)} judged results"
+          + (f" (outside: {', '.join(failed)})" if failed else ""))
     return 1 if failed else 0
 
 

@@ -439,10 +439,13 @@ def front_mode(level: int, runs_root: Path) -> list[Result]:
                     s.spacing)]
 
 
+#: name: (function, levels, quick levels, the level a tolerance is judged at (None: every level)).
+#: The issue states its bounds at a resolution: Poiseuille 2% at 40 particles across, Stefan 3%
+#: at 50 particles over the final depth; coarser levels are run for the convergence order.
 PROBLEMS = {
-    "kernel": (kernel_moments, (20,), (20,)),
-    "poiseuille": (poiseuille, (10, 20, 40), (10,)),
-    "elliptical_drop": (elliptical_drop, (10, 20, 40), (10,)),
-    "stefan": (stefan, (12, 25, 50), (12,)),
-    "front_mode": (front_mode, (12, 25, 50), (12,)),
+    "kernel": (kernel_moments, (20,), (20,), None),
+    "poiseuille": (poiseuille, (10, 20, 40), (10,), 40),
+    "elliptical_drop": (elliptical_drop, (10, 20, 40), (10,), None),
+    "stefan": (stefan, (12, 25, 50), (12,), 50),
+    "front_mode": (front_mode, (12, 25, 50), (12,), None),
 }
