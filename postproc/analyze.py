@@ -253,14 +253,17 @@ def log_metrics(log: ThermoLog, rho0: float) -> dict[str, Any]:
     ``lost_particles`` = v_nfluid of the first row - v_nfluid of the last row, less the
     particles captured into the solid in between (v_nsolid, solidifying runs);
     ``max_density_variation`` = max over rows of
-    ``max(v_rhomax / rho0 - 1, 1 - v_rhomin / rho0)``. None without rows.
+    ``max(v_rhomax / rho0 - 1, 1 - v_rhomin / rho0)`` over rows that still have fluid.
+    None without rows.
     """
     if log.n_rows == 0:
         return dict.fromkeys(("steps", "particles", "lost_particles", "max_density_variation"))
     step, atoms, nfluid = log.column("Step"), log.column("Atoms"), log.column("v_nfluid")
     # max|rho/rho0 - 1| over {rhomax, rhomin} equals max(rhomax/rho0 - 1, 1 - rhomin/rho0)
     # whenever rhomin <= rhomax, so the array metric is reused on the extremes.
-    extremes = np.concatenate([log.column("v_rhomax"), log.column("v_rhomin")])
+    # rows with no fluid left (all solid) have no fluid density: LAMMPS reduces over an empty group
+    has_fluid = nfluid > 0
+    extremes = np.concatenate([log.column("v_rhomax")[has_fluid], log.column("v_rhomin")[has_fluid]])
     lost = nfluid[0] - nfluid[-1]
     if any("v_nsolid" in r for r in log.runs):
         nsolid = log.column("v_nsolid")

@@ -82,7 +82,8 @@ def test_bench_json_schema_and_consistency(tmp_path, monkeypatch):
         assert set(bench.TIMER_SECTIONS) <= set(e["timer"])
         assert all(e["timer"][s]["avg_s"] >= 0 for s in bench.TIMER_SECTIONS)
         assert sum(e["timer"][s]["total_pct"] for s in bench.TIMER_SECTIONS) == pytest.approx(100, abs=1)
-        assert (out / rep["run_dir"] / "log.lammps").exists()
+        assert (out / rep["run_dir"] / "log.lammps").exists() and (out / rep["run_dir"] / "lammps.out").exists()
+    assert not (tmp_path / "lammps.out").exists()  # every file of a run stays in its folder
     # same particles, time step and steps for every variant; the stock support is the plugin's 2h
     assert len({(e["atoms"], e["fluid_atoms"], e["dt_s"], e["steps"], e["kernel_support_m"]) for e in entries}) == 1
     assert {e["lammps_pair_style"] for e in entries} == {"sph/wcsph", "sph/taitwater/morris", "sph/taitwater"}

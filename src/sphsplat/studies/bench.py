@@ -191,8 +191,8 @@ def run_repetition(run_dir: Path, np_: int, steps: int) -> dict:
     run_dir = run_dir.resolve()
     cmd, env = binary_command(np_)
     t0 = time.perf_counter()
-    proc = subprocess.run([sys.executable, "-S", "-c", WRAPPER, str(run_dir), runner.FILES["screen"], *cmd],
-                          env=env, capture_output=True, text=True)
+    proc = subprocess.run([sys.executable, "-S", "-c", WRAPPER, str(run_dir), str(run_dir / runner.FILES["screen"]),
+                           *cmd], env=env, capture_output=True, text=True)
     wall = time.perf_counter() - t0
     try:
         child = json.loads(proc.stdout.strip().splitlines()[-1])
@@ -359,7 +359,8 @@ def write_report(path: Path, bench: dict) -> None:
     for e in entries:
         for stock, sp in (e.get("speedup_vs_stock") or {}).items():
             ratio = e["memory_ratio_vs_stock"][stock]
-            cmp_rows.append([e["style"], stock, e["np"], sp, ratio,
+            cmp_rows.append([e["style"], stock, e["np"], None if sp is None else f"{sp:.3f}",
+                             None if ratio is None else f"{ratio:.3f}",
                              None if ratio is None else ("yes" if ratio <= MEMORY_GOAL_RATIO else "no")])
     m = bench["machine"]
     lines = [
