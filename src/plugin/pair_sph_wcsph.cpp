@@ -90,6 +90,8 @@ PairSPHWCSPH::PairSPHWCSPH(LAMMPS *lmp) : Pair(lmp)
   rhosum = nullptr;
   eps = nullptr;
   wallv = nullptr;
+  pr2 = nullptr;
+  dim = 3;
   comm_forward = 6;
   comm_reverse = 6;
   rho0 = soundspeed = conductivity = nullptr;
@@ -102,6 +104,7 @@ PairSPHWCSPH::~PairSPHWCSPH()
   memory->destroy(rhosum);
   memory->destroy(eps);
   memory->destroy(wallv);
+  memory->destroy(pr2);
   memory->destroy(isbnd);
   if (allocated) {
     memory->destroy(setflag);
@@ -126,7 +129,6 @@ PairSPHWCSPH::~PairSPHWCSPH()
 
 double PairSPHWCSPH::kernel_w(double r, double h) const
 {
-  const int dim = domain->dimension;
   if (kernel == CUBIC) {
     const double s = r / h;
     const double a = (dim == 2) ? 15.0 / (7.0 * MY_PI * h * h) : 3.0 / (2.0 * MY_PI * h * h * h);
@@ -143,7 +145,6 @@ double PairSPHWCSPH::kernel_w(double r, double h) const
 
 double PairSPHWCSPH::kernel_dwdr(double r, double h) const
 {
-  const int dim = domain->dimension;
   if (kernel == CUBIC) {
     const double s = r / h;
     const double a = (dim == 2) ? 15.0 / (7.0 * MY_PI * h * h) : 3.0 / (2.0 * MY_PI * h * h * h);
@@ -192,6 +193,8 @@ void PairSPHWCSPH::grow_work()
     memory->destroy(rhosum);
     memory->destroy(eps);
     memory->destroy(wallv);
+    memory->destroy(pr2);
+    memory->create(pr2, nmax, "pair:pr2");
     memory->create(rhosum, nmax, "pair:rhosum");
     memory->create(eps, nmax, 6, "pair:eps");
     memory->create(wallv, nmax, 4, "pair:wallv");
@@ -399,10 +402,17 @@ double PairSPHWCSPH::memory_usage()
 void PairSPHWCSPH::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
-  if (density == DENSITY_SUMMATION || visc == VISC_TENSOR || nboundary) grow_work();
+  grow_work();
   if (density == DENSITY_SUMMATION) compute_summation_density();
   if (nboundary) compute_wall_velocity();
   if (visc == VISC_TENSOR) compute_strain_rate();
+  {    // p / rho^2 once per atom (ghosts' rho is current: forward-communicated by the atom style)
+    const double *rho_ = atom->rho;
+    const int *type_ = atom->type;
+    const int nall = atom->nlocal + atom->nghost;
+    for (int k = 0; k < nall; k++)
+      pr2[k] = rho0[type_[k]] > 0.0 ? pressure(rho_[k], type_[k]) / (rho_[k] * rho_[k]) : 0.0;
+  }
 
   double **x = atom->x;
   double **f = atom->f;
@@ -429,7 +439,7 @@ void PairSPHWCSPH::compute(int eflag, int vflag)
     const double vxi = v[i][0], vyi = v[i][1], vzi = v[i][2];
     const double mi = mass[itype];
     const double rhoi = rho[i];
-    const double pi_rho2 = pressure(rhoi, itype) / (rhoi * rhoi);
+    const double pi_rho2 = pr2[i];
     const double Ri = (tensile_eps > 0.0 && pi_rho2 < 0.0) ? -tensile_eps * pi_rho2 : 0.0;
     const int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
@@ -460,7 +470,7 @@ void PairSPHWCSPH::compute(int eflag, int vflag)
         }
         continue;
       }
-      const double pj_rho2 = pressure(rhoj, jtype) / (rhoj * rhoj);
+      const double pj_rho2 = pr2[j];
       double dvx = vxi - v[j][0], dvy = vyi - v[j][1], dvz = vzi - v[j][2];
       if (wall_pair) {    // the boundary shows its extrapolated velocity
         const double *vi_ = isbnd[itype] ? wallv[i] : v[i];
@@ -664,12 +674,19 @@ void PairSPHWCSPH::init_style()
 {
   if (!atom->rho_flag || !atom->vest_flag)
     error->all(FLERR, "Pair style sph/wcsph requires atom style sph (rho, drho, vest)");
+  dim = domain->dimension;
   neighbor->add_request(this);
 }
 
 double PairSPHWCSPH::init_one(int i, int j)
 {
   if (setflag[i][j] == 0) error->all(FLERR, "All pair sph/wcsph coeffs are not set ({} {})", i, j);
+  // a boundary or frozen type named only as J (pair_coeff fluid solid ...) has the fluid's rho0 and c,
+  // so a frozen particle's pressure is that of the liquid it was
+  if (rho0[j] <= 0.0 && rho0[i] > 0.0) {
+    rho0[j] = rho0[i];
+    soundspeed[j] = soundspeed[i];
+  }
   cut[j][i] = cut[i][j];
   hsmooth[j][i] = hsmooth[i][j];
   viscosity[j][i] = viscosity[i][j];
@@ -700,6 +717,10 @@ void PairSPHWCSPH::allocate()
   memory->create(viscosity, n, n, "pair:viscosity");
   memory->create(rho0, n, "pair:rho0");
   memory->create(conductivity, n, "pair:conductivity");
-  for (int i = 0; i < n; i++) conductivity[i] = 0.0;
+  for (int i = 0; i < n; i++) {
+    conductivity[i] = 0.0;
+    rho0[i] = -1.0;    // unset: a type that is only ever the J of a pair takes its partner's (init_one)
+    soundspeed[i] = 0.0;
+  }
   memory->create(soundspeed, n, "pair:soundspeed");
 }

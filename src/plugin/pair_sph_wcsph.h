@@ -63,6 +63,8 @@ class PairSPHWCSPH : public Pair {
   double **cut, **hsmooth, **viscosity;  // per type pair: support radius, h, dynamic viscosity
 
   double pressure(double rho, int type) const;
+  int dim;                // spatial dimension, cached at init
+  double *pr2;            // per atom (local + ghost): p / rho^2 of this step
   double temperature(double e, double cv) const;
   void grow_work();
   void compute_summation_density();
