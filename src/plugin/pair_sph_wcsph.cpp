@@ -717,10 +717,10 @@ void PairSPHWCSPH::allocate()
   memory->create(viscosity, n, n, "pair:viscosity");
   memory->create(rho0, n, "pair:rho0");
   memory->create(conductivity, n, "pair:conductivity");
+  memory->create(soundspeed, n, "pair:soundspeed");
   for (int i = 0; i < n; i++) {
     conductivity[i] = 0.0;
     rho0[i] = -1.0;    // unset: a type that is only ever the J of a pair takes its partner's (init_one)
     soundspeed[i] = 0.0;
   }
-  memory->create(soundspeed, n, "pair:soundspeed");
 }
