@@ -6,7 +6,7 @@ VENV   ?= .venv
 NP     ?= $(shell nproc 2>/dev/null || echo 1)
 STAMP  := $(VENV)/.installed-$(shell cat pyproject.toml | cksum | cut -d' ' -f1)
 SPHSPLAT := $(VENV)/bin/sphsplat
-CASES  := case1 case2 case2_ra100 case3
+CASES  := case1 case2 case2_ra100 case3 case4
 
 .PHONY: venv plugin test $(CASES) study-length bench verify clean-venv
 

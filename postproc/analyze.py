@@ -250,8 +250,9 @@ def log_metrics(log: ThermoLog, rho0: float) -> dict[str, Any]:
     """steps, particles, lost_particles, max_density_variation from the thermo rows.
 
     ``steps`` = last Step; ``particles`` = Atoms of the first row;
-    ``lost_particles`` = v_nfluid of the first row - v_nfluid of the last row, less the
-    particles captured into the solid in between (v_nsolid, solidifying runs);
+    ``lost_particles`` = the deck's v_nlost of the last row (fluid inserted - fluid present -
+    captured), or for logs without it v_nfluid of the first row - v_nfluid of the last row,
+    less the particles captured into the solid in between (v_nsolid);
     ``max_density_variation`` = max over rows of
     ``max(v_rhomax / rho0 - 1, 1 - v_rhomin / rho0)`` over rows that still have fluid.
     None without rows.
@@ -264,10 +265,14 @@ def log_metrics(log: ThermoLog, rho0: float) -> dict[str, Any]:
     # rows with no fluid left (all solid) have no fluid density: LAMMPS reduces over an empty group
     has_fluid = nfluid > 0
     extremes = np.concatenate([log.column("v_rhomax")[has_fluid], log.column("v_rhomin")[has_fluid]])
-    lost = nfluid[0] - nfluid[-1]
-    if any("v_nsolid" in r for r in log.runs):
-        nsolid = log.column("v_nsolid")
-        lost -= nsolid[-1] - nsolid[0]
+    if any("v_nlost" in r for r in log.runs):
+        # the deck's own count: fluid particles inserted so far - fluid now - captured into the solid
+        lost = log.column("v_nlost")[-1]
+    else:
+        lost = nfluid[0] - nfluid[-1]
+        if any("v_nsolid" in r for r in log.runs):
+            nsolid = log.column("v_nsolid")
+            lost -= nsolid[-1] - nsolid[0]
     return {
         "steps": int(step[-1]),
         "particles": int(atoms[0]),

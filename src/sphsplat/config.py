@@ -94,6 +94,9 @@ DEFAULTS: dict[str, Any] = {
     "paper": {},
     # solidification (paper cases 3, 4, 6); absent or null: none
     "thermal": None,
+    # droplets inserted during the run (paper case 4), each like `droplet`:
+    # {center_x_m, release_s, bottom_height_m (its lowest particle above the substrate's top)}
+    "more_droplets": [],
 }
 
 #: Fields of a `thermal` section (all required unless a default is given here).
@@ -123,7 +126,7 @@ PROFILES = ("square", "sine", "triangle")
 
 
 #: Top-level fields whose content is free-form (not merged against DEFAULTS).
-FREE_FORM = ("name", "paper", "thermal")
+FREE_FORM = ("name", "paper", "thermal", "more_droplets")
 
 
 def _merge(base: dict, over: dict, path: str = "") -> dict:
@@ -299,6 +302,7 @@ def validate(case: dict) -> dict:
     _num(c, "limits.max_density_variation")
     if c["thermal"] is not None:
         c["thermal"] = validate_thermal(c["thermal"], c)
+    c["more_droplets"] = validate_more_droplets(c["more_droplets"], c)
     if not isinstance(c["paper"], dict):
         raise CaseError(f"field 'paper' = {c['paper']!r}: expected a mapping of reference values")
     return c
@@ -340,6 +344,38 @@ def validate_thermal(raw: Any, case: dict) -> dict:
     if not isinstance(t["stop_when_solid"], bool):
         raise CaseError(f"field 'thermal.stop_when_solid' = {t['stop_when_solid']!r}: expected true or false")
     return t
+
+
+def validate_more_droplets(raw: Any, case: dict) -> list[dict]:
+    if not isinstance(raw, list):
+        raise CaseError(f"field 'more_droplets' = {raw!r}: expected a list of droplets")
+    out, last = [], 0.0
+    R, W = case["droplet"]["radius_m"], case["domain"]["half_width_m"]
+    for k, d in enumerate(raw):
+        where = f"more_droplets[{k}]"
+        if not isinstance(d, dict) or set(d) - {"center_x_m", "release_s", "bottom_height_m"}:
+            raise CaseError(f"field '{where}' = {d!r}: expected a mapping of center_x_m, release_s, bottom_height_m")
+        holder = {"d": {"center_x_m": d.get("center_x_m", 0.0), "release_s": d.get("release_s"),
+                        "bottom_height_m": d.get("bottom_height_m")}}
+        _num(holder, "d.center_x_m", positive=False)
+        _num(holder, "d.release_s")
+        _num(holder, "d.bottom_height_m")
+        e = holder["d"]
+        if e["release_s"] < last:
+            raise CaseError(f"field '{where}.release_s' = {e['release_s']!r}: expected at least the previous "
+                            f"droplet's release ({last!r} s)")
+        if e["release_s"] >= case["time"]["end_s"]:
+            raise CaseError(f"field '{where}.release_s' = {e['release_s']!r}: expected before time.end_s "
+                            f"({case['time']['end_s']!r})")
+        if abs(e["center_x_m"]) + 1.5 * R > W:
+            raise CaseError(f"field '{where}.center_x_m' = {e['center_x_m']!r}: expected within domain.half_width_m "
+                            f"less 1.5 radii ({W - 1.5 * R:g} m)")
+        if e["bottom_height_m"] + 2 * R + 2 * case["resolution"]["spacing_m"] > case["domain"]["height_m"]:
+            raise CaseError(f"field '{where}.bottom_height_m' = {e['bottom_height_m']!r}: the droplet does not fit "
+                            f"under domain.height_m ({case['domain']['height_m']!r})")
+        last = e["release_s"]
+        out.append(e)
+    return out
 
 
 def set_override(raw: dict, assignment: str) -> None:

@@ -210,6 +210,26 @@ def build_scene(case: dict, derived: dict) -> Scene:
     return Scene(pos, types, vel, surf, center, box, info, esph=esph, cv=cv)
 
 
+def later_droplet(case: dict, derived: dict, spec: dict, top: float, box) -> Scene:
+    """A droplet inserted during the run: its lowest particle `bottom_height_m` above the
+    substrate's highest point, falling at the impact speed, molten."""
+    types_of = type_map(case)
+    drop, dtypes = droplet_particles(case, np.zeros(3), types_of)
+    center = np.array([spec["center_x_m"], top + spec["bottom_height_m"] - drop[:, 1].min(), 0.0])
+    drop += center[:2]
+    n = len(drop)
+    pos = np.column_stack([drop, np.zeros(n)])
+    vel = np.zeros_like(pos)
+    vel[:, 1] = -derived["impact_velocity_m_s"]
+    th = case.get("thermal")
+    esph = cv = None
+    if th:
+        cv = np.full(n, th["cp_J_kgK"])
+        esph = np.full(n, th["cp_J_kgK"] * th["T_initial_K"] + th["latent_J_kg"])
+    info = {"droplet_particles": n, "droplet_center_m": center.tolist()}
+    return Scene(pos, dtypes, vel, np.zeros((2, 2)), center, box, info, esph=esph, cv=cv)
+
+
 def write_data(scene: Scene, path: Path, rho0: float, masses: dict[int, float], ntypes: int) -> None:
     """LAMMPS data file for atom_style sph (columns: id type rho esph cv x y z)."""
     n = len(scene.types)

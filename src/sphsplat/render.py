@@ -127,7 +127,7 @@ def interaction_table(case: dict, derived: dict, types: dict[str, int], thermal:
 def context(case: dict, derived: dict, scene_info: dict, types: dict[str, int], files: dict[str, str],
             case_file: str, plugin_library: Path | None = None, *, boundary: str | None = None,
             body_force: tuple[float, tuple[float, float, float]] | None = None,
-            thermal: dict | None = None) -> dict:
+            thermal: dict | None = None, stages: list[dict] | None = None) -> dict:
     """Everything the deck template reads.  ``boundary`` (LAMMPS boundary flags) and
     ``body_force`` (magnitude, unit vector) default to a droplet scene's: fixed walls,
     gravity along -y.  ``thermal`` (a solidifying scene): mode, T_melt_K, latent_J_kg,
@@ -146,6 +146,7 @@ def context(case: dict, derived: dict, scene_info: dict, types: dict[str, int], 
         "body_force": body_force or (case["gravity_m_s2"], (0.0, -1.0, 0.0)),
         "plugin_path": str(plugin_library) if plugin_library else None,
         "thermal": thermal,
+        "stages": stages or [{"upto": derived["steps"], "insert": None}],
         "neighbor_skin": 0.5 * case["resolution"]["spacing_m"],
         "thermo_every": thermo_every,
         "watch_every": 10,

@@ -70,11 +70,13 @@ def prepare(case: dict, case_file: str, run_dir: Path) -> dict:
     masses[types["substrate"]] = (case["fluid"]["density_kg_m3"]
                                   * derived["wall"]["particle_spacing_m"] ** case["dimension"])
     geometry.write_data(scene, run_dir / FILES["data"], case["fluid"]["density_kg_m3"], masses, len(types))
+    stages, droplets = insertion_stages(case, derived, scene, types, masses, run_dir)
     lib = None
     if case["sph"]["style"] == "wcsph":
         from . import plugin
         lib = plugin.build()
-    ctx = render.context(case, derived, scene.info, types, FILES, case_file, lib, thermal=derived["thermal"])
+    ctx = render.context(case, derived, scene.info, types, FILES, case_file, lib, thermal=derived["thermal"],
+                         stages=stages)
     (run_dir / FILES["deck"]).write_text(render.render_deck(ctx))
     resolved = {
         **case,
@@ -95,8 +97,42 @@ def prepare(case: dict, case_file: str, run_dir: Path) -> dict:
         "output": {"dump_every_steps": derived["dump_every_steps"], "snapshot_ms": case["time"]["snapshot_ms"]},
         "thermal": derived["thermal"],
     }
+    if droplets:
+        resolved["droplets"] = droplets
     (run_dir / "case.json").write_text(json.dumps(resolved, indent=2))
     return resolved
+
+
+def insertion_stages(case: dict, derived: dict, scene, types: dict, masses: dict, run_dir: Path):
+    """The deck's run stages: one per droplet inserted during the run (its data file written
+    here), and the atom-id ranges of every droplet (LAMMPS's read_data add append numbers new
+    atoms after the largest id present)."""
+    dt, steps = derived["dt_s"], derived["steps"]
+    n1 = scene.info["droplet_particles"]
+    if not case["more_droplets"]:
+        return [{"upto": steps, "insert": None}], []
+    droplets = [{"id": 1, "center_m": scene.info["droplet_center_m"], "release_time_s": 0.0,
+                 "first_atom_id": 1, "last_atom_id": n1}]
+    stages, n_atoms, n_fluid = [], len(scene.types), n1
+    top = scene.info["substrate_top_m"]
+    for k, spec in enumerate(case["more_droplets"], start=2):
+        drop = geometry.later_droplet(case, derived, spec, top, scene.box)
+        name = f"droplet_{k}.data"
+        geometry.write_data(drop, run_dir / name, case["fluid"]["density_kg_m3"], masses, len(types))
+        n = len(drop.types)
+        release_step = max(1, int(round(spec["release_s"] / dt)))
+        stages.append({"upto": release_step, "insert": None})
+        n_fluid += n
+        stages[-1]["insert_after"] = {"file": name, "group": f"droplet{k}", "nfluid0": n_fluid}
+        droplets.append({"id": k, "center_m": drop.info["droplet_center_m"], "release_time_s": release_step * dt,
+                         "first_atom_id": n_atoms + 1, "last_atom_id": n_atoms + n})
+        n_atoms += n
+    stages.append({"upto": steps, "insert": None})
+    # the insertion after stage k happens before stage k+1 runs
+    out = []
+    for i, st in enumerate(stages):
+        out.append({"upto": st["upto"], "insert": stages[i - 1].get("insert_after") if i else None})
+    return out, droplets
 
 
 def lammps_command(np_: int, deck: str = FILES["deck"]) -> list[str]:
