@@ -7,6 +7,7 @@ import sys
 import pytest
 
 from sphsplat import cli
+from sphsplat.postproc.logs import read_thermo
 
 pytestmark = pytest.mark.lammps
 
@@ -70,3 +71,29 @@ def test_stock_baseline_runs(tmp_path, case_path):
     assert "sph/taitwater/morris" in (d / "deck.lmp").read_text()
     assert "plugin" not in (d / "deck.lmp").read_text().split("# ---- interactions")[1].split("neighbor")[0]
     assert rc == 0 and m["status"] == "ok" and m["lost_particles"] == 0
+
+
+def test_case3_coarse_solidifies_without_losing_particles(tmp_path, case_path):
+    rc = cli.main(["run", str(case_path("case3")), "--np", "1", "--runs-dir", str(tmp_path)]
+                  + sets(["resolution.spacing_m=1.0e-4", "time.end_s=0.012", "time.output_every_s=1.0e-3"]))
+    assert rc == 0
+    d, m = latest(tmp_path, "case3")
+    assert m["status"] == "ok" and m["lost_particles"] == 0 and m["penetrated"] == 0
+    # the front (eq. 6, s = sqrt(2 K t)) passes the first layer at 1 spacing above the substrate
+    # after (1e-4 m)^2 / (2 K) = 4.3 ms: solid exists by 12 ms, but only a small share
+    frac = dict((round(t), f) for t, f in m["solid_fraction"])
+    assert frac[0] == 0.0 and 0.0 < m["solid_fraction"][-1][1] < 0.5
+    assert (d / "front_height.png").exists()
+
+
+def test_droplet_inserted_during_the_run(tmp_path, case_path):
+    extra = ["resolution.spacing_m=1.0e-4", "time.end_s=0.012", "time.output_every_s=1.0e-3",
+             "more_droplets=[{center_x_m: 2.0e-3, release_s: 0.005, bottom_height_m: 8.0e-4}]"]
+    rc = cli.main(["run", str(case_path("case4")), "--np", "2", "--runs-dir", str(tmp_path)] + sets(extra))
+    assert rc == 0
+    d, m = latest(tmp_path, "case4")
+    case = json.loads((d / "case.json").read_text())
+    n1, n2 = (dd["last_atom_id"] - dd["first_atom_id"] + 1 for dd in case["droplets"])
+    atoms = read_thermo(d / "log.lammps").column("Atoms")
+    assert atoms[-1] == atoms[0] + n2  # the second droplet is in, and nothing was lost
+    assert m["status"] == "ok" and m["lost_particles"] == 0 and m["mass_error"] == 0.0

@@ -24,7 +24,7 @@ def test_case1_deck_is_smooth_without_thermal_or_capture(case_path, tmp_path):
     deck, res, run_dir = render(case_path, tmp_path, "case1")
     cmds = "\n".join(commands(deck))
     assert "rough" not in cmds
-    assert not re.search(r"heatconduction|fix\s+\S+\s+\S+\s+(capture|solidify|front|enthalpy)|temperature", cmds)
+    assert not re.search(r"heatconduction|sph/capture|sph/stationary|latent|frozen|temperature", cmds)
     assert "group           oxide type 2" in cmds
     assert "plugin          load" in cmds and "sph/wcsph" in cmds
     assert (run_dir / "particles.data").exists() and (run_dir / "case.json").exists()
@@ -75,3 +75,40 @@ def test_run_folders_are_never_replaced(tmp_path):
     runner.point_latest(a)
     runner.point_latest(b)
     assert (tmp_path / "x" / "latest").resolve() == b.resolve()
+
+
+def test_case3_deck_has_capture_and_frozen_solid(case_path, tmp_path):
+    deck, res, _ = render(case_path, tmp_path, "case3")
+    cmds = "\n".join(commands(deck))
+    assert re.search(r"fix\s+capture all sph/capture front \S+ liquid 1 solid 3", cmds)
+    assert " boundary 2 frozen 3" in cmds and "group           frozen type 3" in cmds
+    assert "fix             solidified all halt" in cmds
+    assert res["types"] == {"liquid": 1, "substrate": 2, "solid": 3}
+    # eq. 6 in dimensional form: K = k_s (T_f - T_s) / (rho h_fs)
+    t = res["thermal"]
+    assert t["front_K_m2_s"] == pytest.approx(60 * (505.1 - 497) / (6980 * 59200), rel=1e-12)
+
+
+def test_case3_enthalpy_deck_conducts(case_path, tmp_path):
+    deck, _, _ = render(case_path, tmp_path, "case3", "thermal.mode=enthalpy")
+    cmds = "\n".join(commands(deck))
+    assert "sph/capture enthalpy 505.1 59200" in cmds and "fix             conduct frozen sph/stationary" in cmds
+    assert "latent 59200" in cmds  # the pair style's enthalpy model
+    assert re.search(r"pair_coeff\s+1 1 sph/wcsph .* 30(\.0)?$", cmds, re.M)  # k_liquid as 7th argument
+
+
+def test_case4_deck_inserts_droplets_in_stages(case_path, tmp_path):
+    deck, res, run_dir = render(case_path, tmp_path, "case4")
+    cmds = commands(deck)
+    inserts = [l for l in cmds if l.startswith("read_data") and "add append" in l]
+    runs = [l for l in cmds if l.startswith("run ")]
+    # droplets 4 and 5 arrive together: one stage inserts both
+    assert len(inserts) == 4 and len(runs) == 4 and all(l.endswith("upto") for l in runs)
+    assert [d["id"] for d in res["droplets"]] == [1, 2, 3, 4, 5]
+    assert res["droplets"][3]["release_time_s"] == pytest.approx(0.42, abs=res["dt_s"])
+    for k in range(2, 6):
+        assert (run_dir / f"droplet_{k}.data").exists()
+    # ids: LAMMPS numbers appended atoms after the largest id present
+    ends = [d["last_atom_id"] for d in res["droplets"]]
+    assert res["droplets"][1]["first_atom_id"] == res["scene"]["droplet_particles"] + res["scene"]["substrate_particles"] + 1
+    assert all(res["droplets"][k + 1]["first_atom_id"] == ends[k] + 1 for k in range(1, 4))

@@ -110,10 +110,10 @@ def insertion_stages(case: dict, derived: dict, scene, types: dict, masses: dict
     dt, steps = derived["dt_s"], derived["steps"]
     n1 = scene.info["droplet_particles"]
     if not case["more_droplets"]:
-        return [{"upto": steps, "insert": None}], []
+        return [{"upto": steps, "insert": []}], []
     droplets = [{"id": 1, "center_m": scene.info["droplet_center_m"], "release_time_s": 0.0,
                  "first_atom_id": 1, "last_atom_id": n1}]
-    stages, n_atoms, n_fluid = [], len(scene.types), n1
+    stages, n_atoms, n_fluid = [], len(scene.types), n1  # stage: run up to `upto`, then insert
     top = scene.info["substrate_top_m"]
     for k, spec in enumerate(case["more_droplets"], start=2):
         drop = geometry.later_droplet(case, derived, spec, top, scene.box)
@@ -121,18 +121,17 @@ def insertion_stages(case: dict, derived: dict, scene, types: dict, masses: dict
         geometry.write_data(drop, run_dir / name, case["fluid"]["density_kg_m3"], masses, len(types))
         n = len(drop.types)
         release_step = max(1, int(round(spec["release_s"] / dt)))
-        stages.append({"upto": release_step, "insert": None})
+        if not stages or stages[-1]["upto"] != release_step:  # droplets released together share a stage
+            stages.append({"upto": release_step, "after": []})
         n_fluid += n
-        stages[-1]["insert_after"] = {"file": name, "group": f"droplet{k}", "nfluid0": n_fluid}
+        stages[-1]["after"].append({"file": name, "group": f"droplet{k}", "nfluid0": n_fluid})
         droplets.append({"id": k, "center_m": drop.info["droplet_center_m"], "release_time_s": release_step * dt,
                          "first_atom_id": n_atoms + 1, "last_atom_id": n_atoms + n})
         n_atoms += n
-    stages.append({"upto": steps, "insert": None})
-    # the insertion after stage k happens before stage k+1 runs
-    out = []
-    for i, st in enumerate(stages):
-        out.append({"upto": st["upto"], "insert": stages[i - 1].get("insert_after") if i else None})
-    return out, droplets
+    stages.append({"upto": steps, "after": []})
+    # the deck inserts a stage's droplets before running the next stage
+    return ([{"upto": st["upto"], "insert": stages[i - 1]["after"] if i else []} for i, st in enumerate(stages)],
+            droplets)
 
 
 def lammps_command(np_: int, deck: str = FILES["deck"]) -> list[str]:
