@@ -9,12 +9,9 @@ writes runs/study-length/<timestamp>/ (and latest) with length.json and report.m
 
 from __future__ import annotations
 
-import argparse
-import os
 from pathlib import Path
 
-from ..render import REPO_ROOT
-from .common import markdown_table, run_variant, study_dir, write_json
+from .common import markdown_table, run_variant, study_args, study_dir, write_json
 
 PAPER_MM = 2.91
 # a free-slip splat outruns the default substrate: give it room
@@ -22,12 +19,7 @@ FREE_SLIP_DOMAIN = ["domain.half_width_m=2.0e-2"]
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--np", type=int, default=os.cpu_count() or 1)
-    ap.add_argument("--runs-dir", default="runs")
-    ap.add_argument("--set", dest="overrides", action="append", default=[])
-    ap.add_argument("--case", default=str(REPO_ROOT / "inputs" / "case1.yaml"))
-    args = ap.parse_args(argv)
+    args = study_args(__doc__.splitlines()[0], "case1.yaml", argv)
     root = Path(args.runs_dir)
     out = study_dir(root, "study-length")
     entries = []

@@ -14,13 +14,10 @@ solidification.json and report.md.
 
 from __future__ import annotations
 
-import argparse
-import os
 from pathlib import Path
 
 from .. import config
-from ..render import REPO_ROOT
-from .common import markdown_table, run_variant, study_dir, write_json
+from .common import markdown_table, run_variant, study_args, study_dir, write_json
 
 
 def variants(case_file: str) -> list[tuple[str, list[str]]]:
@@ -36,12 +33,7 @@ def variants(case_file: str) -> list[tuple[str, list[str]]]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--np", type=int, default=os.cpu_count() or 1)
-    ap.add_argument("--runs-dir", default="runs")
-    ap.add_argument("--set", dest="overrides", action="append", default=[])
-    ap.add_argument("--case", default=str(REPO_ROOT / "inputs" / "case3.yaml"))
-    args = ap.parse_args(argv)
+    args = study_args(__doc__.splitlines()[0], "case3.yaml", argv)
     root = Path(args.runs_dir)
     out = study_dir(root, "study-solidification")
     entries = []
