@@ -14,7 +14,9 @@ numbers:
   Fr: 0.2
   reference_length: R
 resolution:
-  spacing_m: 5.0e-5
+  # 100 um (the paper: 50 um): 0.9 s of physical time takes 4 minutes on one core at 100 um; at
+  # 50 um a run needs more than 30 minutes on 2 cores (--set resolution.spacing_m=5.0e-5)
+  spacing_m: 1.0e-4
   smoothing_length_over_spacing: 1.3  # the paper uses 1.0 (8 neighbours in 2D): unstable, see README
 wall:
   slip: no-slip
