@@ -46,7 +46,7 @@ more_droplets:
   - {center_x_m: 4.0e-3, release_s: 0.420, bottom_height_m: 8.0e-4}
   - {center_x_m: -4.0e-3, release_s: 0.420, bottom_height_m: 8.0e-4}
 time:
-  end_s: 0.900
+  end_s: 1.200
   output_every_s: 1.0e-3
   snapshot_ms: [120, 180, 270, 320, 420, 600, 860]
 paper:
