@@ -40,7 +40,7 @@ bench: plugin
 
 # Case 3's solidification time against Ja, Pr and ks/kl (coarse, 100 um: ~8 min on 2 cores)
 study-solidification: plugin
-	$(VENV)/bin/python -m sphsplat.studies.solidification --np $(NP) --set resolution.spacing_m=1.0e-4
+	$(VENV)/bin/python -m sphsplat.studies.solidification --np $(NP) --set resolution.spacing_m=1.0e-4 --set time.end_s=0.6
 
 # verification against exact solutions: runs/verify/<timestamp>/{verify.json,report.md}
 verify: plugin
