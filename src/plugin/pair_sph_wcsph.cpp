@@ -203,35 +203,43 @@ void PairSPHWCSPH::grow_work()
 
 /* eq. 7: rho_i = sum_j m_j W_ij including i itself; boundary particles take no part */
 
-void PairSPHWCSPH::compute_summation_density()
+template <class F> void PairSPHWCSPH::each_pair(F &&f)
 {
   double **x = atom->x;
-  double *rho = atom->rho;
-  double *mass = atom->mass;
-  int *type = atom->type;
-  const int nlocal = atom->nlocal;
-  const int nall = nlocal + atom->nghost;
-  const int newton_pair = force->newton_pair;
-  for (int i = 0; i < nall; i++) rhosum[i] = 0.0;
-
+  const int *type = atom->type;
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
     const int itype = type[i];
-    if (isbnd[itype]) continue;
-    rhosum[i] += mass[itype] * kernel_w(0.0, hsmooth[itype][itype]);
     const int *jlist = list->firstneigh[i];
     for (int jj = 0; jj < list->numneigh[i]; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
       const int jtype = type[j];
-      if (isbnd[jtype]) continue;
       const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
       const double rsq = dx * dx + dy * dy + dz * dz;
-      if (rsq >= cutsq[itype][jtype]) continue;
-      const double w = kernel_w(sqrt(rsq), hsmooth[itype][jtype]);
-      rhosum[i] += mass[jtype] * w;
-      if (newton_pair || j < nlocal) rhosum[j] += mass[itype] * w;
+      if (rsq < cutsq[itype][jtype]) f(i, j, itype, jtype, dx, dy, dz, rsq);
     }
   }
+}
+
+void PairSPHWCSPH::compute_summation_density()
+{
+  double *rho = atom->rho;
+  const double *mass = atom->mass;
+  const int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const int newton_pair = force->newton_pair;
+  for (int i = 0; i < nall; i++) rhosum[i] = 0.0;
+  for (int ii = 0; ii < list->inum; ii++) {    // each particle's own contribution
+    const int i = list->ilist[ii];
+    if (!isbnd[type[i]]) rhosum[i] += mass[type[i]] * kernel_w(0.0, hsmooth[type[i]][type[i]]);
+  }
+  each_pair([&](int i, int j, int itype, int jtype, double, double, double, double rsq) {
+    if (isbnd[itype] || isbnd[jtype]) return;
+    const double w = kernel_w(sqrt(rsq), hsmooth[itype][jtype]);
+    rhosum[i] += mass[jtype] * w;
+    if (newton_pair || j < nlocal) rhosum[j] += mass[itype] * w;
+  });
   commflag = COMM_RHO;
   if (newton_pair) comm->reverse_comm(this, 1);
   for (int ii = 0; ii < list->inum; ii++) {
@@ -245,47 +253,30 @@ void PairSPHWCSPH::compute_summation_density()
 
 void PairSPHWCSPH::compute_strain_rate()
 {
-  double **x = atom->x;
   double **v = atom->vest;
-  double *rho = atom->rho;
-  double *mass = atom->mass;
-  int *type = atom->type;
+  const double *rho = atom->rho;
+  const double *mass = atom->mass;
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
   const int newton_pair = force->newton_pair;
   for (int i = 0; i < nall; i++)
     for (int k = 0; k < 6; k++) eps[i][k] = 0.0;
-
-  for (int ii = 0; ii < list->inum; ii++) {
-    const int i = list->ilist[ii];
-    const int itype = type[i];
-    const int *jlist = list->firstneigh[i];
-    for (int jj = 0; jj < list->numneigh[i]; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const int jtype = type[j];
-      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
-      const double rsq = dx * dx + dy * dy + dz * dz;
-      if (rsq >= cutsq[itype][jtype] || rsq == 0.0) continue;
-      const double r = sqrt(rsq);
-      const double F = kernel_dwdr(r, hsmooth[itype][jtype]) / r;
-      const double ux = v[i][0] - v[j][0], uy = v[i][1] - v[j][1], uz = v[i][2] - v[j][2];
-      // -F [u^b x^a + u^a x^b] + 2/3 delta F (u.x): the same for i and j, times V_j or V_i
-      const double ux_ = ux * dx, uy_ = uy * dy, uz_ = uz * dz;
-      const double tr = 2.0 / 3.0 * (ux_ + uy_ + uz_);
-      double e[6];
-      e[0] = -F * (2.0 * ux_ - tr);
-      e[1] = -F * (2.0 * uy_ - tr);
-      e[2] = -F * (2.0 * uz_ - tr);
-      e[3] = -F * (uy * dx + ux * dy);
-      e[4] = -F * (uz * dx + ux * dz);
-      e[5] = -F * (uz * dy + uy * dz);
-      const double Vj = mass[jtype] / rho[j], Vi = mass[itype] / rho[i];
-      if (!isbnd[itype])
-        for (int k = 0; k < 6; k++) eps[i][k] += Vj * e[k];
-      if ((newton_pair || j < nlocal) && !isbnd[jtype])
-        for (int k = 0; k < 6; k++) eps[j][k] += Vi * e[k];
-    }
-  }
+  each_pair([&](int i, int j, int itype, int jtype, double dx, double dy, double dz, double rsq) {
+    if (rsq == 0.0) return;
+    const double r = sqrt(rsq);
+    const double F = kernel_dwdr(r, hsmooth[itype][jtype]) / r;
+    const double ux = v[i][0] - v[j][0], uy = v[i][1] - v[j][1], uz = v[i][2] - v[j][2];
+    // -F [u^b x^a + u^a x^b] + 2/3 delta F (u.x): the same for i and j, times V_j or V_i
+    const double ux_ = ux * dx, uy_ = uy * dy, uz_ = uz * dz;
+    const double tr = 2.0 / 3.0 * (ux_ + uy_ + uz_);
+    const double e[6] = {-F * (2.0 * ux_ - tr), -F * (2.0 * uy_ - tr), -F * (2.0 * uz_ - tr),
+                         -F * (uy * dx + ux * dy), -F * (uz * dx + ux * dz), -F * (uz * dy + uy * dz)};
+    const double Vj = mass[jtype] / rho[j], Vi = mass[itype] / rho[i];
+    if (!isbnd[itype])
+      for (int k = 0; k < 6; k++) eps[i][k] += Vj * e[k];
+    if ((newton_pair || j < nlocal) && !isbnd[jtype])
+      for (int k = 0; k < 6; k++) eps[j][k] += Vi * e[k];
+  });
   commflag = COMM_EPS;
   if (newton_pair) comm->reverse_comm(this, 6);
   comm->forward_comm(this, 6);
@@ -295,36 +286,21 @@ void PairSPHWCSPH::compute_strain_rate()
 
 void PairSPHWCSPH::compute_wall_velocity()
 {
-  double **x = atom->x;
   double **v = atom->vest;
-  int *type = atom->type;
+  const int *type = atom->type;
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
   const int newton_pair = force->newton_pair;
   for (int i = 0; i < nall; i++)
     for (int k = 0; k < 4; k++) wallv[i][k] = 0.0;
-
-  for (int ii = 0; ii < list->inum; ii++) {
-    const int i = list->ilist[ii];
-    const int itype = type[i];
-    const int *jlist = list->firstneigh[i];
-    for (int jj = 0; jj < list->numneigh[i]; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const int jtype = type[j];
-      if ((isbnd[itype] != 0) == (isbnd[jtype] != 0)) continue;
-      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
-      const double rsq = dx * dx + dy * dy + dz * dz;
-      if (rsq >= cutsq[itype][jtype]) continue;
-      const double w = kernel_w(sqrt(rsq), hsmooth[itype][jtype]);
-      const int b = isbnd[itype] ? i : j, f = (b == i) ? j : i;
-      if (b == i || newton_pair || j < nlocal) {
-        wallv[b][0] += v[f][0] * w;
-        wallv[b][1] += v[f][1] * w;
-        wallv[b][2] += v[f][2] * w;
-        wallv[b][3] += w;
-      }
-    }
-  }
+  each_pair([&](int i, int j, int itype, int jtype, double, double, double, double rsq) {
+    if ((isbnd[itype] != 0) == (isbnd[jtype] != 0)) return;
+    const int b = isbnd[itype] ? i : j, f = (b == i) ? j : i;
+    if (!(b == i || newton_pair || j < nlocal)) return;
+    const double w = kernel_w(sqrt(rsq), hsmooth[itype][jtype]);
+    for (int k = 0; k < 3; k++) wallv[b][k] += v[f][k] * w;
+    wallv[b][3] += w;
+  });
   commflag = COMM_WALLV;
   if (newton_pair) comm->reverse_comm(this, 4);
   for (int ii = 0; ii < list->inum; ii++) {

@@ -70,6 +70,8 @@ class PairSPHWCSPH : public Pair {
   void compute_summation_density();
   void compute_strain_rate();
   void compute_wall_velocity();
+  // calls f(i, j, itype, jtype, dx, dy, dz, rsq) for every listed pair within the cutoff
+  template <class F> void each_pair(F &&f);
   void allocate();
 };
 
