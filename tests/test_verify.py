@@ -92,3 +92,12 @@ def test_stefan_enthalpy_capture_converges(tmp_path):
 def test_front_mode_follows_eq6(tmp_path):
     (r,) = problems.front_mode(12, tmp_path)
     assert r.passed, r.detail  # within one particle spacing at every output time
+
+
+def test_hydrostatic_column_converges(tmp_path):
+    """Pressure against rho0 g (y_s - y): the L2 error falls with resolution (measured 3.3%,
+    1.8%, 1.2% at 10, 20, 40 particles; `make verify` judges 2% at 40), the liquid at rest."""
+    r10 = problems.hydrostatic(10, tmp_path)[0]
+    r20 = problems.hydrostatic(20, tmp_path)[0]
+    assert r10.error is not None and r20.error is not None and r20.error < r10.error
+    assert r20.passed, r20.detail  # within 2% and at rest already at 20

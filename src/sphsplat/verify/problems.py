@@ -439,6 +439,61 @@ def front_mode(level: int, runs_root: Path) -> list[Result]:
                     s.spacing)]
 
 
+# ---------------------------------------------------------------------------------------------
+# Hydrostatic column: a periodic layer of liquid at rest on a no-slip floor under gravity
+# ---------------------------------------------------------------------------------------------
+
+HYD_H, HYD_RHO, HYD_G, HYD_NU = 1.0e-3, 1000.0, 9.81, 1.0e-4
+HYD_TOL = 0.02  # the issue's bound on the pressure L2 error (judged at 40 particles, as Poiseuille)
+HYD_REST = 1e-2  # "particles at rest": every speed below 1% of sqrt(g H)
+HYD_T = 0.06  # s: 15 acoustic periods 4 H / c, and 6 viscous times H^2 / nu: the transient has died
+
+
+def hydrostatic(level: int, runs_root: Path) -> list[Result]:
+    """Pressure p = c^2 (rho - rho0) of every particle against rho0 g (y_s - y), y_s the free
+    surface (the top particles' height + dx/2), after the start-up transient; L2 norm
+    sqrt(sum (p - p_ex)^2 / sum p_ex^2) over the liquid, and the largest speed left."""
+    dx = HYD_H / level
+    h = 1.3 * dx
+    nx = max(8, int(math.ceil(6 * h / dx)))
+    width = nx * dx
+    fluid = lattice(np.zeros(3), np.array([width, HYD_H, 0.0]), dx, 2)
+    layers = int(math.ceil(2 * h / dx))
+    wall = np.vstack([np.column_stack([(np.arange(nx) + 0.5) * dx, np.full(nx, -(k + 0.5) * dx), np.zeros(nx)])
+                      for k in range(layers)])
+    pos = np.vstack([fluid, wall])
+    types = np.concatenate([np.ones(len(fluid), dtype=int), np.full(len(wall), 2)])
+    c = 10 * math.sqrt(2 * HYD_G * HYD_H)  # 10x the free-fall speed over the column
+    dt = min(0.25 * h / c, 0.125 * h * h / HYD_NU)
+    nout = 6
+    per = int(math.ceil(HYD_T / nout / dt))
+    dt = HYD_T / nout / per
+    s = VerifyScene(
+        name=f"verify-hydrostatic-{level}", dimension=2, spacing=dx, positions=pos, types=types,
+        velocities=np.zeros_like(pos), box=((0.0, width), (-(layers + 1) * dx, 2 * HYD_H), (-0.5 * dx, 0.5 * dx)),
+        boundary="p f p", types_of={"liquid": 1, "substrate": 2}, rho0=HYD_RHO, sound_speed=c,
+        kinematic_viscosity=HYD_NU, h=h, dt=dt, steps=nout * per, dump_every=per,
+        body_force=(HYD_G, (0.0, -1.0, 0.0)), sph=_sph("cubic", delta=0.1),
+    )
+    run_dir, info = run_scene(s, runs_root)
+    frames = list(iter_frames(run_dir / "dump.lammpstrj", dt_s=s.dt))
+    if info["status"] != "ok" or not frames or abs(frames[-1].time_s - HYD_T) > 0.5 * s.dt:
+        return [_result("hydrostatic", level, None, HYD_TOL, info["wall_time_s"], f"run {info['status']}", dx)]
+    fr = frames[-1]
+    liquid = fr.types == 1
+    y, rho = fr.pos[liquid, 1], fr.rho[liquid]
+    p = c * c * (rho - HYD_RHO)
+    y_s = float(np.max(y)) + 0.5 * dx
+    p_ex = HYD_RHO * HYD_G * (y_s - y)
+    err = float(np.sqrt(np.sum((p - p_ex) ** 2) / np.sum(p_ex ** 2)))
+    vmax = float(np.max(np.linalg.norm(fr.vel[liquid], axis=1)))
+    r = _result("hydrostatic", level, err, HYD_TOL, info["wall_time_s"],
+                f"pressure L2 error at t = {HYD_T} s; largest speed {vmax:.2e} m/s "
+                f"({vmax / math.sqrt(HYD_G * HYD_H):.1e} of sqrt(g H); at rest means below 1e-2)", dx)
+    r.passed = r.passed and vmax < HYD_REST * math.sqrt(HYD_G * HYD_H)
+    return [r]
+
+
 #: name: (function, levels, quick levels, the level a tolerance is judged at (None: every level)).
 #: The issue states its bounds at a resolution: Poiseuille 2% at 40 particles across, Stefan 3%
 #: at 50 particles over the final depth; coarser levels are run for the convergence order.
@@ -448,4 +503,5 @@ PROBLEMS = {
     "elliptical_drop": (elliptical_drop, (10, 20, 40), (10,), None),
     "stefan": (stefan, (12, 25, 50), (12,), 50),
     "front_mode": (front_mode, (12, 25, 50), (12,), None),
+    "hydrostatic": (hydrostatic, (10, 20, 40), (10,), 40),
 }
