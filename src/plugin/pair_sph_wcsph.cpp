@@ -91,6 +91,8 @@ PairSPHWCSPH::PairSPHWCSPH(LAMMPS *lmp) : Pair(lmp)
   eps = nullptr;
   wallv = nullptr;
   pr2 = nullptr;
+  invrho = nullptr;
+  kinv = kdn = nullptr;
   dim = 3;
   comm_forward = 6;
   comm_reverse = 6;
@@ -105,6 +107,7 @@ PairSPHWCSPH::~PairSPHWCSPH()
   memory->destroy(eps);
   memory->destroy(wallv);
   memory->destroy(pr2);
+  memory->destroy(invrho);
   memory->destroy(isbnd);
   if (allocated) {
     memory->destroy(setflag);
@@ -112,6 +115,8 @@ PairSPHWCSPH::~PairSPHWCSPH()
     memory->destroy(cut);
     memory->destroy(hsmooth);
     memory->destroy(viscosity);
+    memory->destroy(kinv);
+    memory->destroy(kdn);
     memory->destroy(rho0);
     memory->destroy(soundspeed);
     memory->destroy(conductivity);
@@ -170,6 +175,21 @@ double PairSPHWCSPH::temperature(double e, double c) const
   return (e - latent) / c;
 }
 
+/* (dW/dr)/r for the main loop, with per-pair constants from init_one (no divisions but 1/r
+   in the cubic spline's outer shell); equal to kernel_dwdr(r, h) / r */
+
+inline double PairSPHWCSPH::kernel_F(double r, int itype, int jtype) const
+{
+  const double q = r * kinv[itype][jtype];
+  if (kernel == CUBIC) {
+    if (q < 1.0) return kdn[itype][jtype] * kinv[itype][jtype] * (-2.0 + 1.5 * q);
+    if (q < 2.0) return -kdn[itype][jtype] * 0.5 * (2.0 - q) * (2.0 - q) / r;
+    return 0.0;
+  }
+  if (q >= 1.0) return 0.0;
+  return -kdn[itype][jtype] * kinv[itype][jtype] * (1.0 - q) * (1.0 - q);
+}
+
 double PairSPHWCSPH::pressure(double rho, int type) const
 {
   const double c2 = soundspeed[type] * soundspeed[type];
@@ -194,7 +214,9 @@ void PairSPHWCSPH::grow_work()
     memory->destroy(eps);
     memory->destroy(wallv);
     memory->destroy(pr2);
+    memory->destroy(invrho);
     memory->create(pr2, nmax, "pair:pr2");
+    memory->create(invrho, nmax, "pair:invrho");
     memory->create(rhosum, nmax, "pair:rhosum");
     memory->create(eps, nmax, 6, "pair:eps");
     memory->create(wallv, nmax, 4, "pair:wallv");
@@ -386,8 +408,10 @@ void PairSPHWCSPH::compute(int eflag, int vflag)
     const double *rho_ = atom->rho;
     const int *type_ = atom->type;
     const int nall = atom->nlocal + atom->nghost;
-    for (int k = 0; k < nall; k++)
-      pr2[k] = rho0[type_[k]] > 0.0 ? pressure(rho_[k], type_[k]) / (rho_[k] * rho_[k]) : 0.0;
+    for (int k = 0; k < nall; k++) {
+      invrho[k] = 1.0 / rho_[k];
+      pr2[k] = rho0[type_[k]] > 0.0 ? pressure(rho_[k], type_[k]) * invrho[k] * invrho[k] : 0.0;
+    }
   }
 
   double **x = atom->x;
@@ -430,7 +454,7 @@ void PairSPHWCSPH::compute(int eflag, int vflag)
 
       const double r = sqrt(rsq);
       const double h = hsmooth[itype][jtype];
-      const double F = kernel_dwdr(r, h) / r;    // grad_i W_ij = F x_ij, F < 0
+      const double F = kernel_F(r, itype, jtype);    // grad_i W_ij = F x_ij, F < 0
       const double mj = mass[jtype];
       const double rhoj = rho[j];
       const bool wall_pair = (isbnd[itype] != 0) != (isbnd[jtype] != 0);
@@ -477,7 +501,7 @@ void PairSPHWCSPH::compute(int eflag, int vflag)
       double fx = dx * fpair, fy = dy * fpair, fz = dz * fpair;
       if (visc == VISC_MORRIS) {
         // laminar viscosity (Morris): force along v_ij
-        const double fvisc = mi * mj * 2.0 * viscosity[itype][jtype] / (rhoi * rhoj) * F * rsq / (rsq + eta2);
+        const double fvisc = mi * mj * 2.0 * viscosity[itype][jtype] * invrho[i] * invrho[j] * F * rsq / (rsq + eta2);
         fx += dvx * fvisc;
         fy += dvy * fvisc;
         fz += dvz * fvisc;
@@ -502,8 +526,8 @@ void PairSPHWCSPH::compute(int eflag, int vflag)
       if (delta > 0.0 && by_continuity) {
         const double cij = 0.5 * (soundspeed[itype] + soundspeed[jtype]);
         const double psi = 2.0 * delta * h * cij * (rhoj - rhoi) * (-F);
-        di += psi * mj / rhoj;
-        dj -= psi * mi / rhoi;
+        di += psi * mj * invrho[j];
+        dj -= psi * mi * invrho[i];
       }
       drhoi += di;
 
@@ -666,6 +690,19 @@ double PairSPHWCSPH::init_one(int i, int j)
   cut[j][i] = cut[i][j];
   hsmooth[j][i] = hsmooth[i][j];
   viscosity[j][i] = viscosity[i][j];
+  const double h = hsmooth[i][j];
+  if (kernel == CUBIC) {    // dW/dr = (a_d / h) (-2 q + 1.5 q^2) or -(a_d / h) (2 - q)^2 / 2, q = r/h
+    const double a = (dim == 2) ? 15.0 / (7.0 * MY_PI * h * h) : 3.0 / (2.0 * MY_PI * h * h * h);
+    kinv[i][j] = 1.0 / h;
+    kdn[i][j] = a / h;
+  } else {                  // dW/dr = -(12 b_d / s) u (1 - u)^2, u = r/s, s = 2h
+    const double sup = 2.0 * h;
+    const double b = (dim == 2) ? 5.0 / (MY_PI * sup * sup) : 105.0 / (16.0 * MY_PI * sup * sup * sup);
+    kinv[i][j] = 1.0 / sup;
+    kdn[i][j] = 12.0 * b / sup;
+  }
+  kinv[j][i] = kinv[i][j];
+  kdn[j][i] = kdn[i][j];
   return cut[i][j];
 }
 
@@ -691,6 +728,8 @@ void PairSPHWCSPH::allocate()
   memory->create(cut, n, n, "pair:cut");
   memory->create(hsmooth, n, n, "pair:hsmooth");
   memory->create(viscosity, n, n, "pair:viscosity");
+  memory->create(kinv, n, n, "pair:kinv");
+  memory->create(kdn, n, n, "pair:kdn");
   memory->create(rho0, n, "pair:rho0");
   memory->create(conductivity, n, "pair:conductivity");
   memory->create(soundspeed, n, "pair:soundspeed");

@@ -65,6 +65,9 @@ class PairSPHWCSPH : public Pair {
   double pressure(double rho, int type) const;
   int dim;                // spatial dimension, cached at init
   double *pr2;            // per atom (local + ghost): p / rho^2 of this step
+  double *invrho;         // per atom: 1 / rho
+  double **kinv, **kdn;   // per type pair: 1/h (cubic) or 1/(2h) (Lucy), and the dW/dr prefactor
+  double kernel_F(double r, int itype, int jtype) const;   // (dW/dr) / r, from the cached constants
   double temperature(double e, double cv) const;
   void grow_work();
   void compute_summation_density();
