@@ -23,7 +23,7 @@ import MDAnalysis as mda
 import numpy as np
 
 from ..postproc.dumps import iter_frames
-from .scenes import VerifyScene, lattice, run_scene, steps_for
+from .scenes import VerifyScene, lattice, layer_over_wall, run_scene, steps_for
 
 
 @dataclass
@@ -204,20 +204,9 @@ def poiseuille_exact(y: np.ndarray, t: float, L=POIS_L, nu=POIS_NU, F=POIS_F, te
 def _poiseuille_scene(n_across: int) -> VerifyScene:
     dx = POIS_L / n_across
     h = 1.3 * dx
-    nx = max(8, int(math.ceil(3 * 2 * h / dx)))  # periodic length: > 2 cutoffs
-    width = nx * dx
-    fluid = lattice(np.array([0.0, 0.0, 0.0]), np.array([width, POIS_L, 0.0]), dx, 2)
-    layers = int(math.ceil(2 * h / dx))
-    walls = []
     # the lattice continued below 0 and above L (Morris et al.); with the boundary velocity
     # extrapolated from the fluid (sph/wcsph keyword boundary) the no-slip planes are y = 0 and L
-    for k in range(layers):
-        for y in (-(k + 0.5) * dx, POIS_L + (k + 0.5) * dx):
-            xs = (np.arange(nx) + 0.5) * dx
-            walls.append(np.column_stack([xs, np.full(nx, y), np.zeros(nx)]))
-    wall = np.vstack(walls)
-    pos = np.vstack([fluid, wall])
-    types = np.concatenate([np.ones(len(fluid), dtype=int), np.full(len(wall), 2)])
+    pos, types, width, layers = layer_over_wall(dx, h, POIS_L, top_wall=True)
     c = 10 * POIS_F * POIS_L ** 2 / (8 * POIS_NU) * 100  # Mach 1e-3 at the steady centre-line speed
     # the viscous limit 0.125 h^2 / nu binds (the acoustic one is ~100x larger); dt is shortened so
     # that every output time (all multiples of POIS_DUMP_S) falls on a dumped step
@@ -349,23 +338,16 @@ def stefan_front(t, st: float) -> np.ndarray:
 def _stefan_scene(level: int, st: float, mode: str = "enthalpy") -> VerifyScene:
     dx = STEFAN_DEPTH / level
     h = 1.3 * dx
-    nx = max(8, int(math.ceil(6 * h / dx)))
     height = 1.5 * STEFAN_DEPTH
-    width = nx * dx
-    liquid = lattice(np.zeros(3), np.array([width, height, 0.0]), dx, 2)
-    layers = int(math.ceil(2 * h / dx))
-    wall = np.vstack([np.column_stack([(np.arange(nx) + 0.5) * dx, np.full(nx, -(k + 0.5) * dx), np.zeros(nx)])
-                      for k in range(layers)])
-    pos = np.vstack([liquid, wall])
-    types = np.concatenate([np.ones(len(liquid), dtype=int), np.full(len(wall), 2)])
+    pos, types, width, layers = layer_over_wall(dx, h, height)
     latent = STEFAN_CV * STEFAN_DT / st
     alpha = STEFAN_K / (STEFAN_RHO * STEFAN_CV)
     t_end = (STEFAN_DEPTH / (2 * neumann_lambda(st))) ** 2 / alpha
     nout = 8
     steps_per_out = int(math.ceil(t_end / nout / (0.1 * h * h / alpha)))  # dt within 0.1 h^2 / alpha
     dt = t_end / nout / steps_per_out
-    esph = np.concatenate([np.full(len(liquid), STEFAN_CV * STEFAN_TM + latent),  # liquid at Tm
-                           np.full(len(wall), STEFAN_CV * (STEFAN_TM - STEFAN_DT))])  # wall held cold
+    esph = np.where(types == 1, STEFAN_CV * STEFAN_TM + latent,  # liquid at Tm
+                    STEFAN_CV * (STEFAN_TM - STEFAN_DT))  # wall held cold
     thermal = {"mode": mode, "T_melt_K": STEFAN_TM, "latent_J_kg": latent, "k_liquid_W_mK": STEFAN_K,
                "k_solid_W_mK": STEFAN_K, "k_substrate_W_mK": STEFAN_K, "substrate": "fixed",
                "T_substrate_K": STEFAN_TM - STEFAN_DT,
@@ -455,14 +437,7 @@ def hydrostatic(level: int, runs_root: Path) -> list[Result]:
     sqrt(sum (p - p_ex)^2 / sum p_ex^2) over the liquid, and the largest speed left."""
     dx = HYD_H / level
     h = 1.3 * dx
-    nx = max(8, int(math.ceil(6 * h / dx)))
-    width = nx * dx
-    fluid = lattice(np.zeros(3), np.array([width, HYD_H, 0.0]), dx, 2)
-    layers = int(math.ceil(2 * h / dx))
-    wall = np.vstack([np.column_stack([(np.arange(nx) + 0.5) * dx, np.full(nx, -(k + 0.5) * dx), np.zeros(nx)])
-                      for k in range(layers)])
-    pos = np.vstack([fluid, wall])
-    types = np.concatenate([np.ones(len(fluid), dtype=int), np.full(len(wall), 2)])
+    pos, types, width, layers = layer_over_wall(dx, h, HYD_H)
     c = 10 * math.sqrt(2 * HYD_G * HYD_H)  # 10x the free-fall speed over the column
     dt = min(0.25 * h / c, 0.125 * h * h / HYD_NU)
     nout = 6

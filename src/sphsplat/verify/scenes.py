@@ -115,5 +115,24 @@ def lattice(lo: np.ndarray, hi: np.ndarray, dx: float, dimension: int) -> np.nda
     return pts
 
 
+def layer_over_wall(dx: float, h: float, height: float, top_wall: bool = False):
+    """A periodic 2D layer of liquid (lattice, ``height`` deep, at least 6 h wide: two cutoffs
+    and more) on rows of wall particles continuing the lattice below y = 0 (and above
+    ``height`` with ``top_wall``), as deep as the kernel support.  Types: liquid 1, wall 2.
+    Returns (positions, types, width, wall layers)."""
+    nx = max(8, int(math.ceil(6 * h / dx)))
+    width = nx * dx
+    fluid = lattice(np.zeros(3), np.array([width, height, 0.0]), dx, 2)
+    layers = int(math.ceil(2 * h / dx))
+    xs = (np.arange(nx) + 0.5) * dx
+    rows = []
+    for k in range(layers):
+        for y in (-(k + 0.5) * dx,) + ((height + (k + 0.5) * dx,) if top_wall else ()):
+            rows.append(np.column_stack([xs, np.full(nx, y), np.zeros(nx)]))
+    wall = np.vstack(rows)
+    types = np.concatenate([np.ones(len(fluid), dtype=int), np.full(len(wall), 2)])
+    return np.vstack([fluid, wall]), types, width, layers
+
+
 def steps_for(t_end: float, dt: float) -> int:
     return int(math.ceil(t_end / dt - 1e-9))
