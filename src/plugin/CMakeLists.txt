@@ -10,6 +10,27 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+# The fused pair loop is written for SIMD (#pragma omp simd; no OpenMP runtime needed).
+# The plugin is built on the machine that runs it, so it may use that machine's vector
+# units; pass -DSPHSPLAT_NATIVE=OFF for a portable build.
+option(SPHSPLAT_NATIVE "compile for the building machine's CPU (-march=native)" ON)
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-fopenmp-simd HAVE_OPENMP_SIMD)
+if(HAVE_OPENMP_SIMD)
+  add_compile_options(-fopenmp-simd)
+endif()
+# sqrt need not set errno and arithmetic need not trap (nothing reads errno or installs FP
+# traps), so the loop with the cubic spline's (1 - q)_+ can be vectorised
+check_cxx_compiler_flag("-fno-math-errno -fno-trapping-math" HAVE_NO_MATH_ERRNO)
+if(HAVE_NO_MATH_ERRNO)
+  add_compile_options(-fno-math-errno -fno-trapping-math)
+endif()
+if(SPHSPLAT_NATIVE)
+  check_cxx_compiler_flag(-march=native HAVE_MARCH_NATIVE)
+  if(HAVE_MARCH_NATIVE)
+    add_compile_options(-march=native)
+  endif()
+endif()
 
 if(NOT LAMMPS_INCLUDE_DIR OR NOT EXISTS "${LAMMPS_INCLUDE_DIR}/pair.h")
   message(FATAL_ERROR "LAMMPS_INCLUDE_DIR='${LAMMPS_INCLUDE_DIR}' has no pair.h: pass the wheel's lammps/include/lammps folder")

@@ -59,6 +59,7 @@
 #include "neighbor.h"
 #include "utils.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -93,6 +94,19 @@ PairSPHWCSPH::PairSPHWCSPH(LAMMPS *lmp) : Pair(lmp)
   pr2 = nullptr;
   invrho = nullptr;
   kinv = kdn = nullptr;
+  mu2 = eta2 = dcoef = kcond = nullptr;
+  temp = nullptr;
+  fastpath = 1;
+  npairbuf = 0;
+  pj = nullptr;
+  pbuf = nullptr;
+  npackin = npackout = 0;
+  packin = packout = nullptr;
+  nsplit_i = nsplit_j = 0;
+  split_off = split_j = nullptr;
+  split_ncalls = -1;
+  split_list_ptr = nullptr;
+  split_inum = -1;
   dim = 3;
   comm_forward = 6;
   comm_reverse = 6;
@@ -108,6 +122,13 @@ PairSPHWCSPH::~PairSPHWCSPH()
   memory->destroy(wallv);
   memory->destroy(pr2);
   memory->destroy(invrho);
+  memory->destroy(temp);
+  memory->destroy(pj);
+  memory->destroy(pbuf);
+  memory->destroy(packin);
+  memory->destroy(packout);
+  memory->destroy(split_off);
+  memory->destroy(split_j);
   memory->destroy(isbnd);
   if (allocated) {
     memory->destroy(setflag);
@@ -117,6 +138,10 @@ PairSPHWCSPH::~PairSPHWCSPH()
     memory->destroy(viscosity);
     memory->destroy(kinv);
     memory->destroy(kdn);
+    memory->destroy(mu2);
+    memory->destroy(eta2);
+    memory->destroy(dcoef);
+    memory->destroy(kcond);
     memory->destroy(rho0);
     memory->destroy(soundspeed);
     memory->destroy(conductivity);
@@ -215,6 +240,8 @@ void PairSPHWCSPH::grow_work()
     memory->destroy(wallv);
     memory->destroy(pr2);
     memory->destroy(invrho);
+    memory->destroy(temp);
+    memory->create(temp, nmax, "pair:temp");
     memory->create(pr2, nmax, "pair:pr2");
     memory->create(invrho, nmax, "pair:invrho");
     memory->create(rhosum, nmax, "pair:rhosum");
@@ -394,7 +421,9 @@ void PairSPHWCSPH::unpack_reverse_comm(int n, int *list_, double *buf)
 
 double PairSPHWCSPH::memory_usage()
 {
-  return Pair::memory_usage() + (double) nmax * 11 * sizeof(double);
+  return Pair::memory_usage() + (double) nmax * 14 * sizeof(double) +
+      (double) npairbuf * (2 * sizeof(int) + PB_N * sizeof(double)) +
+      (double) (npackin + npackout) * sizeof(double) + (double) (2 * nsplit_i + nsplit_j) * sizeof(int);
 }
 
 void PairSPHWCSPH::compute(int eflag, int vflag)
@@ -404,7 +433,8 @@ void PairSPHWCSPH::compute(int eflag, int vflag)
   if (density == DENSITY_SUMMATION) compute_summation_density();
   if (nboundary) compute_wall_velocity();
   if (visc == VISC_TENSOR) compute_strain_rate();
-  {    // p / rho^2 once per atom (ghosts' rho is current: forward-communicated by the atom style)
+  {    // once per atom (ghosts' rho and esph are current: forward-communicated by the atom style):
+       // 1/rho, p/rho^2 and, with heat conduction, the temperature
     const double *rho_ = atom->rho;
     const int *type_ = atom->type;
     const int nall = atom->nlocal + atom->nghost;
@@ -412,152 +442,454 @@ void PairSPHWCSPH::compute(int eflag, int vflag)
       invrho[k] = 1.0 / rho_[k];
       pr2[k] = rho0[type_[k]] > 0.0 ? pressure(rho_[k], type_[k]) * invrho[k] * invrho[k] : 0.0;
     }
+    if (heat)
+      for (int k = 0; k < nall; k++) temp[k] = temperature(atom->esph[k], atom->cv[k]);
   }
 
-  double **x = atom->x;
+  // the fused loop for the cases' physics (Morris viscosity, continuity, optional delta-SPH,
+  // heat and boundary types), specialised at compile time; anything else, and steps that
+  // tally energy or virial, take the general loop.  Both give the same forces (tested).
+  const bool fast = fastpath && visc == VISC_MORRIS && density == DENSITY_CONTINUITY && alpha == 0.0 &&
+      tensile_eps == 0.0 && uniform_fluid();
+  if (!fast) {
+    eval_general();
+  } else if (vflag_either) {    // SPH pairs tally no energy: only a virial needs ev_tally
+    eval_fast_dispatch<1>();
+  } else {
+    eval_fast_dispatch<0>();
+  }
+
+  if (vflag_fdotr) virial_fdotr_compute();
+}
+
+/* one pair of the general loop: every option, every pair class (fluid, wall, frozen);
+   adds i's share to acc (fx, fy, fz, drho) and writes j's share; returns fpair for ev_tally */
+
+double PairSPHWCSPH::general_pair(int i, int j, int itype, int jtype, double dx, double dy, double dz,
+                                  double rsq, double *acc)
+{
   double **f = atom->f;
   double **v = atom->vest;
-  double *rho = atom->rho;
+  const double *rho = atom->rho;
   double *drho = atom->drho;
-  double *esph = atom->esph;
   double *desph = atom->desph;
-  double *cv = atom->cv;
-  double *mass = atom->mass;
-  int *type = atom->type;
+  const double *mass = atom->mass;
   const int nlocal = atom->nlocal;
   const int newton_pair = force->newton_pair;
 
-  const int inum = list->inum;
-  const int *ilist = list->ilist;
-  const int *numneigh = list->numneigh;
-  int **firstneigh = list->firstneigh;
+  const double mi = mass[itype], mj = mass[jtype];
+  const double rhoi = rho[i], rhoj = rho[j];
+  const double pi_rho2 = pr2[i], pj_rho2 = pr2[j];
+  const double r = sqrt(rsq);
+  const double h = hsmooth[itype][jtype];
+  const double F = kernel_F(r, itype, jtype);    // grad_i W_ij = F x_ij, F < 0
+  const bool wall_pair = (isbnd[itype] != 0) != (isbnd[jtype] != 0);
+  // a frozen (solidified) particle keeps its pressure and continuity with the fluid
+  const bool pressured = wall_pair && (isbnd[itype] == FROZEN || isbnd[jtype] == FROZEN);
+  if (isbnd[itype] && isbnd[jtype]) {    // boundary-boundary: conduction only
+    if (heat) {
+      const double q = kcond[itype][jtype] * (temp[i] - temp[j]) * F * invrho[i] * invrho[j];
+      desph[i] += mj * q;
+      if (newton_pair || j < nlocal) desph[j] -= mi * q;
+    }
+    return 0.0;
+  }
+  const double *vi_ = (wall_pair && isbnd[itype]) ? wallv[i] : v[i];    // a boundary shows its
+  const double *vj_ = (wall_pair && isbnd[jtype]) ? wallv[j] : v[j];    // extrapolated velocity
+  const double dvx = vi_[0] - vj_[0], dvy = vi_[1] - vj_[1], dvz = vi_[2] - vj_[2];
+  const double xv = dx * dvx + dy * dvy + dz * dvz;
+  const double eta2 = 0.01 * h * h;
 
-  for (int ii = 0; ii < inum; ii++) {
-    const int i = ilist[ii];
+  // pressure, optional artificial viscosity: force along x_ij (none from a wall)
+  double fpair = (wall_pair && !pressured) ? 0.0 : -mi * mj * (pi_rho2 + pj_rho2) * F;
+  if (tensile_eps > 0.0 && !wall_pair) {
+    const double Ri = pi_rho2 < 0.0 ? -tensile_eps * pi_rho2 : 0.0;
+    const double Rj = pj_rho2 < 0.0 ? -tensile_eps * pj_rho2 : 0.0;
+    if (Ri + Rj > 0.0) {
+      const double fr = kernel_w(r, h) / kernel_w(tensile_dp, h);
+      const double fr2 = fr * fr;
+      fpair -= mi * mj * (Ri + Rj) * fr2 * fr2 * F;
+    }
+  }
+  if (alpha > 0.0 && xv < 0.0 && !wall_pair) {
+    const double cij = 0.5 * (soundspeed[itype] + soundspeed[jtype]);
+    const double muij = h * xv / (rsq + eta2);
+    const double piij = -alpha * cij * muij / (0.5 * (rhoi + rhoj));
+    fpair -= mi * mj * piij * F;
+  }
+  double fx = dx * fpair, fy = dy * fpair, fz = dz * fpair;
+  if (visc == VISC_MORRIS) {
+    // laminar viscosity (Morris): force along v_ij
+    const double fvisc = mi * mj * 2.0 * viscosity[itype][jtype] * invrho[i] * invrho[j] * F * rsq / (rsq + eta2);
+    fx += dvx * fvisc;
+    fy += dvy * fvisc;
+    fz += dvz * fvisc;
+  } else {
+    // strain-rate tensor (paper eq. 8): m_i m_j mu (eps_i/rho_i^2 + eps_j/rho_j^2) . grad_i W
+    const double ci = invrho[i] * invrho[i], cj = invrho[j] * invrho[j];
+    double s[6];
+    for (int k = 0; k < 6; k++) s[k] = eps[i][k] * ci + eps[j][k] * cj;
+    const double pre = mi * mj * viscosity[itype][jtype] * F;
+    fx += pre * (s[0] * dx + s[3] * dy + s[4] * dz);
+    fy += pre * (s[3] * dx + s[1] * dy + s[5] * dz);
+    fz += pre * (s[4] * dx + s[5] * dy + s[2] * dz);
+  }
+
+  // continuity, and delta-SPH diffusion of density (none with summation density)
+  const bool by_continuity = (!wall_pair || pressured) && density == DENSITY_CONTINUITY;
+  double di = (by_continuity && !isbnd[itype]) ? mj * F * xv : 0.0;
+  double dj = (by_continuity && !isbnd[jtype]) ? mi * F * xv : 0.0;
+  if (delta > 0.0 && by_continuity) {
+    const double cij = 0.5 * (soundspeed[itype] + soundspeed[jtype]);
+    const double psi = 2.0 * delta * h * cij * (rhoj - rhoi) * (-F);
+    di += psi * mj * invrho[j];
+    dj -= psi * mi * invrho[i];
+  }
+  acc[0] += fx;
+  acc[1] += fy;
+  acc[2] += fz;
+  acc[3] += di;
+
+  double dej = 0.0;
+  if (heat) {
+    const double q = kcond[itype][jtype] * (temp[i] - temp[j]) * F * invrho[i] * invrho[j];
+    desph[i] += mj * q;
+    dej = -mi * q;
+  }
+  if (newton_pair || j < nlocal) {
+    f[j][0] -= fx;
+    f[j][1] -= fy;
+    f[j][2] -= fz;
+    drho[j] += dj;
+    if (heat) desph[j] += dej;
+  }
+  return fpair;
+}
+
+void PairSPHWCSPH::eval_general()
+{
+  double **x = atom->x;
+  double **f = atom->f;
+  double *drho = atom->drho;
+  const int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int newton_pair = force->newton_pair;
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
     const int itype = type[i];
     const double xi = x[i][0], yi = x[i][1], zi = x[i][2];
-    const double vxi = v[i][0], vyi = v[i][1], vzi = v[i][2];
-    const double mi = mass[itype];
-    const double rhoi = rho[i];
-    const double pi_rho2 = pr2[i];
-    const double Ri = (tensile_eps > 0.0 && pi_rho2 < 0.0) ? -tensile_eps * pi_rho2 : 0.0;
-    const int *jlist = firstneigh[i];
-    const int jnum = numneigh[i];
-    double fxi = 0.0, fyi = 0.0, fzi = 0.0, drhoi = 0.0;
-
+    const int *jlist = list->firstneigh[i];
+    const int jnum = list->numneigh[i];
+    double acc[4] = {0.0, 0.0, 0.0, 0.0};
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
       const int jtype = type[j];
       const double dx = xi - x[j][0], dy = yi - x[j][1], dz = zi - x[j][2];
       const double rsq = dx * dx + dy * dy + dz * dz;
       if (rsq >= cutsq[itype][jtype] || rsq == 0.0) continue;
+      const double fpair = general_pair(i, j, itype, jtype, dx, dy, dz, rsq, acc);
+      if (evflag) ev_tally(i, j, nlocal, newton_pair, 0.0, 0.0, fpair, dx, dy, dz);
+    }
+    f[i][0] += acc[0];
+    f[i][1] += acc[1];
+    f[i][2] += acc[2];
+    drho[i] += acc[3];
+  }
+}
 
+/* the fused loop.  For each particle i, a first pass over its neighbour list keeps the
+   fluid-fluid pairs within the support (branch-free: every entry is written, the count
+   advances only for the kept ones) and hands pairs with a boundary or frozen particle to
+   general_pair; a second pass computes the kept pairs' forces, density rates and heat in
+   one SIMD loop (the per-type-pair constants of init_one: 2 mu, 0.01 h^2, 2 delta h c, the
+   harmonic conductivity; both shells of the cubic spline in one expression; one division
+   for 1/r and 1/(r^2 + 0.01 h^2)); a third pass adds the j shares. */
+
+template <int EVFLAG> void PairSPHWCSPH::eval_fast_dispatch()
+{
+  if (kernel == CUBIC) {
+    if (dim == 2) heat ? eval_fast<CUBIC, 2, 1, EVFLAG>() : eval_fast<CUBIC, 2, 0, EVFLAG>();
+    else heat ? eval_fast<CUBIC, 3, 1, EVFLAG>() : eval_fast<CUBIC, 3, 0, EVFLAG>();
+  } else {
+    if (dim == 2) heat ? eval_fast<LUCY, 2, 1, EVFLAG>() : eval_fast<LUCY, 2, 0, EVFLAG>();
+    else heat ? eval_fast<LUCY, 3, 1, EVFLAG>() : eval_fast<LUCY, 3, 0, EVFLAG>();
+  }
+}
+
+void PairSPHWCSPH::grow_pack(int n, int in_stride, int out_stride)
+{
+  if ((size_t) n * in_stride <= npackin && (size_t) n * out_stride <= npackout) return;
+  npackin = std::max(npackin, (size_t) (n + 256) * in_stride);
+  npackout = std::max(npackout, (size_t) (n + 256) * out_stride);
+  memory->destroy(packin);
+  memory->destroy(packout);
+  memory->create(packin, (bigint) npackin, "pair:packin");
+  memory->create(packout, (bigint) npackout, "pair:packout");
+}
+
+void PairSPHWCSPH::grow_pairbuf(int n)
+{
+  if (n <= npairbuf) return;
+  npairbuf = n + 64;
+  memory->destroy(pj);
+  memory->destroy(pbuf);
+  memory->create(pj, 2 * npairbuf, "pair:pj");
+  memory->create(pbuf, PB_N * npairbuf, "pair:pbuf");
+}
+
+/* the fused loop needs one set of pair constants for all fluid types (the cases' liquid and
+   oxide share them); it takes them from the first fluid type pair */
+
+bool PairSPHWCSPH::uniform_fluid()
+{
+  const int nt = atom->ntypes;
+  // fluid types: not boundary, with coefficients of this style (under hybrid, a type the
+  // style is not set for never appears in its neighbour list)
+  auto set = [&](int a, int b) { return setflag[std::min(a, b)][std::max(a, b)] != 0; };
+  int first = 0;
+  for (int t = 1; t <= nt && !first; t++)
+    if (!isbnd[t] && set(t, t)) first = t;
+  if (!first) return false;
+  for (int a = 1; a <= nt; a++) {
+    if (isbnd[a]) continue;
+    for (int b = 1; b <= nt; b++) {
+      if (isbnd[b] || !set(a, b)) continue;
+      if (cutsq[a][b] != cutsq[first][first] || kinv[a][b] != kinv[first][first] ||
+          kdn[a][b] != kdn[first][first] || mu2[a][b] != mu2[first][first] ||
+          eta2[a][b] != eta2[first][first] || dcoef[a][b] != dcoef[first][first] ||
+          kcond[a][b] != kcond[first][first])
+        return false;
+    }
+  }
+  uf.cutsq = cutsq[first][first];
+  uf.kinv = kinv[first][first];
+  uf.kdn = kdn[first][first];
+  uf.mu2 = mu2[first][first];
+  uf.eta2 = eta2[first][first];
+  uf.dcoef = dcoef[first][first];
+  uf.kcond = kcond[first][first];
+  return true;
+}
+
+/* after every neighbour-list build: each i's neighbours split into fluid-fluid pairs (first)
+   and pairs with a boundary or frozen particle (after them), in one CSR array */
+
+void PairSPHWCSPH::split_list()
+{
+  const int *type = atom->type;
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  bigint total = 0;
+  for (int ii = 0; ii < inum; ii++) total += numneigh[ilist[ii]];
+  if (inum + 1 > nsplit_i) {
+    nsplit_i = inum + 64;
+    memory->destroy(split_off);
+    memory->create(split_off, 2 * nsplit_i, "pair:split_off");
+  }
+  if (total > nsplit_j) {
+    nsplit_j = total + total / 4 + 64;
+    memory->destroy(split_j);
+    memory->create(split_j, nsplit_j, "pair:split_j");
+  }
+  int m = 0;
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int bi = isbnd[type[i]];
+    const int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    split_off[2 * ii] = m;
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      if (!(bi | isbnd[type[j]])) split_j[m++] = j;
+    }
+    split_off[2 * ii + 1] = m;
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      if (bi | isbnd[type[j]]) split_j[m++] = j;
+    }
+  }
+  split_off[2 * inum] = m;
+  split_ncalls = neighbor->ncalls;
+  split_list_ptr = list->firstneigh;
+  split_inum = inum;
+}
+
+template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fast()
+{
+  double *drho = atom->drho;
+  double *desph = atom->desph;
+  const double *mass = atom->mass;
+  const int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const int newton_pair = force->newton_pair;
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const double *temp_ = temp;
+  if (split_ncalls != neighbor->ncalls || split_list_ptr != list->firstneigh || split_inum != inum) split_list();
+
+  // what a pair reads of j, packed into one cache line per atom (2D: x y vx vy p/rho^2 1/rho
+  // rho m; 3D: x y z vx vy vz p/rho^2 1/rho rho m), and what it adds to j (fx fy [fz] drho de)
+  constexpr int PI = (DIM == 2) ? 8 : 16, PO = (DIM == 2) ? 4 : 8;
+  constexpr int X = 0, V = DIM, P2 = 2 * DIM, IR = 2 * DIM + 1, RH = 2 * DIM + 2, M = 2 * DIM + 3;
+  constexpr int OD = DIM, OE = DIM + 1;
+  grow_pack(nall, PI, PO);
+  double *pk = packin, *po = packout;
+  {
+    const double *xx = atom->x[0], *vv = atom->vest[0], *rho = atom->rho;
+    for (int k = 0; k < nall; k++) {
+      double *q = pk + (size_t) PI * k;
+      for (int d = 0; d < DIM; d++) {
+        q[X + d] = xx[3 * k + d];
+        q[V + d] = vv[3 * k + d];
+      }
+      q[P2] = pr2[k];
+      q[IR] = invrho[k];
+      q[RH] = rho[k];
+      q[M] = mass[type[k]];
+    }
+    std::fill(po, po + (size_t) PO * nall, 0.0);
+  }
+  const double cutsq_ff = uf.cutsq, ki = uf.kinv, kdn_ = uf.kdn, mu2_ = uf.mu2, eta2_ = uf.eta2;
+  const double dc = uf.dcoef, kc = uf.kcond;
+
+  int maxneigh = 0;
+  for (int ii = 0; ii < inum; ii++) maxneigh = std::max(maxneigh, split_off[2 * ii + 1] - split_off[2 * ii]);
+  grow_pairbuf(maxneigh);
+  int *bj = pj;
+  double *bdx = pbuf + PB_DX * npairbuf, *bdy = pbuf + PB_DY * npairbuf, *bdz = pbuf + PB_DZ * npairbuf;
+  double *brsq = pbuf + PB_RSQ * npairbuf;
+  double *bfx = pbuf + PB_FX * npairbuf, *bfy = pbuf + PB_FY * npairbuf, *bfz = pbuf + PB_FZ * npairbuf;
+  double *bdr = pbuf + PB_DRHO * npairbuf, *bde = pbuf + PB_DE * npairbuf, *bfp = pbuf + PB_FPAIR * npairbuf;
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int itype = type[i];
+    const double *qi = pk + (size_t) PI * i;
+    const double xi = qi[X], yi = qi[X + 1], zi = (DIM == 3) ? qi[X + 2] : 0.0;
+    const double vxi = qi[V], vyi = qi[V + 1], vzi = (DIM == 3) ? qi[V + 2] : 0.0;
+    const double mi = qi[M], rhoi = qi[RH], pr2i = qi[P2], irhoi = qi[IR];
+    const double Ti = HEAT ? temp_[i] : 0.0;
+    const int *fj = split_j + split_off[2 * ii];
+    const int nff = split_off[2 * ii + 1] - split_off[2 * ii];
+    const int *wj = split_j + split_off[2 * ii + 1];
+    const int nw = split_off[2 * ii + 2] - split_off[2 * ii + 1];
+    double acc[4] = {0.0, 0.0, 0.0, 0.0};    // from general_pair (pairs with a boundary)
+
+    // pairs with a boundary or frozen particle: the general code
+    for (int jj = 0; jj < nw; jj++) {
+      const int j = wj[jj];
+      const int jtype = type[j];
+      const double *qj = pk + (size_t) PI * j;
+      const double dx = xi - qj[X], dy = yi - qj[X + 1];
+      const double dz = (DIM == 3) ? zi - qj[X + 2] : 0.0;
+      const double rsq = dx * dx + dy * dy + dz * dz;
+      if (rsq >= cutsq[itype][jtype] || rsq == 0.0) continue;
+      const double fp = general_pair(i, j, itype, jtype, dx, dy, dz, rsq, acc);
+      if (EVFLAG) ev_tally(i, j, nlocal, newton_pair, 0.0, 0.0, fp, dx, dy, dz);
+    }
+
+    // pass 1: keep the fluid-fluid pairs within the support (branch-free compaction)
+    int n = 0;
+    for (int jj = 0; jj < nff; jj++) {
+      const int j = fj[jj];
+      const double *qj = pk + (size_t) PI * j;
+      const double dx = xi - qj[X], dy = yi - qj[X + 1];
+      const double dz = (DIM == 3) ? zi - qj[X + 2] : 0.0;
+      const double rsq = dx * dx + dy * dy + dz * dz;
+      bj[n] = j;
+      brsq[n] = rsq;
+      n += (rsq < cutsq_ff) & (rsq > 0.0);
+    }
+
+    // pass 2: the kept pairs, vectorised
+    double fxi = 0.0, fyi = 0.0, fzi = 0.0, drhoi = 0.0, dei = 0.0;
+#pragma omp simd reduction(+ : fxi, fyi, fzi, drhoi, dei)
+    for (int k = 0; k < n; k++) {
+      const int jo = PI * bj[k];    // int offsets: gathers
+      const double rsq = brsq[k];
+      const double dx = xi - pk[jo + X], dy = yi - pk[jo + X + 1];
+      const double dz = (DIM == 3) ? zi - pk[jo + X + 2] : 0.0;
+      if (EVFLAG) {
+        bdx[k] = dx;
+        bdy[k] = dy;
+        bdz[k] = dz;
+      }
       const double r = sqrt(rsq);
-      const double h = hsmooth[itype][jtype];
-      const double F = kernel_F(r, itype, jtype);    // grad_i W_ij = F x_ij, F < 0
-      const double mj = mass[jtype];
-      const double rhoj = rho[j];
-      const bool wall_pair = (isbnd[itype] != 0) != (isbnd[jtype] != 0);
-      // a frozen (solidified) particle keeps its pressure and continuity with the fluid
-      const bool pressured = wall_pair && (isbnd[itype] == FROZEN || isbnd[jtype] == FROZEN);
-      if (isbnd[itype] && isbnd[jtype]) {    // boundary-boundary: conduction only
-        if (heat && conductivity[itype] > 0.0 && conductivity[jtype] > 0.0) {
-          const double ki = conductivity[itype], kj = conductivity[jtype];
-          const double q = 4.0 * ki * kj / (ki + kj) *
-              (temperature(esph[i], cv[i]) - temperature(esph[j], cv[j])) * F / (rhoi * rhoj);
-          desph[i] += mj * q;
-          if (newton_pair || j < nlocal) desph[j] -= mi * q;
-        }
-        continue;
-      }
-      const double pj_rho2 = pr2[j];
-      double dvx = vxi - v[j][0], dvy = vyi - v[j][1], dvz = vzi - v[j][2];
-      if (wall_pair) {    // the boundary shows its extrapolated velocity
-        const double *vi_ = isbnd[itype] ? wallv[i] : v[i];
-        const double *vj_ = isbnd[jtype] ? wallv[j] : v[j];
-        dvx = vi_[0] - vj_[0];
-        dvy = vi_[1] - vj_[1];
-        dvz = vi_[2] - vj_[2];
-      }
-      const double xv = dx * dvx + dy * dvy + dz * dvz;
-      const double eta2 = 0.01 * h * h;
-
-      // pressure, optional artificial viscosity: force along x_ij (none from a wall)
-      double fpair = (wall_pair && !pressured) ? 0.0 : -mi * mj * (pi_rho2 + pj_rho2) * F;
-      if (tensile_eps > 0.0 && !wall_pair) {
-        const double Rj = pj_rho2 < 0.0 ? -tensile_eps * pj_rho2 : 0.0;
-        if (Ri + Rj > 0.0) {
-          const double fr = kernel_w(r, h) / kernel_w(tensile_dp, h);
-          const double fr2 = fr * fr;
-          fpair -= mi * mj * (Ri + Rj) * fr2 * fr2 * F;
-        }
-      }
-      if (alpha > 0.0 && xv < 0.0 && !wall_pair) {
-        const double cij = 0.5 * (soundspeed[itype] + soundspeed[jtype]);
-        const double muij = h * xv / (rsq + eta2);
-        const double piij = -alpha * cij * muij / (0.5 * (rhoi + rhoj));
-        fpair -= mi * mj * piij * F;
-      }
-      double fx = dx * fpair, fy = dy * fpair, fz = dz * fpair;
-      if (visc == VISC_MORRIS) {
-        // laminar viscosity (Morris): force along v_ij
-        const double fvisc = mi * mj * 2.0 * viscosity[itype][jtype] * invrho[i] * invrho[j] * F * rsq / (rsq + eta2);
-        fx += dvx * fvisc;
-        fy += dvy * fvisc;
-        fz += dvz * fvisc;
+      const double q = r * ki;
+      const double e2 = rsq + eta2_;
+      double F, G;    // (dW/dr)/r and the Morris factor r^2 / (r^2 + 0.01 h^2)
+      if (KERNEL == CUBIC) {
+        // W = a [(2 - q)^3 - 4 (1 - q)_+^3] / 6, so dW/dr = (a/h) [2 (1 - q)_+^2 - (2 - q)^2 / 2]
+        const double d = 1.0 / (r * e2);    // gives 1/r and 1/(r^2 + 0.01 h^2)
+        const double t = 2.0 - q;
+        const double u1 = 1.0 - q;
+        const double u = u1 > 0.0 ? u1 : 0.0;
+        F = kdn_ * (2.0 * u * u - 0.5 * t * t) * e2 * d;
+        G = rsq * r * d;
       } else {
-        // strain-rate tensor (paper eq. 8): m_i m_j mu (eps_i/rho_i^2 + eps_j/rho_j^2) . grad_i W
-        const double ci = 1.0 / (rhoi * rhoi), cj = 1.0 / (rhoj * rhoj);
-        double s[6];
-        for (int k = 0; k < 6; k++) s[k] = eps[i][k] * ci + eps[j][k] * cj;
-        const double pre = mi * mj * viscosity[itype][jtype] * F;
-        fx += pre * (s[0] * dx + s[3] * dy + s[4] * dz);
-        fy += pre * (s[3] * dx + s[1] * dy + s[5] * dz);
-        fz += pre * (s[4] * dx + s[5] * dy + s[2] * dz);
+        const double t = 1.0 - q;
+        F = -kdn_ * ki * t * t;
+        G = rsq / e2;
       }
+      const double mj = pk[jo + M];
+      const double dvx = vxi - pk[jo + V], dvy = vyi - pk[jo + V + 1];
+      const double dvz = (DIM == 3) ? vzi - pk[jo + V + 2] : 0.0;
+      const double irhoj = pk[jo + IR];
+      const double mm = mi * mj;
+      const double fpair = -mm * (pr2i + pk[jo + P2]) * F;
+      const double fvisc = mm * mu2_ * irhoi * irhoj * F * G;
+      const double fx = dx * fpair + dvx * fvisc;
+      const double fy = dy * fpair + dvy * fvisc;
+      const double fz = (DIM == 3) ? dz * fpair + dvz * fvisc : 0.0;
+      const double Fxv = F * (dx * dvx + dy * dvy + dz * dvz);
+      const double psi = -dc * (pk[jo + RH] - rhoi) * F;
       fxi += fx;
       fyi += fy;
       fzi += fz;
-
-      // continuity, and delta-SPH diffusion of density (none with summation density)
-      const bool by_continuity = (!wall_pair || pressured) && density == DENSITY_CONTINUITY;
-      double di = (by_continuity && !isbnd[itype]) ? mj * F * xv : 0.0;
-      double dj = (by_continuity && !isbnd[jtype]) ? mi * F * xv : 0.0;
-      if (delta > 0.0 && by_continuity) {
-        const double cij = 0.5 * (soundspeed[itype] + soundspeed[jtype]);
-        const double psi = 2.0 * delta * h * cij * (rhoj - rhoi) * (-F);
-        di += psi * mj * invrho[j];
-        dj -= psi * mi * invrho[i];
+      drhoi += mj * (Fxv + psi * irhoj);
+      bfx[k] = fx;
+      bfy[k] = fy;
+      bfz[k] = fz;
+      bdr[k] = mi * (Fxv - psi * irhoi);
+      if (HEAT) {
+        const double qh = kc * (Ti - temp_[bj[k]]) * F * irhoi * irhoj;
+        dei += mj * qh;
+        bde[k] = -mi * qh;
       }
-      drhoi += di;
-
-      double dei = 0.0, dej = 0.0;
-      if (heat) {
-        const double ki = conductivity[itype], kj = conductivity[jtype];
-        if (ki > 0.0 && kj > 0.0) {
-          const double q = 4.0 * ki * kj / (ki + kj) * (temperature(esph[i], cv[i]) - temperature(esph[j], cv[j])) * F / (rhoi * rhoj);
-          dei = mj * q;
-          dej = -mi * q;
-          desph[i] += dei;
-        }
-      }
-
-      if (newton_pair || j < nlocal) {
-        f[j][0] -= fx;
-        f[j][1] -= fy;
-        f[j][2] -= fz;
-        drho[j] += dj;
-        desph[j] += dej;
-      }
-      if (evflag) ev_tally(i, j, nlocal, newton_pair, 0.0, 0.0, fpair, dx, dy, dz);
+      if (EVFLAG) bfp[k] = fpair;
     }
-    f[i][0] += fxi;
-    f[i][1] += fyi;
-    f[i][2] += fzi;
-    drho[i] += drhoi;
+
+    // pass 3: j's shares
+    for (int k = 0; k < n; k++) {
+      const int j = bj[k];
+      if (newton_pair || j < nlocal) {
+        double *o = po + (size_t) PO * j;
+        o[0] -= bfx[k];
+        o[1] -= bfy[k];
+        if (DIM == 3) o[2] -= bfz[k];
+        o[OD] += bdr[k];
+        if (HEAT) o[OE] += bde[k];
+      }
+      if (EVFLAG) ev_tally(i, j, nlocal, newton_pair, 0.0, 0.0, bfp[k], bdx[k], bdy[k], bdz[k]);
+    }
+    double *o = po + (size_t) PO * i;
+    o[0] += fxi + acc[0];
+    o[1] += fyi + acc[1];
+    if (DIM == 3) o[2] += fzi + acc[2];
+    o[OD] += drhoi + acc[3];
+    if (HEAT) o[OE] += dei;
   }
 
-  if (vflag_fdotr) virial_fdotr_compute();
+  double *ff = atom->f[0];
+  for (int k = 0; k < nall; k++) {
+    const double *o = po + (size_t) PO * k;
+    for (int d = 0; d < DIM; d++) ff[3 * k + d] += o[d];
+    drho[k] += o[OD];
+    if (HEAT) desph[k] += o[OE];
+  }
 }
 
 /* ----------------------------------------------------------------------
@@ -600,6 +932,8 @@ void PairSPHWCSPH::settings(int narg, char **arg)
       if (tensile_eps < 0.0 || tensile_dp <= 0.0)
         error->all(FLERR, "sph/wcsph tensile: expected eps >= 0 and dp > 0");
       iarg += 1;
+    } else if (strcmp(arg[iarg], "fastpath") == 0) {
+      fastpath = utils::logical(FLERR, arg[iarg + 1], false, lmp);
     } else if (strcmp(arg[iarg], "pfloor") == 0) {
       pfloor = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
     } else if (strcmp(arg[iarg], "boundary") == 0 || strcmp(arg[iarg], "frozen") == 0) {
@@ -703,6 +1037,11 @@ double PairSPHWCSPH::init_one(int i, int j)
   }
   kinv[j][i] = kinv[i][j];
   kdn[j][i] = kdn[i][j];
+  mu2[i][j] = mu2[j][i] = 2.0 * viscosity[i][j];
+  eta2[i][j] = eta2[j][i] = 0.01 * h * h;
+  dcoef[i][j] = dcoef[j][i] = 2.0 * delta * h * 0.5 * (soundspeed[i] + soundspeed[j]);
+  const double ki = conductivity[i], kj = conductivity[j];
+  kcond[i][j] = kcond[j][i] = (ki > 0.0 && kj > 0.0) ? 4.0 * ki * kj / (ki + kj) : 0.0;
   return cut[i][j];
 }
 
@@ -730,6 +1069,10 @@ void PairSPHWCSPH::allocate()
   memory->create(viscosity, n, n, "pair:viscosity");
   memory->create(kinv, n, n, "pair:kinv");
   memory->create(kdn, n, n, "pair:kdn");
+  memory->create(mu2, n, n, "pair:mu2");
+  memory->create(eta2, n, n, "pair:eta2");
+  memory->create(dcoef, n, n, "pair:dcoef");
+  memory->create(kcond, n, n, "pair:kcond");
   memory->create(rho0, n, "pair:rho0");
   memory->create(conductivity, n, "pair:conductivity");
   memory->create(soundspeed, n, "pair:soundspeed");

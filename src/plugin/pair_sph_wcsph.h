@@ -67,6 +67,39 @@ class PairSPHWCSPH : public Pair {
   double *pr2;            // per atom (local + ghost): p / rho^2 of this step
   double *invrho;         // per atom: 1 / rho
   double **kinv, **kdn;   // per type pair: 1/h (cubic) or 1/(2h) (Lucy), and the dW/dr prefactor
+  double **mu2, **eta2;   // per type pair: 2 mu and the Morris regulariser 0.01 h^2
+  double **dcoef;         // per type pair: 2 delta h (c_i + c_j) / 2 of the delta-SPH term
+  double **kcond;         // per type pair: 4 k_i k_j / (k_i + k_j), 0 unless both conduct
+  double *temp;           // per atom: temperature of this step (with heat conduction)
+  int fastpath;           // 1: the fused, compile-time specialised loop where it applies
+  // per-i pair buffers of the fused loop: j and its type, then PB_N doubles per pair
+  enum { PB_DX = 0, PB_DY, PB_DZ, PB_RSQ, PB_FX, PB_FY, PB_FZ, PB_DRHO, PB_DE, PB_FPAIR, PB_N };
+  int npairbuf;
+  int *pj;
+  double *pbuf;
+  void grow_pairbuf(int n);
+  // per-atom inputs and outputs of the fused loop, packed (one cache line per atom in 2D)
+  size_t npackin, npackout;
+  double *packin, *packout;
+  void grow_pack(int n, int in_stride, int out_stride);
+  // the neighbour list split into fluid-fluid and boundary pairs, redone after each build
+  int nsplit_i;
+  bigint nsplit_j;
+  int *split_off, *split_j;
+  bigint split_ncalls;
+  int **split_list_ptr;
+  int split_inum;
+  void split_list();
+  // the fluid-fluid pair constants when every fluid type pair shares them
+  struct {
+    double cutsq, kinv, kdn, mu2, eta2, dcoef, kcond;
+  } uf;
+  bool uniform_fluid();
+  double general_pair(int i, int j, int itype, int jtype, double dx, double dy, double dz, double rsq,
+                      double *acc);
+  void eval_general();
+  template <int EVFLAG> void eval_fast_dispatch();
+  template <int KERNEL, int DIM, int HEAT, int EVFLAG> void eval_fast();
   double kernel_F(double r, int itype, int jtype) const;   // (dW/dr) / r, from the cached constants
   double temperature(double e, double cv) const;
   void grow_work();

@@ -1,0 +1,120 @@
+"""sph/wcsph's fused loop (fastpath yes, the default) against its general loop (fastpath no).
+
+The two evaluate the same equations in a different order of operations, so they agree to
+round-off.  The scene exercises everything the fused loop handles: two fluid types (liquid
+and oxide, one set of constants), boundary particles (Adami no-slip, going through the
+general pair code from inside the fused loop), heat conduction, delta-SPH, the virial on
+thermo steps (the fused loop's ev_tally variant), 2D and 3D, and neighbour-list rebuilds.
+"""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from sphsplat import plugin
+from sphsplat.postproc.logs import read_thermo
+
+pytestmark = pytest.mark.lammps
+
+DX, RHO, C, MU, CV, K = 1e-4, 1000.0, 5.0, 1e-3, 500.0, 20.0
+
+
+def _scene(dim: int, rng: np.random.Generator):
+    n = (10, 8) if dim == 2 else (6, 5)
+    side = [np.arange(n[0])] * (dim - 1)
+    rows = []
+    # boundary: 3 layers below y = 0; fluid: a jittered block above, with random velocities
+    for layer in range(3):
+        for idx in np.stack(np.meshgrid(*side, indexing="ij"), -1).reshape(-1, dim - 1):
+            p = np.zeros(3)
+            p[0] = (idx[0] + 0.5) * DX
+            if dim == 3:
+                p[2] = (idx[1] + 0.5) * DX
+            p[1] = -(layer + 0.5) * DX
+            rows.append((3, p, np.zeros(3), 900.0))
+    grid = np.stack(np.meshgrid(*([np.arange(n[0])] * (dim - 1) + [np.arange(n[1])]), indexing="ij"), -1)
+    for idx in grid.reshape(-1, dim):
+        p = np.zeros(3)
+        p[0] = (idx[0] + 0.5) * DX
+        p[1] = (idx[-1] + 0.5) * DX
+        if dim == 3:
+            p[2] = (idx[1] + 0.5) * DX
+        p[:dim] += rng.uniform(-0.1, 0.1, dim) * DX
+        v = np.zeros(3)
+        v[:dim] = rng.uniform(-0.2, 0.2, dim)
+        typ = 2 if idx[-1] == n[1] - 1 else 1
+        rows.append((typ, p, v, 1000.0 + rng.uniform(-50, 50)))
+    L = n[0] * DX
+    box = [(0.0, L), (-3 * DX, (n[1] + 6) * DX), (0.0, L) if dim == 3 else (-DX / 2, DX / 2)]
+    return rows, box
+
+
+def _write(tmp, dim, rows, box, fastpath):
+    m = RHO * DX ** dim
+    lines = ["fastpath scene", "", f"{len(rows)} atoms", "3 atom types", ""]
+    lines += [f"{lo!r} {hi!r} {a}lo {a}hi" for (lo, hi), a in zip(box, "xyz")]
+    lines += ["", "Masses", "", f"1 {m!r}", f"2 {m!r}", f"3 {m!r}", "", "Atoms # sph", ""]
+    for k, (t, p, v, T) in enumerate(rows):
+        lines.append(f"{k + 1} {t} {RHO} {float(CV * T)!r} {CV} {float(p[0])!r} {float(p[1])!r} {float(p[2])!r}")
+    lines += ["", "Velocities", ""]
+    lines += [f"{k + 1} {float(v[0])!r} {float(v[1])!r} {float(v[2])!r}" for k, (_, _, v, _) in enumerate(rows)]
+    (tmp / "scene.data").write_text("\n".join(lines) + "\n")
+    h = 1.3 * DX
+    coeff = f"{RHO} {C} {MU} {h!r} {K}"
+    (tmp / "in.scene").write_text(f"""units si
+dimension {dim}
+atom_style sph
+boundary p f p
+atom_modify map array sort 50 {h!r}
+read_data scene.data
+plugin load {plugin.build()}
+pair_style sph/wcsph cubic delta 0.1 boundary 3 fastpath {fastpath}
+pair_coeff * * {coeff}
+neighbor {0.2 * DX!r} bin
+neigh_modify every 1 delay 0 check yes
+group fluid type 1 2
+fix 1 fluid sph
+fix 2 fluid gravity 9.81 vector 0 -1 0
+{'fix 3 all enforce2d' if dim == 2 else ''}
+timestep 2e-6
+thermo_style custom step press
+thermo_modify format float %.15g
+thermo 10
+compute r all property/atom rho esph
+run 300
+write_dump all custom out.txt id x y z vx vy vz modify sort id format float %.17g
+write_dump all custom out2.txt id c_r[1] c_r[2] modify sort id format float %.17g
+""")
+    lmp = Path(sys.executable).parent / "lmp"
+    subprocess.run([str(lmp), "-in", "in.scene", "-log", "log.scene", "-screen", "none"], cwd=tmp, check=True)
+    state = np.loadtxt(tmp / "out.txt", skiprows=9)
+    extra = np.loadtxt(tmp / "out2.txt", skiprows=9)
+    press = read_thermo(tmp / "log.scene").column("Press")
+    return state, extra, np.asarray(press, dtype=float)
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_fused_loop_matches_general_loop(tmp_path, dim):
+    rows, box = _scene(dim, np.random.default_rng(7))
+    out = {}
+    for fp in ("yes", "no"):
+        d = tmp_path / fp
+        d.mkdir()
+        out[fp] = _write(d, dim, rows, box, fp)
+    (sa, ea, pa), (sb, eb, pb) = out["yes"], out["no"]
+    assert sa.shape == sb.shape and len(pa) == len(pb) == 31
+    # the particles moved (the scene is not trivially at rest) ...
+    x0 = np.array([p for _, p, _, _ in rows])
+    assert np.max(np.abs(sa[:, 1:4] - x0)) > 0.05 * DX
+    # ... and both loops moved them the same way.  Round-off (1e-16 relative) grows over 300 steps;
+    # measured: 8e-15 spacings, 3e-15 m/s, 6e-13 kg/m^3, 1e-10 J/kg, 4e-14 of the pressure.  The
+    # bounds allow 1e3-1e5 times that, and a term dropped or mis-weighted moves them by O(1).
+    assert np.max(np.abs(sa[:, 1:4] - sb[:, 1:4])) < 1e-10 * DX
+    assert np.max(np.abs(sa[:, 4:7] - sb[:, 4:7])) < 1e-10 * 0.2
+    assert np.max(np.abs(ea[:, 1] - eb[:, 1])) < 1e-12 * RHO
+    assert np.max(np.abs(ea[:, 2] - eb[:, 2])) < 1e-11 * CV * 1000.0
+    assert np.allclose(pa, pb, rtol=1e-10, atol=1e-10 * np.max(np.abs(pb)))
+    assert np.max(np.abs(pb)) > 0.0
