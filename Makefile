@@ -6,9 +6,9 @@ VENV   ?= .venv
 NP     ?= $(shell nproc 2>/dev/null || echo 1)
 STAMP  := $(VENV)/.installed-$(shell cat pyproject.toml | cksum | cut -d' ' -f1)
 SPHSPLAT := $(VENV)/bin/sphsplat
-CASES  := case1 case2 case2_ra100 case3 case4
+CASES  := case1 case2 case2_ra100 case3 case4 case5
 
-.PHONY: venv plugin test $(CASES) study-length bench verify clean-venv
+.PHONY: venv plugin test $(CASES) case6 study-length bench verify clean-venv
 
 venv: $(STAMP)
 
@@ -25,6 +25,11 @@ $(STAMP): pyproject.toml
 
 $(CASES): plugin
 	$(SPHSPLAT) run inputs/$@.yaml --np $(NP)
+
+# 3D spreading and solidification in both capture modes: the paper's front (eqs. 5-6) and enthalpy
+case6: plugin
+	$(SPHSPLAT) run inputs/case6.yaml --np $(NP)
+	$(SPHSPLAT) run inputs/case6.yaml --np $(NP) --set thermal.mode=enthalpy --name case6-enthalpy
 
 test: plugin
 	$(VENV)/bin/python -m pytest -q

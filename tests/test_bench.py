@@ -59,7 +59,8 @@ def test_parse_log_of_a_run_that_never_looped():
 def test_bench_json_schema_and_consistency(tmp_path, monkeypatch):
     steps = 200
     monkeypatch.chdir(tmp_path)  # a relative --runs-dir, as `make bench` gives
-    assert bench.main(["--steps", str(steps), "--reps", "1", "--np", "1", "--runs-dir", "runs"] + sets(COARSE)) == 0
+    assert bench.main(["--steps", str(steps), "--reps", "1", "--np", "1", "--runs-dir", "runs", "--steps-3d", "20"]
+                      + sets(COARSE)) == 0
     out = tmp_path / "runs" / "bench" / "latest"
     data = json.loads((out / "bench.json").read_text())
     assert (out / "report.md").exists()
@@ -93,11 +94,20 @@ def test_bench_json_schema_and_consistency(tmp_path, monkeypatch):
             assert all(v > 0 for v in e["speedup_vs_stock"].values())
             assert all(v > 0 for v in e["memory_ratio_vs_stock"].values())
             assert isinstance(e["memory_goal_met"], bool)
+    # the 3D case 5 scene at np 1 and 2, with the parallel efficiency per np
+    s3 = data["scene_3d"]
+    assert s3["steps"] == 20 and [e["np"] for e in s3["entries"]] == [1, 2]
+    for e in s3["entries"]:
+        assert e["status"] == "ok" and e["steps"] == 20 and e["atom_steps_per_s_per_core"] > 0
+        assert 4000 < e["fluid_atoms"] < e["atoms"]
+    eff = s3["parallel_efficiency"]
+    assert eff["1"] == 1.0 and eff["2"] == pytest.approx(
+        s3["entries"][1]["atom_steps_per_s_per_core"] / s3["entries"][0]["atom_steps_per_s_per_core"])
 
 
 @pytest.mark.lammps
 def test_a_watchdog_stop_is_recorded_as_a_failure_not_a_speed(tmp_path):
-    rc = bench.main(["--steps", "200", "--reps", "2", "--runs-dir", str(tmp_path)]
+    rc = bench.main(["--steps", "200", "--reps", "2", "--runs-dir", str(tmp_path), "--steps-3d", "0"]
                     + sets(COARSE + ["limits.max_density_variation=0.001"]))
     assert rc == EXIT_RUN
     data = json.loads((tmp_path / "bench" / "latest" / "bench.json").read_text())

@@ -76,3 +76,22 @@ def test_override_applies_and_validates(case_path):
 def test_missing_file(tmp_path):
     with pytest.raises(CaseError, match="does not exist"):
         config.load(tmp_path / "nope.yaml")
+
+
+def test_3d_inputs_validate(case_path):
+    for name in ("case5", "case6"):
+        c = config.load(case_path(name))
+        assert c["dimension"] == 3 and c["substrate"]["kind"] == "smooth"
+
+
+def test_3d_refuses_a_rough_substrate(case_path):
+    with pytest.raises(CaseError) as err:
+        config.load(case_path("case5"), ["substrate.kind=rough", "substrate.profile=square",
+                                         "substrate.Ra_m=6.25e-5", "substrate.wavelength_m=5e-4"])
+    assert "substrate.kind" in str(err.value) and "dimension 3" in str(err.value)
+
+
+def test_exponent_without_a_dot_is_a_number(case_path):
+    # YAML 1.1 (PyYAML) reads 5e-5 as a string; the case loader reads it as the number it is
+    c = config.load(case_path("case1"), ["resolution.spacing_m=5e-5"])
+    assert c["resolution"]["spacing_m"] == 5e-5

@@ -91,3 +91,43 @@ def test_data_file_round_trip(case_path, tmp_path):
     atoms = text.split("Atoms # sph")[1].split("Velocities")[0].split()
     cols = np.array(atoms, dtype=float).reshape(-1, 8)
     np.testing.assert_allclose(cols[:, 5:8], s.positions, rtol=0, atol=0)
+
+
+def test_3d_droplet_is_a_ball_off_the_axis_falling_along_z(case_path):
+    c, d, s = scene_of(case_path, "case5")
+    types = geometry.type_map(c)
+    fluid = s.types != types["substrate"]
+    drop = s.positions[fluid]
+    rel = drop - s.droplet_center
+    dx, R = 1e-4, 1e-3
+    assert np.linalg.norm(rel, axis=1).max() <= R * (1 + 1e-9)
+    # lattice ball: the count approaches the volume / dx^3 within the surface shell (~ area / dx^2)
+    assert abs(len(drop) - 4 / 3 * math.pi * R ** 3 / dx ** 3) < 4 * math.pi * R ** 2 / dx ** 2
+    # no particle on the vertical axis: offset by half a spacing in both horizontal directions
+    assert np.min(np.abs(rel[:, 0])) == pytest.approx(dx / 2)
+    assert np.min(np.abs(rel[:, 1])) == pytest.approx(dx / 2)
+    # z is vertical: the droplet moves down along z at the impact speed, and starts r0 above z = 0
+    v = s.velocities[fluid]
+    assert np.all(v[:, :2] == 0) and np.allclose(v[:, 2], -d["impact_velocity_m_s"])
+    assert drop[:, 2].min() == pytest.approx(d["wall"]["r0_m"])
+    # the oxide is the outer spacing of the ball
+    r = np.linalg.norm(rel, axis=1)
+    ox = s.types[fluid] == types["oxide"]
+    assert r[ox].min() > R - dx and r[~ox].max() <= R - dx + 1e-12
+
+
+def test_3d_substrate_is_a_patch_under_the_droplet(case_path):
+    c, d, s = scene_of(case_path, "case5")
+    types = geometry.type_map(c)
+    wall = s.positions[s.types == types["substrate"]]
+    ds, W, dx = d["wall"]["particle_spacing_m"], c["domain"]["half_width_m"], c["resolution"]["spacing_m"]
+    assert wall[:, 2].max() == pytest.approx(0.0) and wall[:, 2].min() >= -d["wall"]["thickness_m"] - 1e-12
+    assert np.abs(wall[:, :2]).max() <= W - dx + 1e-12
+    # one layer per wall spacing, a full square lattice in x-y in each
+    layers = np.unique(np.round(wall[:, 2] / ds).astype(int))
+    per_layer = len(wall) / len(layers)
+    assert per_layer == pytest.approx((math.floor(2 * (W - dx) / ds + 1e-9) + 1) ** 2)
+    dist, _ = cKDTree(wall).query(wall, k=2)
+    assert dist[:, 1].min() == pytest.approx(ds)
+    (xlo, xhi), (ylo, yhi), (zlo, zhi) = s.box
+    assert (xlo, xhi) == (ylo, yhi) == (-W, W) and zlo < wall[:, 2].min() and zhi == c["domain"]["height_m"]

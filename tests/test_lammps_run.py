@@ -97,3 +97,38 @@ def test_droplet_inserted_during_the_run(tmp_path, case_path):
     atoms = read_thermo(d / "log.lammps").column("Atoms")
     assert atoms[-1] == atoms[0] + n2  # the second droplet is in, and nothing was lost
     assert m["status"] == "ok" and m["lost_particles"] == 0 and m["mass_error"] == 0.0
+
+
+def test_atoms_per_rank_reads_the_last_nlocal_line():
+    from sphsplat.runner import atoms_per_rank
+    text = ("Nlocal:           100 ave         120 max          80 min\n...\n"
+            "Nlocal:          1000 ave        1100 max         900 min\nHistogram: 1 0 1\n")
+    got = atoms_per_rank(text)
+    assert got == {"min": 900, "max": 1100, "ave": 1000.0, "max_over_ave": 1.1}
+    assert atoms_per_rank("no such line") is None
+
+
+#: A reduced case 5: a 0.5 mm droplet (5 spacings across its radius) for 3 ms, through impact.
+SMALL_3D = ["droplet.radius_m=5.0e-4", "domain.half_width_m=1.5e-3", "domain.height_m=1.3e-3",
+            "time.end_s=0.003", "time.output_every_s=5.0e-4"]
+
+
+def test_3d_smoke_run_is_stable_and_the_same_on_two_ranks(tmp_path, case_path):
+    out = {}
+    for np_ in (1, 2):
+        rc = cli.main(["run", str(case_path("case5")), "--np", str(np_), "--runs-dir", str(tmp_path / f"np{np_}")]
+                      + sets(SMALL_3D))
+        assert rc == 0
+        d, m = latest(tmp_path / f"np{np_}", "case5")
+        out[np_] = m
+        assert m["status"] == "ok" and m["dimension"] == 3 and m["np"] == np_
+        assert m["lost_particles"] == 0 and m["penetrated"] == 0 and m["mass_error"] == 0.0
+        assert m["max_density_variation"] < 0.03
+        assert m["atoms_per_rank"]["min"] > 0 and m["atoms_per_rank"]["max"] >= m["atoms_per_rank"]["min"]
+        for f in ("deck.lmp", "dump.lammpstrj", "snapshots.png", "vtk/series.pvd"):
+            assert (d / f).exists(), f
+        # the droplet hit the substrate and started to spread: radius past R = 0.5 mm
+        assert m["spread_radius_mm"][-1][1] > 0.55
+    # MPI changes only the order of floating-point sums: the metrics agree far within 1%
+    assert out[2]["spread_radius_final_mm"] == pytest.approx(out[1]["spread_radius_final_mm"], rel=0.01)
+    assert out[2]["max_density_variation"] == pytest.approx(out[1]["max_density_variation"], rel=0.01)

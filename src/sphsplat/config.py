@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import copy
 import math
+import re
 from pathlib import Path
 from typing import Any
 
@@ -17,6 +18,21 @@ import yaml
 
 class CaseError(ValueError):
     """A case file is malformed; the message names field, value and expectation."""
+
+
+class _Loader(yaml.SafeLoader):
+    """PyYAML follows YAML 1.1, where 5e-5 (no dot) is a string; YAML 1.2 and every user read
+    it as a number.  This loader resolves such exponent forms as floats too."""
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+
+                |[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+                |\.[0-9_]+(?:[eE][-+]?[0-9]+)?
+                |[-+]?\.(?:inf|Inf|INF)
+                |\.(?:nan|NaN|NAN))$""", re.X),
+    list("-+0123456789."))
 
 
 #: Defaults for every optional field.  A case file overrides any of them.
@@ -184,8 +200,6 @@ def validate(case: dict) -> dict:
 
     if c["dimension"] not in (2, 3) or isinstance(c["dimension"], bool):
         raise CaseError(f"field 'dimension' = {c['dimension']!r}: expected 2 or 3")
-    if c["dimension"] == 3:
-        raise CaseError("field 'dimension' = 3: 3D scenes are not available yet (only 2)")
     _num(c, "gravity_m_s2", allow_zero=True)
     _num(c, "fluid.density_kg_m3")
     _num(c, "fluid.kinematic_viscosity_m2_s", allow_none=True)
@@ -262,6 +276,13 @@ def validate(case: dict) -> dict:
             if sub[key] is not None:
                 raise CaseError(f"field 'substrate.{key}' = {sub[key]!r}: only a rough substrate takes it "
                                 "(set substrate.kind: rough, or remove the field)")
+
+    if c["dimension"] == 3:
+        if sub["kind"] != "smooth":
+            raise CaseError(f"field 'substrate.kind' = {sub['kind']!r} with dimension 3: expected smooth "
+                            "(rough substrates are 2D profiles)")
+        if c["more_droplets"]:
+            raise CaseError("field 'more_droplets' with dimension 3: several droplets are 2D only")
 
     if c["wall"]["slip"] not in ("free", "no-slip"):
         raise CaseError(f"field 'wall.slip' = {c['wall']['slip']!r}: expected free or no-slip")
@@ -384,7 +405,7 @@ def set_override(raw: dict, assignment: str) -> None:
         raise CaseError(f"override {assignment!r}: expected the form field.sub=value")
     key, text = assignment.split("=", 1)
     try:
-        value = yaml.safe_load(text)
+        value = yaml.load(text, Loader=_Loader)
     except yaml.YAMLError as exc:
         raise CaseError(f"override {assignment!r}: the value is not valid YAML ({exc})") from None
     node = raw
@@ -402,7 +423,7 @@ def load(path: str | Path, overrides: list[str] | None = None) -> dict:
     if not path.is_file():
         raise CaseError(f"case file {str(path)!r} does not exist: expected a YAML file such as inputs/case1.yaml")
     try:
-        raw = yaml.safe_load(path.read_text())
+        raw = yaml.load(path.read_text(), Loader=_Loader)
     except yaml.YAMLError as exc:
         raise CaseError(f"case file {str(path)!r} is not valid YAML: {exc}") from None
     if not isinstance(raw, dict):

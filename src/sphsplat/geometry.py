@@ -1,9 +1,11 @@
 """Particle geometry of a scene: droplet (with its oxide skin), substrate (smooth or
 rough), and the LAMMPS data file that carries them.
 
-Coordinates: 2D, x horizontal, y vertical (gravity along -y).  The substrate's mean
-surface line is y = 0; the droplet starts touching the highest point of the substrate,
-its lowest particle at the wall's standoff distance r0, moving down at the impact speed.
+Coordinates: the last axis is vertical (2D: x horizontal, y up; 3D: x and y horizontal, z
+up), gravity along it downwards.  The substrate's mean surface is at height 0; the droplet
+starts touching the highest point of the substrate, its lowest particle at the wall's
+standoff distance r0, moving down at the impact speed.  3D substrates are smooth: a square
+patch of particle layers under the splat.
 """
 
 from __future__ import annotations
@@ -144,25 +146,39 @@ def substrate_particles(case: dict, derived: dict, x0: float, x1: float) -> tupl
 
 
 def droplet_particles(case: dict, center: np.ndarray, types_of: dict[str, int]) -> tuple[np.ndarray, np.ndarray]:
-    """Square-lattice particles within the droplet radius; types liquid or oxide (outer skin).
+    """Square (2D) or cubic (3D) lattice particles within the droplet radius; types liquid or
+    oxide (outer skin).  Returns (positions (N, dim), types).
 
-    The lattice is offset by half a spacing in x so that no particle sits on the vertical
-    axis: a column of particles on an exact mirror axis feels no sideways force and stays
-    standing as a needle (measured: a 1.4 mm spike at 30 ms in case 1)."""
+    The lattice is offset by half a spacing along the horizontal axes so that no particle sits
+    on the vertical axis: a column of particles on an exact mirror axis feels no sideways
+    force and stays standing as a needle (measured: a 1.4 mm spike at 30 ms in case 1)."""
     dx = case["resolution"]["spacing_m"]
     R = case["droplet"]["radius_m"]
+    dim = case["dimension"]
     n = int(math.ceil(R / dx)) + 1
     i = np.arange(-n, n + 1)
-    gi, gj = np.meshgrid(i + 0.5, i)
-    rel = np.column_stack([gi.ravel(), gj.ravel()]) * dx
-    r = np.hypot(rel[:, 0], rel[:, 1])
+    axes = [i + 0.5] * (dim - 1) + [i]
+    grid = np.meshgrid(*axes, indexing="ij")
+    rel = np.column_stack([g.ravel() for g in grid]) * dx
+    r = np.linalg.norm(rel, axis=1)
     inside = r <= R * (1 + 1e-9)
     rel, r = rel[inside], r[inside]
     types = np.full(len(rel), types_of["liquid"])
     if "oxide" in types_of:
         skin = case["droplet"]["oxide_thickness_over_spacing"] * dx
         types[r > R - skin + 1e-9 * R] = types_of["oxide"]
-    return rel + center[:2], types
+    return rel + center[:dim], types
+
+
+def substrate_patch(case: dict, derived: dict, half: float) -> tuple[np.ndarray, np.ndarray]:
+    """3D smooth substrate: particle layers at the wall spacing on [-half, half]^2, from the
+    surface z = 0 down to the wall thickness.  Returns (particles (N, 3), surface line (2, 2))."""
+    ds = derived["wall"]["particle_spacing_m"]
+    thick = derived["wall"]["thickness_m"]
+    xs = np.arange(-half, half + 0.5 * ds, ds)
+    zs = -np.arange(0.0, thick + 0.5 * ds, ds)
+    gx, gy, gz = np.meshgrid(xs, xs, zs, indexing="ij")
+    return np.column_stack([gx.ravel(), gy.ravel(), gz.ravel()]), np.array([[-half, 0.0], [half, 0.0]])
 
 
 def build_scene(case: dict, derived: dict) -> Scene:
@@ -173,25 +189,35 @@ def build_scene(case: dict, derived: dict) -> Scene:
     R = case["droplet"]["radius_m"]
     r0 = derived["wall"]["r0_m"]
     thick = derived["wall"]["thickness_m"]
+    dim = case["dimension"]
+    up = dim - 1  # the vertical axis
     # the substrate spans the box but for a margin of one spacing at each side
-    wall, surf = substrate_particles(case, derived, -W + dx, W - dx)
+    if dim == 2:
+        wall, surf = substrate_particles(case, derived, -W + dx, W - dx)
+    else:
+        wall, surf = substrate_patch(case, derived, W - dx)
     top = surf[:, 1].max()
     types_of = type_map(case)
     drop, dtypes = droplet_particles(case, np.zeros(3), types_of)
     # the lowest droplet particle starts at the wall's standoff r0 above the highest substrate point
-    center = np.array([case["droplet"]["center_x_m"], top + r0 - drop[:, 1].min(), 0.0])
-    drop += center[:2]
-    if center[1] + R + 2 * dx > H:
-        raise CaseError(f"field 'domain.height_m' = {H!r}: expected room above the droplet top ({center[1] + R + 2 * dx:g} m)")
+    center = np.zeros(3)
+    center[0] = case["droplet"]["center_x_m"]
+    center[up] = top + r0 - drop[:, up].min()
+    drop += center[:dim]
+    if center[up] + R + 2 * dx > H:
+        raise CaseError(f"field 'domain.height_m' = {H!r}: expected room above the droplet top ({center[up] + R + 2 * dx:g} m)")
     n_d, n_w = len(drop), len(wall)
     pos = np.zeros((n_d + n_w, 3))
-    pos[:n_d, :2] = drop
-    pos[n_d:, :2] = wall
+    pos[:n_d, :dim] = drop
+    pos[n_d:, :wall.shape[1]] = wall
     types = np.concatenate([dtypes, np.full(n_w, types_of["substrate"])])
     vel = np.zeros_like(pos)
-    vel[:n_d, 1] = -derived["impact_velocity_m_s"]
-    zhalf = 0.5 * dx
-    box = ((-W, W), (surf[:, 1].min() - thick - 2 * dx, H), (-zhalf, zhalf))
+    vel[:n_d, up] = -derived["impact_velocity_m_s"]
+    vertical = (surf[:, 1].min() - thick - 2 * dx, H)
+    if dim == 2:
+        box = ((-W, W), vertical, (-0.5 * dx, 0.5 * dx))
+    else:
+        box = ((-W, W), (-W, W), vertical)
     esph = cv = None
     th = case.get("thermal")
     if th:  # specific enthalpy: cp T below the melting point, + latent heat once molten

@@ -124,6 +124,15 @@ def interaction_table(case: dict, derived: dict, types: dict[str, int], thermal:
             "sph_pair_style": style}
 
 
+#: Dynamic load balancing of the droplet scenes (fix balance, shift style): checked every
+#: BALANCE_EVERY steps, cuts moved when the most loaded rank carries BALANCE_THRESHOLD times
+#: the average.  A fluid particle is weighted FLUID_WEIGHT times a substrate particle: the
+#: substrate is not integrated and has no substrate-substrate pairs (see README, Parallel runs).
+BALANCE_EVERY = 1000
+BALANCE_THRESHOLD = 1.1
+FLUID_WEIGHT = 10.0
+
+
 def context(case: dict, derived: dict, scene_info: dict, types: dict[str, int], files: dict[str, str],
             case_file: str, plugin_library: Path | None = None, *, boundary: str | None = None,
             body_force: tuple[float, tuple[float, float, float]] | None = None,
@@ -133,6 +142,7 @@ def context(case: dict, derived: dict, scene_info: dict, types: dict[str, int], 
     gravity along -y.  ``thermal`` (a solidifying scene): mode, T_melt_K, latent_J_kg,
     per-phase conductivities, substrate fixed or conducting, front_K_m2_s."""
     thermo_every = max(1, min(20, derived["dump_every_steps"] // 5))  # fine: max density variation is read from it
+    droplet_scene = boundary is None  # verification scenes bring their own (periodic) boundary
     return {
         "case": case,
         "d": derived,
@@ -143,11 +153,19 @@ def context(case: dict, derived: dict, scene_info: dict, types: dict[str, int], 
         "case_file": case_file,
         "fluid_types": [types[k] for k in ("liquid", "oxide") if k in types],
         "boundary": boundary or ("f f p" if case["dimension"] == 2 else "f f f"),
-        "body_force": body_force or (case["gravity_m_s2"], (0.0, -1.0, 0.0)),
+        "body_force": body_force or (case["gravity_m_s2"], (0.0, -1.0, 0.0) if case["dimension"] == 2
+                                     else (0.0, 0.0, -1.0)),
+        "vertical": "xyz"[case["dimension"] - 1],
         "plugin_path": str(plugin_library) if plugin_library else None,
         "thermal": thermal,
         "stages": stages or [{"upto": derived["steps"], "insert": []}],
         "neighbor_skin": 0.5 * case["resolution"]["spacing_m"],
+        # MPI domains: never split along the vertical (the splat flattens onto the substrate,
+        # so upper domains would empty), and rebalance the horizontal cuts as it spreads
+        "decomposition": (("* 1 1" if case["dimension"] == 2 else "* * 1") if droplet_scene else None),
+        "balance": ({"every": BALANCE_EVERY, "threshold": BALANCE_THRESHOLD,
+                     "dims": "x" if case["dimension"] == 2 else "xy",
+                     "fluid_weight": FLUID_WEIGHT} if droplet_scene else None),
         "thermo_every": thermo_every,
         "watch_every": 10,
         **interaction_table(case, derived, types, thermal),

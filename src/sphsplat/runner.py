@@ -91,7 +91,8 @@ def prepare(case: dict, case_file: str, run_dir: Path) -> dict:
         "dt_s": derived["dt_s"],
         "wall_r0_m": derived["wall"]["r0_m"],
         "droplet": {**case["droplet"], "center_m": scene.info["droplet_center_m"],
-                    "velocity_m_s": [0.0, -derived["impact_velocity_m_s"], 0.0]},
+                    "velocity_m_s": [0.0, -derived["impact_velocity_m_s"], 0.0] if case["dimension"] == 2
+                    else [0.0, 0.0, -derived["impact_velocity_m_s"]]},
         "substrate": {**case["substrate"], "surface_m": 0.0,
                       "surface_polyline_m": scene.surface_polyline.tolist()},
         "output": {"dump_every_steps": derived["dump_every_steps"], "snapshot_ms": case["time"]["snapshot_ms"]},
@@ -163,6 +164,18 @@ def read_ending(run_dir: Path, returncode: int) -> dict:
     return {"status": "ok", "diagnosis": ""}
 
 
+NLOCAL_RE = re.compile(r"^Nlocal:\s+(\S+) ave\s+(\S+) max\s+(\S+) min", re.M)
+
+
+def atoms_per_rank(log_text: str) -> dict | None:
+    """Owned atoms per MPI rank at the end of the last run stage (LAMMPS's Nlocal line)."""
+    found = NLOCAL_RE.findall(log_text)
+    if not found:
+        return None
+    ave, mx, mn = (float(v) for v in found[-1])
+    return {"min": int(mn), "max": int(mx), "ave": ave, "max_over_ave": mx / ave if ave > 0 else None}
+
+
 def run_facts(resolved: dict) -> dict:
     """What metrics.json reports of the set-up: time step and its limits, numbers, counts."""
     d = resolved["derived"]
@@ -185,5 +198,7 @@ def run_lammps(run_dir: Path, np_: int, facts: dict | None = None) -> dict:
     wall = time.perf_counter() - t0
     info = {"np": np_, "wall_time_s": wall, "returncode": proc.returncode, "command": " ".join(cmd), **(facts or {})}
     info.update(read_ending(run_dir, proc.returncode))
+    log = run_dir / FILES["log"]
+    info["atoms_per_rank"] = atoms_per_rank(log.read_text(errors="replace")) if log.exists() else None
     (run_dir / "run_info.json").write_text(json.dumps(info, indent=2))
     return info

@@ -76,6 +76,11 @@ DEFAULT_STEPS = 2500
 #: The issue's memory goal: the plugin adds at most 20% to the stock styles' peak RSS.
 MEMORY_GOAL_RATIO = 1.20
 TIMER_SECTIONS = ("Pair", "Neigh", "Comm", "Output", "Modify", "Other")
+#: The 3D scene: paper case 5 as the workflow runs it (plugin, no-slip wall, its auto dt), at
+#: np = 1 and 2, for the parallel efficiency.  3000 steps: the first 3 ms, impact and spreading.
+SCENE_3D = REPO_ROOT / "inputs" / "case5.yaml"
+STEPS_3D = 3000
+NP_3D = (1, 2)
 
 LOOP_RE = re.compile(r"^Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms", re.M)
 CPU_RE = re.compile(r"^(\S+)% CPU use with (\d+) MPI tasks x (\d+) OpenMP threads", re.M)
@@ -248,6 +253,27 @@ def load_variant(case_file: str, variant: str, user: list[str], dt: float, steps
     return case, derived
 
 
+def load_3d(steps: int, user: list[str]) -> tuple[dict, dict]:
+    """Case 5 for the bench: its own dt, a fixed number of steps, dumps only at both ends."""
+    dt = physics.derive(config.load(SCENE_3D, user))["dt_s"]
+    end = steps * dt
+    case = config.load(SCENE_3D, user + [f"time.end_s={end:.16e}", f"time.output_every_s={end:.16e}"])
+    case["name"] = "bench-case5-3d"
+    derived = physics.derive(case)
+    if derived["steps"] != steps:
+        raise RuntimeError(f"3D scene: {derived['steps']} steps, expected {steps}")
+    return case, derived
+
+
+def parallel_efficiency(entries: list[dict]) -> dict | None:
+    """Throughput per core at each np over that at np = 1 (1.0: perfect strong scaling)."""
+    base = next((e for e in entries if e["np"] == 1 and e["status"] == "ok"), None)
+    if base is None:
+        return None
+    return {str(e["np"]): (e["atom_steps_per_s_per_core"] / base["atom_steps_per_s_per_core"]
+                           if e["status"] == "ok" else None) for e in entries}
+
+
 def _sha256(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
@@ -394,7 +420,18 @@ def write_report(path: Path, bench: dict) -> None:
         f"(1/5/15 min) {'/'.join(f'{x:.2f}' for x in bench['load_average_start'])} at the start, "
         f"{'/'.join(f'{x:.2f}' for x in bench['load_average_end'])} at the end.",
     ]
-    failed = [e for e in entries if e["status"] != "ok"]
+    s3 = bench.get("scene_3d")
+    if s3:
+        rows3 = [[e["np"], e["atoms"], e["fluid_atoms"], e["steps"], e["atom_steps_per_s_per_core"],
+                  e["loop_time_s"], (s3["parallel_efficiency"] or {}).get(str(e["np"])), e["peak_rss_mb"],
+                  e["status"]] for e in s3["entries"]]
+        lines += ["", "## 3D: paper case 5 scene, parallel efficiency", "",
+                  f"{s3['case_file']} as the workflow runs it (sph/wcsph cubic, no-slip wall, fix balance), "
+                  f"{s3['steps']} steps of dt = {s3['dt_s']:.4g} s from the start (impact and spreading). "
+                  f"Parallel efficiency = {s3['parallel_efficiency_definition']}.", "",
+                  markdown_table(["np", "atoms", "fluid atoms", "steps", "atom-steps/s/core (median)",
+                                  "loop time (s)", "parallel efficiency", "peak RSS/rank (MB)", "status"], rows3)]
+    failed = [e for e in entries + ((s3 or {}).get("entries") or []) if e["status"] != "ok"]
     if failed:
         lines += ["", "## Failed variants", ""]
         lines += [f"- {e['style']} (np {e['np']}): {e['status']}: {e['diagnosis']}" for e in failed]
@@ -420,10 +457,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--set", dest="overrides", action="append", default=[], metavar="FIELD=VALUE",
                     help="override a case field for every variant (repeatable)")
     ap.add_argument("--case", default=str(REPO_ROOT / "inputs" / "case1.yaml"))
+    ap.add_argument("--steps-3d", type=int, default=STEPS_3D,
+                    help=f"steps of the 3D case 5 scene at np 1 and 2 (default: {STEPS_3D}; 0: skip it)")
     args = ap.parse_args(argv)
     try:
         dt = shared_dt(args.case, args.overrides)
         cases = {v: load_variant(args.case, v, args.overrides, dt, args.steps) for v in VARIANTS}
+        case3d = load_3d(args.steps_3d, []) if args.steps_3d > 0 else None
     except config.CaseError as exc:
         print(f"bench: input error: {exc}", file=sys.stderr)
         return EXIT_INPUT
@@ -442,6 +482,14 @@ def main(argv: list[str] | None = None) -> int:
             d.mkdir(parents=True)
             fluid[v] = runner.prepare(cases[v][0], args.case, d)["scene"]["droplet_particles"]
             folders[v, n, k] = d
+    folders3d = {}
+    if case3d:
+        for n in NP_3D:
+            for k in range(1, args.reps + 1):
+                d = out / "case5-3d" / f"np{n}" / f"rep{k}"
+                d.mkdir(parents=True)
+                fluid["case5-3d"] = runner.prepare(case3d[0], str(SCENE_3D), d)["scene"]["droplet_particles"]
+                folders3d[n, k] = d
     shas = {_sha256(d / runner.FILES["data"]) for d in folders.values()}
     if len(shas) != 1:
         raise RuntimeError(f"the variants' particles differ ({len(shas)} distinct particles.data files)")
@@ -458,6 +506,21 @@ def main(argv: list[str] | None = None) -> int:
             print(f"rep {k}/{args.reps} {v:14s} np {n}: " + (f"{speed:.4g} atom-steps/s/core, loop "
                   f"{rep['loop_time_s']:.3g} s, peak RSS {rep['peak_rss_mb']:.1f} MB" if speed else
                   f"{rep['status']} ({rep['diagnosis']})"), flush=True)
+
+    reps3d = {n: [] for n in NP_3D} if case3d else {}
+    for k in range(1, args.reps + 1):
+        for n in reps3d:
+            if any(r["status"] != "ok" for r in reps3d[n]):
+                continue
+            rep = run_repetition(folders3d[n, k], n, args.steps_3d)
+            rep.update(rep=k, run_dir=str(folders3d[n, k].relative_to(out)))
+            reps3d[n].append(rep)
+            speed = rep.get("atom_steps_per_s_per_core")
+            print(f"rep {k}/{args.reps} case5-3d       np {n}: " + (f"{speed:.4g} atom-steps/s/core, loop "
+                  f"{rep['loop_time_s']:.3g} s, peak RSS {rep['peak_rss_mb']:.1f} MB" if speed else
+                  f"{rep['status']} ({rep['diagnosis']})"), flush=True)
+    entries3d = [summarize("wcsph-cubic", *case3d, "case5-3d", fluid["case5-3d"], n, args.steps_3d, reps3d[n],
+                           args.reps) for n in reps3d]
 
     scene = Path(args.case).stem + (f" ({', '.join(args.overrides)})" if args.overrides else "")
     entries = [summarize(v, *cases[v], scene, fluid[v], n, args.steps, reps[v, n], args.reps) for v, n in keys]
@@ -484,6 +547,11 @@ def main(argv: list[str] | None = None) -> int:
         "load_average_end": list(os.getloadavg()),
         "particles_sha256": shas.pop(),
         "entries": entries,
+        "scene_3d": ({"case_file": str(SCENE_3D), "steps": args.steps_3d, "dt_s": case3d[1]["dt_s"],
+                      "np": list(NP_3D), "entries": entries3d,
+                      "parallel_efficiency": parallel_efficiency(entries3d),
+                      "parallel_efficiency_definition": "atom-steps/s/core at np N over that at np 1"}
+                     if case3d else None),
     }
     write_json(out / "bench.json", bench)
     write_report(out / "report.md", bench)
@@ -492,7 +560,9 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{e['style']} np {e['np']}: speedup vs stock {e['speedup_vs_stock']}, "
                   f"memory ratio {e['memory_ratio_vs_stock']}")
     print(f"bench folder: {out}")
-    failed = [e for e in entries if e["status"] != "ok"]
+    if case3d:
+        print(f"case5-3d parallel efficiency: {bench['scene_3d']['parallel_efficiency']}")
+    failed = [e for e in entries + entries3d if e["status"] != "ok"]
     for e in failed:
         print(f"bench: {e['style']} np {e['np']}: {e['status']} ({e['diagnosis']})", file=sys.stderr)
     return EXIT_RUN if failed else 0
