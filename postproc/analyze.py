@@ -2,6 +2,11 @@
 
 Usage: ``python -m sphsplat.postproc.analyze RUN_DIR`` re-analyzes a run, with
 the driver's measurements read from ``RUN_DIR/run_info.json`` when present.
+Under ``mpirun -np N python -m sphsplat.postproc.analyze RUN_DIR`` the frames
+are split across the N ranks (:mod:`parallel`); the metrics are the same as
+serially. Either way frames are streamed, a few in memory per process; the
+analysis's own cost (ranks, wall time, peak memory per rank) is recorded in
+``metrics.json`` under ``postproc``.
 
 Inputs in the run folder: ``case.json`` (required), ``dump.lammpstrj`` and
 ``log.lammps`` (either may be missing or cut short: what is there is used, and
@@ -23,6 +28,7 @@ import argparse
 import json
 import math
 import sys
+import time
 import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
@@ -32,9 +38,9 @@ from typing import Any
 import numpy as np
 
 from . import metrics as m
+from . import parallel
 from .case import Case, load_case
-from .dumps import DumpTrajectory, Frame
-from .figures import plot_front_height, plot_snapshots, plot_spread_radius
+from .dumps import DumpTrajectory, Frame, scan_dump
 from .logs import ThermoLog, read_thermo
 from .vtk import VtuSeriesWriter
 
@@ -182,6 +188,26 @@ def analyze_frame(frame: Frame, case: Case) -> FrameAnalysis:
     return a
 
 
+@dataclass(frozen=True)
+class FrameRecord:
+    """What the series need of one analyzed frame: numbers only, no per-atom data.
+
+    Small enough to gather from every MPI rank on rank 0.
+    """
+
+    index: int  # frame index in the dump
+    time_s: float
+    time_ms: float
+    spread_radius_m: float
+    fragments: int
+    penetrated: int
+    mass_kg: dict[int, float]
+    volume_m3: dict[int, float]
+    solid: dict[str, Any] | None
+    vtu: str  # file name of the frame's VTU in the VTU folder
+    warnings: tuple[str, ...]  # messages of the warnings raised reading and analyzing the frame
+
+
 def final_frame_metrics(a: FrameAnalysis, case: Case, notes: list[str]) -> dict[str, Any]:
     """Metrics of the last frame: fragments, penetrated, oxide front, pores.
 
@@ -300,7 +326,9 @@ def _json_safe(value: Any) -> Any:
     return value
 
 
-def _mass_errors(first: dict[int, float], first_volume: dict[int, float], last: FrameAnalysis):
+def _mass_errors(
+    first: dict[int, float], first_volume: dict[int, float], last: FrameAnalysis | FrameRecord
+):
     """Relative change of droplet mass and volume, each droplet against its first frame.
 
     ``sum_d last_d / sum_d first_d - 1`` over the droplets seen so far, where
@@ -332,14 +360,8 @@ SOLID_KEYS = (
 )
 
 
-def _stream_dump(
-    dump_path: Path, case: Case, vtk_dir: Path, notes: list[str]
-) -> tuple[dict[str, Any], list[Frame]]:
-    """Single pass over the dump: per-frame series, first/last-frame metrics, VTU series.
-
-    Returns the dump metrics (null where there is no frame, e.g. no dump file)
-    and the frames kept for the snapshot panel.
-    """
+def _empty_dump_metrics(case: Case) -> dict[str, Any]:
+    """The dump metrics with no frame: empty series, null values."""
     out: dict[str, Any] = {
         "frames": 0, "last_time_ms": None,
         "spread_radius_mm": [], "fragments_series": [], "penetrated_series": [],
@@ -350,80 +372,146 @@ def _stream_dump(
     if case.solid_type is not None:
         out.update({k: [] if k in ("solid_fraction", "front_height_mm", "front_height_max_mm") else None
                     for k in SOLID_KEYS})
-    snapshots: list[Frame] = []
-    solid: list[tuple[float, dict[str, Any]]] = []
-    with VtuSeriesWriter(vtk_dir) as vtk:
-        if not dump_path.exists():
-            notes.append(f"no {dump_path.name}: dump metrics not computed")
-            return out, snapshots
-        with DumpTrajectory(dump_path, case.dt_s) as traj:
-            times = traj.times_s
-            keep = set(select_snapshot_frames(times, case.snapshot_ms, case.dump_interval_s))
-            first_mass: dict[int, float] = {}
-            first_volume: dict[int, float] = {}
-            last = None
-            for index, frame in enumerate(traj):
-                vtk.add(frame)
-                a = analyze_frame(frame, case)
-                out["spread_radius_mm"].append([a.time_ms, a.spread_radius_m * 1e3])
-                out["fragments_series"].append([a.time_ms, a.pieces.count])
-                out["penetrated_series"].append([a.time_ms, a.penetrated])
-                if a.solid is not None:
-                    solid.append((a.time_ms, a.solid))
-                if index in keep:
-                    snapshots.append(frame)
-                for d in a.mass_kg:
-                    first_mass.setdefault(d, a.mass_kg[d])
-                    first_volume.setdefault(d, a.volume_m3[d])
-                last = a
-    if last is None:
-        return out, snapshots
-    out["frames"] = len(times)
+    return out
+
+
+def _final_metrics(a: FrameAnalysis, case: Case) -> tuple[dict[str, Any], list[str]]:
+    """:func:`final_frame_metrics` (and :func:`final_solid_metrics`) of the last frame, and their notes."""
+    notes: list[str] = []
+    out = final_frame_metrics(a, case, notes)
+    if case.solid_type is not None:
+        out.update(final_solid_metrics(a, case, notes))
+    return out, notes
+
+
+def _analyze_frames(
+    traj: DumpTrajectory, indices: Sequence[int], case: Case, vtk: VtuSeriesWriter,
+    keep: set[int],
+) -> tuple[list[FrameRecord], tuple[dict[str, Any], list[str]] | None, dict[int, Frame]]:
+    """Read, write as VTU and analyze the frames ``indices``, one at a time.
+
+    Returns their records, the final-frame metrics and notes if the last frame of
+    the dump is among them (computed while it is in memory), and the frames in
+    ``keep`` (for the snapshot panel). Warnings are recorded per frame (in
+    :attr:`FrameRecord.warnings`), so that rank 0 can list them in frame order.
+    """
+    records: list[FrameRecord] = []
+    final = None
+    snapshots: dict[int, Frame] = {}
+    for index in indices:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            frame = traj.read(index)
+            vtu = vtk.add(frame).name
+            a = analyze_frame(frame, case)
+            if index == traj.n_frames - 1:
+                final = _final_metrics(a, case)
+        records.append(FrameRecord(
+            index=index, time_s=frame.time_s, time_ms=a.time_ms, spread_radius_m=a.spread_radius_m,
+            fragments=a.pieces.count, penetrated=a.penetrated, mass_kg=a.mass_kg,
+            volume_m3=a.volume_m3, solid=a.solid, vtu=vtu,
+            warnings=tuple(str(w.message) for w in caught),
+        ))
+        if index in keep:
+            snapshots[index] = frame
+        del frame, a  # the next frame is read with this one released
+    return records, final, snapshots
+
+
+def _dump_metrics(
+    out: dict[str, Any], records: Sequence[FrameRecord], final: tuple[dict[str, Any], list[str]],
+    times_s: Sequence[float], case: Case, notes: list[str],
+) -> None:
+    """Fill ``out`` from the records of all frames (in frame order) and the final-frame metrics."""
+    first_mass: dict[int, float] = {}
+    first_volume: dict[int, float] = {}
+    for r in records:
+        out["spread_radius_mm"].append([r.time_ms, r.spread_radius_m * 1e3])
+        out["fragments_series"].append([r.time_ms, r.fragments])
+        out["penetrated_series"].append([r.time_ms, r.penetrated])
+        for d in r.mass_kg:
+            first_mass.setdefault(d, r.mass_kg[d])
+            first_volume.setdefault(d, r.volume_m3[d])
+    last = records[-1]
+    out["frames"] = len(times_s)
     out["last_time_ms"] = last.time_ms
     out["spread_radius_final_mm"] = last.spread_radius_m * 1e3
-    ref = nearest_frame(times, REFERENCE_TIME_S, case.dump_interval_s)
+    ref = nearest_frame(times_s, REFERENCE_TIME_S, case.dump_interval_s)
     if ref is not None:
         out["spread_radius_30ms_mm"] = out["spread_radius_mm"][ref][1]
     out["mass_error"], out["volume_error"] = _mass_errors(first_mass, first_volume, last)
-    out.update(final_frame_metrics(last, case, notes))
+    final_metrics, final_notes = final
+    out.update(final_metrics)
     if case.solid_type is not None:
-        _solid_series(out, solid)
-        out.update(final_solid_metrics(last, case, notes))
-    return out, snapshots
+        _solid_series(out, [(r.time_ms, r.solid) for r in records if r.solid is not None])
+    notes.extend(final_notes)
 
 
-def analyze_run(run_dir: str | Path, run_info: Mapping[str, Any]) -> dict[str, Any]:
-    """Analyze ``run_dir``; write metrics.json, snapshots.png, spread_radius.png, vtk/
-    (and front_height.png for a solidifying run).
+def _stream_dump(
+    dump_path: Path, case: Case, vtk_dir: Path, notes: list[str],
+    comm: parallel.Comm | None = None,
+) -> tuple[dict[str, Any] | None, list[Frame], list[str]]:
+    """Single pass over the dump: per-frame series, first/last-frame metrics, VTU series.
 
-    ``run_info`` (the driver's measurements: status, wall_time_s, np, returncode,
-    ...) is copied into the metrics; a key that clashes with a measured metric is
-    overridden by the measurement and noted in ``notes``. Returns the metrics
-    dict as written (NaN written as null).
+    Returns the dump metrics (null where there is no frame, e.g. no dump file),
+    the frames kept for the snapshot panel, and the messages of the warnings
+    raised while reading and analyzing the frames, in frame order.
+
+    With ``comm`` of several MPI ranks: rank 0 scans the frame headers and
+    broadcasts them; each rank reads its frames (:func:`parallel.my_items`) by
+    seeking to them, writes their VTU files and analyzes them, the rank with
+    the last frame also computing the final-frame metrics; the per-frame
+    records are gathered on rank 0, which writes the ``.pvd``, re-reads the
+    snapshot frames it does not hold and returns the results. Other ranks
+    return ``(None, [], [])``.
     """
-    run_dir = Path(run_dir)
-    case = load_case(run_dir / CASE_FILE)
-    notes: list[str] = []
-    measured: dict[str, Any] = {
-        "case": case.name,
-        "dimension": case.dimension,
-        "substrate": case.substrate_kind,
-        "measured_Ra_um": m.measured_Ra(case.surface_polyline_m) * 1e6
-        if case.substrate_kind == "rough" else None,
-    }
+    comm = parallel.Serial() if comm is None else comm
+    out = _empty_dump_metrics(case)
+    vtk = VtuSeriesWriter(vtk_dir)  # every rank: stale files go before any rank writes a frame
+    comm.barrier()
+    headers = scan_dump(dump_path) if comm.rank == 0 and dump_path.exists() else None
+    headers = comm.bcast(headers)
+    if headers is None:
+        if comm.rank != 0:
+            return None, [], []
+        notes.append(f"no {dump_path.name}: dump metrics not computed")
+        vtk.close()
+        return out, [], []
+    mine = parallel.my_items(len(headers), comm)
+    traj = DumpTrajectory(dump_path, case.dt_s, headers=headers, start=mine[0]) if mine else None
+    try:
+        keep: set[int] = set()
+        times_s = np.zeros(0)
+        if comm.rank == 0 and traj is not None:
+            times_s = traj.times_s
+            keep = set(select_snapshot_frames(times_s, case.snapshot_ms, case.dump_interval_s))
+        records, final, snapshots = _analyze_frames(traj, mine, case, vtk, keep) if mine else ([], None, {})
+        gathered = comm.gather((records, final))
+        if comm.rank != 0:
+            return None, [], []
+        records = sorted((r for part, _ in gathered for r in part), key=lambda r: r.index)
+        final = next((f for _, f in gathered if f is not None), None)
+        with warnings.catch_warnings(record=True):  # already recorded by the rank that read the frame
+            warnings.simplefilter("always")
+            for index in sorted(keep - snapshots.keys()):
+                snapshots[index] = traj.read(index)
+    finally:
+        if traj is not None:
+            traj.close()
+    vtk.entries = [(r.time_s, r.vtu) for r in records]
+    vtk.close()
+    if records:
+        _dump_metrics(out, records, final, times_s, case, notes)
+    return out, [snapshots[i] for i in sorted(snapshots)], [w for r in records for w in r.warnings]
 
-    log_path = run_dir / LOG_FILE
-    log = read_thermo(log_path) if log_path.exists() else ThermoLog(log_path)
-    if not log_path.exists():
-        notes.append(f"no {LOG_FILE}: log metrics not computed")
-    measured.update(log_metrics(log, case.rho0_kg_m3))
-    measured["log_errors"] = log.errors
 
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        dump_metrics, snapshots = _stream_dump(run_dir / DUMP_FILE, case, run_dir / VTK_DIR, notes)
-    measured.update(dump_metrics)
-    notes.extend(str(w.message) for w in caught)
+def _draw_figures(run_dir: Path, case: Case, measured: Mapping[str, Any], snapshots: list[Frame]) -> None:
+    """snapshots.png, spread_radius.png (and front_height.png for a solidifying run).
+
+    Drawn by rank 0 only: matplotlib is imported here, so the other MPI ranks
+    neither load it nor hold its memory.
+    """
+    from .figures import plot_front_height, plot_snapshots, plot_spread_radius
 
     plot_snapshots(snapshots, case, run_dir / SNAPSHOTS_PNG)
     plot_spread_radius(measured["spread_radius_mm"], run_dir / SPREAD_PNG, case.paper, title=case.name)
@@ -433,38 +521,103 @@ def analyze_run(run_dir: str | Path, run_info: Mapping[str, Any]) -> dict[str, A
             run_dir / FRONT_PNG, case.front_K_m2_s, measured["first_solid_ms"], title=case.name,
         )
 
-    measured["notes"] = notes
-    metrics: dict[str, Any] = dict(run_info)
-    for key in sorted(set(metrics) & set(measured)):
-        notes.append(f"run_info[{key!r}]={metrics[key]!r} replaced by the measured value")
-    metrics.update(measured)
-    metrics = _json_safe(metrics)
-    (run_dir / METRICS_FILE).write_text(json.dumps(metrics, indent=2) + "\n", encoding="utf-8")
-    return metrics
+
+def analyze_run(
+    run_dir: str | Path, run_info: Mapping[str, Any], comm: parallel.Comm | None = None
+) -> dict[str, Any]:
+    """Analyze ``run_dir``; write metrics.json, snapshots.png, spread_radius.png, vtk/
+    (and front_height.png for a solidifying run).
+
+    ``run_info`` (the driver's measurements: status, wall_time_s, np, returncode,
+    ...) is copied into the metrics; a key that clashes with a measured metric is
+    overridden by the measurement and noted in ``notes``. Returns the metrics
+    dict as written (NaN written as null).
+
+    ``comm`` (default :func:`parallel.world`: MPI when started by ``mpirun -np N``
+    with N > 1, serial otherwise): with several ranks the frames are split
+    across them (see :func:`_stream_dump`); rank 0 reads the log, draws the
+    figures and writes metrics.json, and every rank returns the metrics.
+    ``postproc`` records the analysis itself: ``np`` (ranks), ``wall_time_s``
+    and ``peak_rss_mb_per_rank`` (peak resident memory of each rank, MB).
+    """
+    start = time.perf_counter()
+    comm = parallel.world() if comm is None else comm
+    run_dir = Path(run_dir)
+    case = load_case(run_dir / CASE_FILE)
+    notes: list[str] = []
+    measured: dict[str, Any] = {}
+    if comm.rank == 0:
+        measured.update({
+            "case": case.name,
+            "dimension": case.dimension,
+            "substrate": case.substrate_kind,
+            "measured_Ra_um": m.measured_Ra(case.surface_polyline_m) * 1e6
+            if case.substrate_kind == "rough" else None,
+        })
+        log_path = run_dir / LOG_FILE
+        log = read_thermo(log_path) if log_path.exists() else ThermoLog(log_path)
+        if not log_path.exists():
+            notes.append(f"no {LOG_FILE}: log metrics not computed")
+        measured.update(log_metrics(log, case.rho0_kg_m3))
+        measured["log_errors"] = log.errors
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        dump_metrics, snapshots, frame_warnings = _stream_dump(
+            run_dir / DUMP_FILE, case, run_dir / VTK_DIR, notes, comm)
+
+    metrics = None
+    if comm.rank == 0:
+        measured.update(dump_metrics)
+        notes.extend(str(w.message) for w in caught)
+        notes.extend(frame_warnings)
+        _draw_figures(run_dir, case, measured, snapshots)
+        del snapshots
+    peak_rss = comm.gather(round(parallel.peak_rss_mb(), 1))
+    if comm.rank == 0:
+        measured["postproc"] = {
+            "np": comm.size,
+            "wall_time_s": time.perf_counter() - start,
+            "peak_rss_mb_per_rank": peak_rss,
+        }
+        measured["notes"] = notes
+        metrics = dict(run_info)
+        for key in sorted(set(metrics) & set(measured)):
+            notes.append(f"run_info[{key!r}]={metrics[key]!r} replaced by the measured value")
+        metrics.update(measured)
+        metrics = _json_safe(metrics)
+        (run_dir / METRICS_FILE).write_text(json.dumps(metrics, indent=2) + "\n", encoding="utf-8")
+    return comm.bcast(metrics)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
-        prog="python -m sphsplat.postproc.analyze", description=__doc__.split("\n")[0]
+        prog="python -m sphsplat.postproc.analyze", description=__doc__.split("\n")[0],
+        epilog="In parallel: mpirun -np N python -m sphsplat.postproc.analyze RUN_DIR "
+               "(frames split across the N ranks; same metrics).",
     )
     parser.add_argument(
         "run_dir", type=Path, help="run folder holding case.json, dump.lammpstrj, log.lammps"
     )
     args = parser.parse_args(argv)
-    info_path = args.run_dir / RUN_INFO_FILE
-    run_info: dict[str, Any] = {}
-    if info_path.exists():
-        try:
-            run_info = json.loads(info_path.read_text(encoding="utf-8"))
-        except json.JSONDecodeError as exc:
-            raise ValueError(f"{info_path}: not valid JSON ({exc})") from exc
-        if not isinstance(run_info, dict):
-            raise ValueError(f"{info_path}: expected a JSON object, got {type(run_info).__name__}")
-    metrics = analyze_run(args.run_dir, run_info)
-    print(f"wrote {args.run_dir / METRICS_FILE}: {metrics['frames']} frames, "
-          f"spread radius {metrics.get('spread_radius_final_mm')} mm at {metrics.get('last_time_ms')} ms")
-    for note in metrics["notes"]:
-        print(f"note: {note}", file=sys.stderr)
+    comm = parallel.world()
+    with parallel.abort_on_error(comm):
+        info_path = args.run_dir / RUN_INFO_FILE
+        run_info: dict[str, Any] = {}
+        if info_path.exists():
+            try:
+                run_info = json.loads(info_path.read_text(encoding="utf-8"))
+            except json.JSONDecodeError as exc:
+                raise ValueError(f"{info_path}: not valid JSON ({exc})") from exc
+            if not isinstance(run_info, dict):
+                raise ValueError(f"{info_path}: expected a JSON object, got {type(run_info).__name__}")
+        metrics = analyze_run(args.run_dir, run_info, comm)
+    if comm.rank == 0:
+        print(f"wrote {args.run_dir / METRICS_FILE}: {metrics['frames']} frames, "
+              f"spread radius {metrics.get('spread_radius_final_mm')} mm at {metrics.get('last_time_ms')} ms"
+              + (f" ({comm.size} MPI ranks)" if comm.size > 1 else ""))
+        for note in metrics["notes"]:
+            print(f"note: {note}", file=sys.stderr)
     return 0
 
 

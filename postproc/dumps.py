@@ -191,10 +191,12 @@ def scan_dump(path: str | Path) -> list[FrameHeader]:
 class _IndexedDumpReader(DumpReader):
     """DumpReader driven by :func:`scan_dump`: extra header items, varying atom count."""
 
-    def __init__(self, filename: Path, headers: list[FrameHeader]):
+    def __init__(self, filename: Path, headers: list[FrameHeader], start: int = 0):
         self._headers = headers
         self._offsets = [h.offset for h in headers]
-        self._current_n_atoms = headers[0].n_atoms
+        # MDAnalysis reads one frame on opening: frame ``start`` (a rank's first frame), not 0.
+        self._start = start
+        self._current_n_atoms = headers[start].n_atoms
         # dt only silences MDAnalysis' "no dt" warning: its ts.time is not used.
         super().__init__(str(filename), additional_columns=list(REQUIRED_COLUMNS), dt=1.0)
 
@@ -204,7 +206,8 @@ class _IndexedDumpReader(DumpReader):
 
     def _reopen(self):
         super()._reopen()
-        self._file.seek(self._offsets[0])  # the headers may start past the file's first frame
+        self._file.seek(self._offsets[self._start])  # the headers may start past the file's first frame
+        self.ts.frame = self._start - 1
 
     @property
     def n_frames(self) -> int:
@@ -234,6 +237,11 @@ class DumpTrajectory:
         headers: the result of :func:`scan_dump` for this file, if already known
             (e.g. scanned once and broadcast to MPI ranks, each reading a subset
             of frames with :meth:`frames`); scanned here otherwise.
+        start: the frame parsed on opening (the MDAnalysis reader parses one
+            frame when it opens), which a first :meth:`read` of that frame then
+            returns without parsing it again: pass the first frame this process
+            reads (e.g. an MPI rank's first frame), so that no frame is parsed
+            for nothing.
 
     ``n_frames``, ``steps`` and ``times_s`` come from the header scan, before any
     atom data is read. Use as a context manager (or call :meth:`close`).
@@ -244,16 +252,19 @@ class DumpTrajectory:
         path: str | Path,
         dt_s: float | None = None,
         headers: list[FrameHeader] | None = None,
+        start: int = 0,
     ):
         self.path = Path(path)
         self.headers = scan_dump(self.path) if headers is None else list(headers)
+        if self.headers and not 0 <= start < len(self.headers):
+            raise IndexError(f"{self.path}: start frame {start} out of range ({len(self.headers)} frames)")
         untimed = [h.step for h in self.headers if h.time_s is None]
         if untimed and dt_s is None:
             raise ValueError(
                 f"{self.path}: frames without ITEM: TIME (steps {untimed[:3]}...) need dt_s"
             )
         self.dt_s = dt_s
-        self._reader = _IndexedDumpReader(self.path, self.headers) if self.headers else None
+        self._reader = _IndexedDumpReader(self.path, self.headers, start) if self.headers else None
 
     @property
     def n_frames(self) -> int:
@@ -275,7 +286,9 @@ class DumpTrajectory:
         if not -self.n_frames <= index < self.n_frames:
             raise IndexError(f"{self.path}: frame {index} out of range ({self.n_frames} frames)")
         index %= self.n_frames
-        ts = self._reader[index]
+        # The reader's timestep still holds this frame (parsed on opening, or just
+        # before): Frame copies its arrays, so it can be handed out again.
+        ts = self._reader.ts if self._reader.ts.frame == index else self._reader[index]
         data = ts.data
         # ts.data may keep a column of an earlier frame: trust this frame's header only.
         extra = {c: np.array(data[c], dtype=np.float64) for c in self.headers[index].optional_columns}

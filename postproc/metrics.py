@@ -21,6 +21,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.ndimage import binary_fill_holes
 from scipy.sparse import coo_array
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
@@ -46,6 +47,11 @@ BOND_FACTOR = 1.5
 #: Unbonded: the lowest solid layer more than this many spacings above what it
 #: rests on (:func:`unbonded_edge_length`).
 GAP_FACTOR = 1.5
+#: Bins of :func:`oxide_radial_histogram` over 0 <= r / R_splat <= 1 (plus one overflow bin).
+OXIDE_BINS = 10
+#: :func:`oxide_ring_peak_r_over_R` ignores bins holding fewer splat particles than this
+#: (an oxide fraction of a handful of particles is noise; 10 gives steps of 0.1).
+RING_MIN_PARTICLES = 10
 
 
 def fluid_mask(types: np.ndarray, fluid_types: Sequence[int]) -> np.ndarray:
@@ -391,8 +397,9 @@ def contact_fraction(
     spacing: float,
     vertical_axis: int,
     contact: float = CONTACT_FACTOR,
+    horizontal_axes: Sequence[int] = (0,),
 ) -> Contact:
-    """Share of the splat footprint where solid sits on the substrate (2D, columns along x).
+    """Share of the splat footprint where solid sits on the substrate (columns along x; 3D: cells).
 
     Definition:
 
@@ -412,12 +419,25 @@ def contact_fraction(
       columns (NaN when there are none).
 
     All NaN (and 0 columns) for an empty splat; 0 when it holds no solid.
+
+    3D (``horizontal_axes`` of two axes, e.g. ``(0, 1)``): the same definition
+    on square cells one spacing wide over the horizontal plane (see
+    :func:`_contact_fraction_cells`); ``columns`` then counts footprint cells.
+    The 2D default ``horizontal_axes=(0,)`` is the definition above, unchanged.
+    ``splat_is_solid`` selects the particles that may make contact; a run without
+    solid (case 5) can pass an all-True mask to get the share of the footprint
+    where the lowest droplet particle is within ``contact`` spacings of the surface.
     """
     pos = np.asarray(splat_pos, dtype=float).reshape(-1, 3)
     solid = np.asarray(splat_is_solid, dtype=bool)
     if len(pos) == 0:
         nan = float("nan")
         return Contact(nan, nan, nan, 0, 0)
+    axes = tuple(horizontal_axes)
+    if len(axes) == 2:
+        return _contact_fraction_cells(pos, solid, polyline, spacing, vertical_axis, contact, axes)
+    if axes != (0,):
+        raise ValueError(f"horizontal_axes must be (0,) (2D) or two axes (3D), got {horizontal_axes!r}")
     x = pos[:, 0]
     x_min = float(x.min())
     n_cols = int(column_index(x.max(), x_min, spacing)) + 1
@@ -437,6 +457,65 @@ def contact_fraction(
         edge=share(~is_centre),
         columns=n_cols,
         contact_columns=int(touching.sum()),
+    )
+
+
+def _contact_fraction_cells(
+    pos: np.ndarray,
+    solid: np.ndarray,
+    polyline: np.ndarray,
+    spacing: float,
+    vertical_axis: int,
+    contact: float,
+    axes: tuple[int, int],
+) -> Contact:
+    """3D :func:`contact_fraction`: the 2D definition on cells over the horizontal plane.
+
+    * cells: ``(i, j) = (column_index(x, x_min), column_index(y, y_min))``, square,
+      one spacing wide, centred at ``(x_min + i s, y_min + j s)``, ``x_min``/``y_min``
+      the smallest coordinates of the splat's particle centres (all of them);
+    * footprint: the cells holding a splat particle, plus the empty cells they
+      enclose (:func:`scipy.ndimage.binary_fill_holes`, 4-connected background),
+      so a hole inside the splat counts as footprint without contact, as an empty
+      column between ``x_min`` and ``x_max`` does in 2D (on one axis the filled set
+      is exactly the 2D columns ``0..K``);
+    * cell (i, j) is in good contact when it holds a solid particle p with
+      ``z_p - h(x_p) <= contact * spacing`` (``h`` the polyline at the particle's
+      x, extruded along y);
+    * centre and edge: with ``I``, ``J`` the largest cell indices, the footprint
+      centre is the middle of the cell box, ``((I / 2) s, (J / 2) s)`` from the
+      first cell; in units of ``s / 2`` a cell is at ``d = |(2i - I, 2j - J)|``
+      and the footprint radius is ``R = max_footprint d + 1`` (farthest cell centre
+      plus half a cell, as ``(K + 1) s / 2`` in 2D); centre cells have
+      ``d < R / 2`` (evaluated as ``4 d^2 < R^2``), the inner half of the radius
+      (about a quarter of the area), edge cells the rest.
+    """
+    origin = pos[:, list(axes)].min(axis=0)
+    keys = np.column_stack([column_index(pos[:, a], o, spacing) for a, o in zip(axes, origin)])
+    shape = tuple(int(v) + 1 for v in keys.max(axis=0))
+    occupied = np.zeros(shape, dtype=bool)
+    occupied[keys[:, 0], keys[:, 1]] = True
+    footprint = binary_fill_holes(occupied)
+    close = solid & (
+        pos[:, vertical_axis] - surface_height(polyline, pos[:, axes[0]]) <= contact * spacing
+    )
+    touching = np.zeros(shape, dtype=bool)
+    touching[keys[close, 0], keys[close, 1]] = True
+    i, j = np.nonzero(footprint)
+    d2 = (2 * i - (shape[0] - 1)) ** 2 + (2 * j - (shape[1] - 1)) ** 2
+    radius = np.sqrt(float(d2.max())) + 1.0
+    is_centre = 4 * d2 < radius * radius
+    hit = touching[i, j]
+
+    def share(cells: np.ndarray) -> float:
+        return float(hit[cells].sum() / cells.sum()) if cells.any() else float("nan")
+
+    return Contact(
+        fraction=float(hit.sum() / hit.size),
+        centre=share(is_centre),
+        edge=share(~is_centre),
+        columns=int(hit.size),
+        contact_columns=int(hit.sum()),
     )
 
 
@@ -537,3 +616,121 @@ def solidification_time(
         done &= np.asarray(eligible, dtype=bool)
     hit = np.flatnonzero(done)
     return float(times[hit[0]]) if hit.size else float("nan")
+
+
+# -- 3D splat: oxide ring, splashing ------------------------------------------
+
+
+def oxide_radial_histogram(
+    pos: np.ndarray,
+    is_oxide: np.ndarray,
+    center: Sequence[float],
+    horizontal_axes: Sequence[int],
+    splat_radius: float,
+    bins: int = OXIDE_BINS,
+) -> dict[str, np.ndarray | float | int]:
+    """Oxide of the splat against the normalised distance from the impact axis.
+
+    Pass the splat's particles (all roles: ``pos`` the positions of the largest
+    piece, ``is_oxide`` its oxide mask) and ``splat_radius`` R, normally
+    :func:`spread_radius` of the same particles. With ``q = r / R``, ``r`` the
+    horizontal distance from the impact axis (:func:`horizontal_distance`),
+    particle p falls in bin ``i = floor(q * bins)`` for ``q < 1``, in the last
+    regular bin ``bins - 1`` for ``q == 1`` (the outermost particle when R is its
+    spread radius) and in the overflow bin ``bins`` for ``q > 1`` (empty when R is
+    the spread radius of ``pos``; not when R is fixed, e.g. the paper's 3 mm, or
+    ``pos`` holds splashed particles). So regular bin i holds
+    ``i / bins <= q < (i + 1) / bins`` (the last one also ``q = 1``), up to float
+    round-off of ``q * bins`` at the edges.
+
+    Returns a dict of arrays, index ``bins`` being the overflow bin:
+
+    * ``bin_edges_r_over_R``: (bins + 1,) edges ``0, 1/bins, ..., 1`` of the regular
+      bins (dimensionless); the overflow bin, ``q > 1``, has no upper edge;
+    * ``counts``: (bins + 1,) int, oxide particles per bin;
+    * ``totals``: (bins + 1,) int, splat particles (any role) per bin;
+    * ``oxide_fraction``: (bins + 1,) ``counts / totals``, NaN for an empty bin.
+      A ring shows better here than in ``counts``: the counts of a uniform splat
+      grow with r (annulus area), the fraction does not;
+    * ``splat_radius_m``: R (m); ``n_oxide``, ``n_particles``: totals over all bins.
+
+    Raises ValueError unless R is finite and positive, ``bins >= 1`` and
+    ``is_oxide`` has one entry per particle.
+    """
+    pos = np.asarray(pos, dtype=float).reshape(-1, 3)
+    is_oxide = np.asarray(is_oxide, dtype=bool)
+    if is_oxide.shape != (len(pos),):
+        raise ValueError(f"is_oxide must have one entry per particle ({len(pos)}), got shape {is_oxide.shape}")
+    if isinstance(bins, bool) or not isinstance(bins, (int, np.integer)) or bins < 1:
+        raise ValueError(f"bins must be a positive integer, got {bins!r}")
+    radius = float(splat_radius)
+    if not (np.isfinite(radius) and radius > 0):
+        raise ValueError(f"splat_radius must be finite and positive, got {splat_radius!r}")
+    q = horizontal_distance(pos, center, horizontal_axes) / radius
+    index = np.where(q > 1.0, bins, np.minimum(np.floor(q * bins), bins - 1)).astype(np.int64)
+    totals = np.bincount(index, minlength=bins + 1)
+    counts = np.bincount(index[is_oxide], minlength=bins + 1)
+    fraction = np.divide(counts, totals, out=np.full(bins + 1, np.nan), where=totals > 0)
+    return {
+        "bin_edges_r_over_R": np.linspace(0.0, 1.0, bins + 1),
+        "counts": counts,
+        "totals": totals,
+        "oxide_fraction": fraction,
+        "splat_radius_m": radius,
+        "n_oxide": int(counts.sum()),
+        "n_particles": int(totals.sum()),
+    }
+
+
+def oxide_ring_peak_r_over_R(
+    hist: dict[str, np.ndarray | float | int], min_particles: int = RING_MIN_PARTICLES
+) -> float:
+    """Where the splat's oxide is most concentrated: centre r/R of the peak bin.
+
+    ``hist`` is the result of :func:`oxide_radial_histogram`. Among the regular
+    bins (``0 <= r/R <= 1``; the overflow bin is left out: it has no upper edge)
+    holding at least ``min_particles`` splat particles (default 10), take the bin
+    with the largest *oxide fraction* (ties: the innermost), and return the middle
+    of its edges, ``(i + 1/2) / bins``. A value near 1 (0.95 with 10 bins) is the
+    paper's case 5: the oxide piled up in a ring at the circumference.
+
+    The fraction, not the count, because the count of a splat of uniform thickness
+    and uniform oxide share still peaks at the outermost bins (annulus area grows
+    with r), ring or not. With ties to the innermost bin, a splat with the same
+    oxide fraction everywhere gives the first bin (0.05), i.e. no ring. The
+    ``min_particles`` floor keeps a nearly empty bin (a few particles, one of them
+    oxide) from winning on noise.
+
+    NaN when the splat holds no oxide or no bin has ``min_particles`` particles.
+    """
+    edges = np.asarray(hist["bin_edges_r_over_R"], dtype=float)
+    bins = len(edges) - 1
+    fraction = np.asarray(hist["oxide_fraction"], dtype=float)[:bins]
+    totals = np.asarray(hist["totals"])[:bins]
+    if int(np.asarray(hist["counts"])[:bins].sum()) == 0:
+        return float("nan")
+    eligible = (totals >= min_particles) & np.isfinite(fraction)
+    if not eligible.any():
+        return float("nan")
+    k = int(np.argmax(np.where(eligible, fraction, -np.inf)))  # first maximum: innermost
+    return float(0.5 * (edges[k] + edges[k + 1]))
+
+
+def splashed_particles(
+    pieces: Pieces | np.ndarray, spacing: float | None = None, link: float = LINK_FACTOR
+) -> int:
+    """Droplet particles not in the splat: ``sum of the sizes of all pieces but the largest``.
+
+    ``pieces`` is the :class:`Pieces` of the droplet material (liquid, oxide,
+    solid; :func:`find_pieces` with ``LINK_FACTOR * spacing``, as the analysis
+    already computes per frame), or the (N, 3) positions of the droplet material,
+    split here with link ``link * spacing`` (then ``spacing`` is required). The
+    splat is the largest piece; every other piece, down to a single particle, is
+    splash (the paper's "particles outside the ring"). 0 for an empty set;
+    ``pieces.count - 1`` is the number of splashed pieces.
+    """
+    if not isinstance(pieces, Pieces):
+        if spacing is None:
+            raise ValueError("splashed_particles needs the spacing when given positions")
+        pieces = find_pieces(pieces, link * spacing)
+    return int(pieces.sizes[1:].sum())

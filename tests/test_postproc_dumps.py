@@ -278,3 +278,25 @@ def test_write_dump_round_trip_with_thermal_columns(tmp_path):
             np.testing.assert_array_equal(got.T, want.T[order])
             np.testing.assert_array_equal(got.fl, want.fl[order])
         np.testing.assert_array_equal(got.pos, want.pos[order])
+
+
+def test_start_frame_is_parsed_once_and_frames_agree(tmp_path):
+    """``start``: the frame MDAnalysis parses on opening (an MPI rank's first frame) is
+    handed out by the first read without parsing it again, and equals a fresh read."""
+    path = tmp_path / "timed.lammpstrj"
+    path.write_text("ITEM: UNITS\nsi\n" + with_time_items(LAMMPS_TEXT, ["0", "5e-4"]))
+    headers = scan_dump(path)
+    with DumpTrajectory(path, headers=headers) as ref:
+        expected = [ref.read(0), ref.read(1)]
+    with DumpTrajectory(path, headers=headers, start=1) as traj:
+        parsed = []
+        original = traj._reader._read_frame
+        traj._reader._read_frame = lambda i: parsed.append(i) or original(i)
+        frames = [traj.read(1), traj.read(1), traj.read(0), traj.read(1)]
+    assert parsed == [0, 1]  # frame 1 was parsed on opening: its first two reads reuse it
+    for got, want in zip(frames, [expected[1], expected[1], expected[0], expected[1]]):
+        assert got.step == want.step and got.time_s == want.time_s
+        for name in ("ids", "types", "pos", "vel", "rho"):
+            np.testing.assert_array_equal(getattr(got, name), getattr(want, name))
+    with pytest.raises(IndexError, match="start frame 2 out of range"):
+        DumpTrajectory(path, headers=headers, start=2)
