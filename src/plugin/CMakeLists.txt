@@ -41,6 +41,7 @@ add_library(sphsplatplugin MODULE
   sphsplatplugin.cpp
   pair_sph_wcsph.cpp
   fix_sph_capture.cpp
+  fix_sph_watchdog.cpp
 )
 target_include_directories(sphsplatplugin PRIVATE "${LAMMPS_INCLUDE_DIR}")
 target_compile_definitions(sphsplatplugin PRIVATE LAMMPS_SMALLBIG)

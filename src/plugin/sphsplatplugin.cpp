@@ -6,6 +6,7 @@
 
 #include "lammps.h"
 #include "fix_sph_capture.h"
+#include "fix_sph_watchdog.h"
 #include "pair_sph_wcsph.h"
 
 extern "C" {
@@ -43,6 +44,11 @@ static Fix *fix_sph_capture_creator(LAMMPS *lmp, int argc, char **argv)
   return new FixSPHCapture(lmp, argc, argv);
 }
 
+static Fix *fix_sph_watchdog_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixSPHWatchdog(lmp, argc, argv);
+}
+
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
 {
   lammpsplugin_t plugin;
@@ -61,5 +67,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "sph/capture";
   plugin.info = "sphsplat solidification capture fix (paper's front or enthalpy)";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_sph_capture_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.style = "fix";
+  plugin.name = "sph/watchdog";
+  plugin.info = "sphsplat run watchdog: soft stop with a one-line diagnosis (step, quantity, atom)";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_sph_watchdog_creator;
   (*register_plugin)(&plugin, lmp);
 }
