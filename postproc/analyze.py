@@ -52,6 +52,13 @@ METRICS_FILE = "metrics.json"
 SNAPSHOTS_PNG = "snapshots.png"
 SPREAD_PNG = "spread_radius.png"
 FRONT_PNG = "front_height.png"
+# 3D runs: the paper's Fig. 8 (views), Fig. 9 (liquid and oxide apart), Fig. 10 (cross-section
+# at x = 0), Fig. 11 (a quarter cut away, solidifying runs) and the oxide's radial distribution
+VIEWS_3D_PNG = "views_3d.png"
+APART_PNG = "liquid_oxide_apart.png"
+CROSS_SECTION_PNG = "cross_section_x0.png"
+QUARTER_CUT_PNG = "quarter_cut.png"
+OXIDE_HIST_PNG = "oxide_radial_histogram.png"
 VTK_DIR = "vtk"
 
 #: Time at which the spread radius is compared with the paper.
@@ -220,12 +227,22 @@ def final_frame_metrics(a: FrameAnalysis, case: Case, notes: list[str]) -> dict[
         "penetrated": a.penetrated,
         "oxide_front_fraction": None,
         "pore_area_fraction": None,
+        # droplet particles outside the splat (the largest piece): splashed or detached
+        "splashed_particles": m.splashed_particles(a.pieces),
     }
+    nn = m.nearest_neighbour_spacing(a.pos[:, :case.dimension], case.spacing_m)
+    out["nearest_neighbour_p5_over_dx"] = nn["p5"]
+    out["nearest_neighbour_median_over_dx"] = nn["median"]
     if case.oxide_type is not None:
         out["oxide_front_fraction"] = m.oxide_front_fraction(
             a.pos[splat], a.types[splat] == case.oxide_type,
             case.droplet_center_m, case.horizontal_axes, a.spread_radius_m,
         )
+        if case.dimension == 3 and math.isfinite(a.spread_radius_m) and a.spread_radius_m > 0:
+            hist = m.oxide_radial_histogram(a.pos[splat], a.types[splat] == case.oxide_type,
+                                            case.droplet_center_m, case.horizontal_axes, a.spread_radius_m)
+            out["oxide_radial_histogram"] = hist
+            out["oxide_ring_peak_r_over_R"] = m.oxide_ring_peak_r_over_R(hist)
     if case.substrate_kind == "rough" and math.isfinite(a.spread_radius_m):
         if case.dimension == 2:
             xc = case.droplet_center_m[0]
@@ -254,11 +271,11 @@ def final_solid_metrics(a: FrameAnalysis, case: Case, notes: list[str]) -> dict[
         "unbonded_edge_length_mm", "splat_boundaries"))
     solid = a.types == case.solid_type
     region = solid_region(a, case)
+    c = m.contact_fraction(a.pos[region], solid[region], case.surface_polyline_m,
+                           case.spacing_m, case.vertical_axis, horizontal_axes=tuple(case.horizontal_axes))
+    out.update(contact_fraction=c.fraction, contact_fraction_centre=c.centre,
+               contact_fraction_edge=c.edge)
     if case.dimension == 2:
-        c = m.contact_fraction(a.pos[region], solid[region], case.surface_polyline_m,
-                               case.spacing_m, case.vertical_axis)
-        out.update(contact_fraction=c.fraction, contact_fraction_centre=c.centre,
-                   contact_fraction_edge=c.edge)
         if region.any():
             x0 = float(a.pos[region, 0].min())
             out["unbonded_edge_length_mm"] = 1e3 * m.unbonded_edge_length(
@@ -266,7 +283,7 @@ def final_solid_metrics(a: FrameAnalysis, case: Case, notes: list[str]) -> dict[
                 case.spacing_m, case.vertical_axis, x0=x0,
             )
     else:
-        notes.append("contact_fraction and unbonded_edge_length not computed: implemented for 2D only")
+        notes.append("unbonded_edge_length not computed: implemented for 2D only")
     if case.multi_droplet:
         out["splat_boundaries"] = m.splat_boundaries(a.pos[solid], a.droplet[solid], case.spacing_m)
     return out
@@ -515,6 +532,19 @@ def _draw_figures(run_dir: Path, case: Case, measured: Mapping[str, Any], snapsh
 
     plot_snapshots(snapshots, case, run_dir / SNAPSHOTS_PNG)
     plot_spread_radius(measured["spread_radius_mm"], run_dir / SPREAD_PNG, case.paper, title=case.name)
+    if case.dimension == 3 and snapshots:
+        from . import figures3d as f3
+
+        last = snapshots[-1]  # the latest snapshot time reached (30 ms for case 5)
+        f3.plot_views_3d(snapshots, case, run_dir / VIEWS_3D_PNG, title=case.name)
+        f3.plot_cross_section(last, case, run_dir / CROSS_SECTION_PNG, axis=0, value=case.droplet_center_m[0],
+                              title=f"{case.name}: cross-section x = {case.droplet_center_m[0] * 1e3:g} mm")
+        if case.oxide_type is not None:
+            f3.plot_liquid_oxide_apart(last, case, run_dir / APART_PNG, title=case.name)
+        if measured.get("oxide_radial_histogram"):
+            f3.plot_oxide_histogram(measured["oxide_radial_histogram"], run_dir / OXIDE_HIST_PNG, title=case.name)
+        if case.solid_type is not None:
+            f3.plot_quarter_cut(snapshots, case, run_dir / QUARTER_CUT_PNG, title=case.name)
     if case.solid_type is not None:
         plot_front_height(
             measured["front_height_mm"], measured["front_height_max_mm"], measured["solid_fraction"],

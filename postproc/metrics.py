@@ -734,3 +734,16 @@ def splashed_particles(
             raise ValueError("splashed_particles needs the spacing when given positions")
         pieces = find_pieces(pieces, link * spacing)
     return int(pieces.sizes[1:].sum())
+
+
+def nearest_neighbour_spacing(pos: np.ndarray, spacing: float) -> dict[str, float | None]:
+    """Nearest-neighbour distance of droplet particles over the initial particle spacing:
+    its 5th percentile and median.  The initial lattice gives 1 and 1; an SPH particle
+    distribution that clumps (pairing or tensile instability) drives both well below 1
+    while the density field can stay smooth, so this is the check the density is not."""
+    pos = np.asarray(pos, dtype=float)
+    if len(pos) < 2:
+        return {"p5": None, "median": None}
+    dist, _ = cKDTree(pos).query(pos, k=2)
+    nn = dist[:, 1] / spacing
+    return {"p5": float(np.percentile(nn, 5)), "median": float(np.median(nn))}

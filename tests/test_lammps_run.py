@@ -52,6 +52,11 @@ def test_forced_large_dt_is_caught_and_output_kept(tmp_path, case_path):
     d, m = latest(tmp_path)
     assert m["status"].startswith("failed: ") and m["status"] != "failed: lammps error"
     assert "step" in m["diagnosis"]
+    # fix sph/watchdog names the atom and where it was (docs/styles/fix_sph_watchdog.md)
+    w = m["watchdog"]
+    assert m["status"] == f"failed: {w['quantity']}" and int(w["atom"]) > 0
+    assert all(k in w for k in ("step", "time", "x", "y", "z", "value", "limit"))
+    assert f"atom {w['atom']}" in m["diagnosis"]
     for f in ("log.lammps", "dump.lammpstrj", "final.lammpstrj", "metrics.json"):
         assert (d / f).exists(), f
 

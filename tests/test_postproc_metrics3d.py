@@ -252,3 +252,15 @@ def test_solid_fraction_3d_types():
     liquid, substrate, solid = 1, 2, 3
     types = np.r_[np.full(300, liquid), np.full(100, solid), np.full(1000, substrate)]
     assert m.solid_fraction(types, solid, (liquid, solid)) == 0.25  # substrate excluded
+
+
+def test_nearest_neighbour_spacing_of_a_lattice_and_of_pairs():
+    from sphsplat.postproc.metrics import nearest_neighbour_spacing
+    s = 1e-4
+    g = np.stack(np.meshgrid(np.arange(6), np.arange(6), np.arange(6), indexing="ij"), -1).reshape(-1, 3) * s
+    assert nearest_neighbour_spacing(g, s) == {"p5": pytest.approx(1.0), "median": pytest.approx(1.0)}
+    # every particle with a partner 0.3 spacings away: both statistics drop to 0.3
+    paired = np.vstack([g, g + [0.3 * s, 0, 0]])
+    got = nearest_neighbour_spacing(paired, s)
+    assert got["p5"] == pytest.approx(0.3) and got["median"] == pytest.approx(0.3)
+    assert nearest_neighbour_spacing(g[:1], s) == {"p5": None, "median": None}

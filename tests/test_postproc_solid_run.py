@@ -314,7 +314,7 @@ def test_front_height_plot_draws_the_analytic_front(tmp_path):
     assert empty.shape[2] in (3, 4)
 
 
-def test_3d_solid_run_front_in_cells_contact_not_computed(tmp_path):
+def test_3d_solid_run_front_and_contact_in_cells(tmp_path):
     case = case_dict(dimension=3, vertical_axis=2)
     case["droplet"]["center_m"] = [0.0, 0.0, 20 * S]
     i, j, k = np.meshgrid(np.arange(-3, 4), np.arange(-3, 4), np.arange(3), indexing="ij")
@@ -326,5 +326,9 @@ def test_3d_solid_run_front_in_cells_contact_not_computed(tmp_path):
     out = analyze_run(run, {})
     assert out["front_height_mm"] == [[0.0, pytest.approx(2 * S * 1e3, rel=1e-12)]]
     assert out["solid_fraction"][0][1] == pytest.approx(2 / 3, rel=1e-12)
-    assert out["contact_fraction"] is None and out["unbonded_edge_length_mm"] is None
-    assert "contact_fraction and unbonded_edge_length not computed: implemented for 2D only" in out["notes"]
+    # the lowest solid layer sits half a spacing above the substrate in every cell of the 7 x 7
+    # footprint: full contact, centre and edge alike
+    assert out["contact_fraction"] == 1.0
+    assert out["contact_fraction_centre"] == 1.0 and out["contact_fraction_edge"] == 1.0
+    assert out["unbonded_edge_length_mm"] is None
+    assert "unbonded_edge_length not computed: implemented for 2D only" in out["notes"]

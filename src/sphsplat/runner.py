@@ -22,6 +22,17 @@ FILES = {"data": "particles.data", "dump": "dump.lammpstrj", "deck": "deck.lmp",
          "screen": "lammps.out"}
 
 HALT_RE = re.compile(r"Fix halt condition for fix-id (\S+) met on step (\d+) with value (\S+)")
+#: fix sph/watchdog's diagnosis: key=value fields (docs/styles/fix_sph_watchdog.md)
+WATCHDOG_RE = re.compile(r"^SPHSPLAT_WATCHDOG (.*)$", re.M)
+#: what to do about each watchdog quantity
+WATCHDOG_ADVICE = {
+    "finite": "a value became NaN or infinite: the integration diverged; reduce dt",
+    "lost": "particles left the domain (lost atoms): the flow is unstable or leaves the box; "
+            "reduce dt or enlarge domain.half_width_m",
+    "density": "the density left its allowed band: raise the sound speed or reduce dt",
+    "below": "a fluid particle passed through the substrate: stiffen the wall (wall.D_m2_s2) or reduce dt",
+    "energy": "the fluid gained energy no force supplies: the integration is unstable; reduce dt",
+}
 DIAGNOSES = {
     "watch_lost": "fluid particles left the domain (lost atoms): the flow is unstable or leaves the box; "
                   "reduce dt or enlarge domain.half_width_m",
@@ -146,6 +157,16 @@ def read_ending(run_dir: Path, returncode: int) -> dict:
     """Status and diagnosis of a finished LAMMPS run, from its log."""
     log = run_dir / FILES["log"]
     text = log.read_text(errors="replace") if log.exists() else ""
+    w = WATCHDOG_RE.search(text)
+    if w:
+        f = dict(kv.split("=", 1) for kv in w.group(1).split() if "=" in kv)
+        q = f.get("quantity", "unknown")
+        where = f"atom {f.get('atom')} at ({f.get('x')}, {f.get('y')}, {f.get('z')}) m"
+        return {"status": f"failed: {q}",
+                "diagnosis": f"step {f.get('step')}, t = {f.get('time')} s: {q} tripped by {where}, "
+                             f"value {f.get('value')} (limit {f.get('limit')}); {WATCHDOG_ADVICE.get(q, '')}",
+                "failed_step": int(f["step"]) if f.get("step", "").isdigit() else None,
+                "watchdog": f}
     m = HALT_RE.search(text)
     if m and m.group(1) == "solidified":
         return {"status": "ok", "diagnosis": f"stopped at step {m.group(2)}: no liquid left (all solid)",
