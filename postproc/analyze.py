@@ -301,7 +301,8 @@ def log_metrics(log: ThermoLog, rho0: float) -> dict[str, Any]:
     None without rows.
     """
     if log.n_rows == 0:
-        return dict.fromkeys(("steps", "particles", "lost_particles", "max_density_variation"))
+        return dict.fromkeys(("steps", "particles", "lost_particles", "max_density_variation", "min_dt_s",
+                              "max_dt_s"))
     step, atoms, nfluid = log.column("Step"), log.column("Atoms"), log.column("v_nfluid")
     # max|rho/rho0 - 1| over {rhomax, rhomin} equals max(rhomax/rho0 - 1, 1 - rhomin/rho0)
     # whenever rhomin <= rhomax, so the array metric is reused on the extremes.
@@ -316,11 +317,15 @@ def log_metrics(log: ThermoLog, rho0: float) -> dict[str, Any]:
         if any("v_nsolid" in r for r in log.runs):
             nsolid = log.column("v_nsolid")
             lost -= nsolid[-1] - nsolid[0]
+    dts = log.column("Dt") if any("Dt" in r for r in log.runs) else None
     return {
         "steps": int(step[-1]),
         "particles": int(atoms[0]),
         "lost_particles": int(lost),
         "max_density_variation": m.density_variation(extremes, rho0),
+        # the time step actually taken (the deck's adaptive step can shorten it)
+        "min_dt_s": float(np.nanmin(dts)) if dts is not None and len(dts) else None,
+        "max_dt_s": float(np.nanmax(dts)) if dts is not None and len(dts) else None,
     }
 
 

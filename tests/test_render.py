@@ -101,9 +101,11 @@ def test_case4_deck_inserts_droplets_in_stages(case_path, tmp_path):
     deck, res, run_dir = render(case_path, tmp_path, "case4")
     cmds = commands(deck)
     inserts = [l for l in cmds if l.startswith("read_data") and "add append" in l]
-    runs = [l for l in cmds if l.startswith("run ")]
+    runs = [l for l in cmds if l.startswith("run ") and l.endswith("upto")]
     # droplets 4 and 5 arrive together: one stage inserts both
-    assert len(inserts) == 4 and len(runs) == 4 and all(l.endswith("upto") for l in runs)
+    assert len(inserts) == 4 and len(runs) == 4
+    # and the adaptive step's continuation to the end time follows the stages
+    assert cmds.index("label           more_time") > cmds.index(runs[-1])
     assert [d["id"] for d in res["droplets"]] == [1, 2, 3, 4, 5]
     assert res["droplets"][3]["release_time_s"] == pytest.approx(0.42, abs=res["dt_s"])
     for k in range(2, 6):

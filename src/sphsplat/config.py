@@ -97,6 +97,10 @@ DEFAULTS: dict[str, Any] = {
         "end_s": 0.030,
         "dt_s": "auto",
         "force_dt": False,
+        # with dt auto: fix dt/reset shortens the step while a particle would move more than
+        # max_move_over_h smoothing lengths in one; never above the static limit
+        "adapt_dt": True,
+        "max_move_over_h": 0.1,
         "output_every_s": 5.0e-4,
         "snapshot_ms": [0.5, 7.0, 12.0, 30.0],
     },
@@ -300,6 +304,9 @@ def validate(case: dict) -> dict:
     _num(c, "time.end_s")
     _num(c, "time.dt_s", allow_auto=True)
     _num(c, "time.output_every_s")
+    if not isinstance(c["time"]["adapt_dt"], bool):
+        raise CaseError(f"field 'time.adapt_dt' = {c['time']['adapt_dt']!r}: expected true or false")
+    _num(c, "time.max_move_over_h")
     if not isinstance(c["time"]["force_dt"], bool):
         raise CaseError(f"field 'time.force_dt' = {c['time']['force_dt']!r}: expected true or false")
     snaps = c["time"]["snapshot_ms"]

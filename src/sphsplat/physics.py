@@ -203,6 +203,12 @@ def derive(case: dict) -> dict:
         "dt_binding": binding,
         "dt_source": "auto" if dt_given == "auto" else ("user" if dt <= dt_limit * (1 + 1e-9) else "user, forced above the limit"),
         "dt_s": dt,
+        # the run's own adaptation (fix dt/reset) below dt, with an automatic dt only: a user's
+        # dt is run as given, so a forced one is caught by the watchdog rather than rescued
+        "adapt_dt": ({"max_dt_s": dt, "max_move_m": case["time"]["max_move_over_h"] * h, "every": 10,
+                      "definition": "dt = min(static limit, largest step in which no fluid particle moves "
+                                    "more than max_move_m (|v| dt + |f|/(2m) dt^2))"}
+                     if case["time"]["adapt_dt"] and dt_given == "auto" else None),
         "steps": steps,
         "dump_every_steps": dump_every,
         "numbers": numbers,

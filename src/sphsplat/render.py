@@ -163,6 +163,7 @@ def context(case: dict, derived: dict, scene_info: dict, types: dict[str, int], 
         # MPI domains: never split along the vertical (the splat flattens onto the substrate,
         # so upper domains would empty), and rebalance the horizontal cuts as it spreads
         "droplet_scene": droplet_scene,
+        "adapt_dt": derived.get("adapt_dt"),
         "decomposition": (("* 1 1" if case["dimension"] == 2 else "* * 1") if droplet_scene else None),
         "balance": ({"every": BALANCE_EVERY, "threshold": BALANCE_THRESHOLD,
                      "dims": "x" if case["dimension"] == 2 else "xy",
