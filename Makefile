@@ -8,7 +8,7 @@ STAMP  := $(VENV)/.installed-$(shell cat pyproject.toml | cksum | cut -d' ' -f1)
 SPHSPLAT := $(VENV)/bin/sphsplat
 CASES  := case1 case2 case2_ra100 case3 case4 case5
 
-.PHONY: venv plugin test $(CASES) case6 study-length bench verify clean-venv
+.PHONY: venv plugin test $(CASES) case6 study-length study-stability study-error bench verify clean-venv
 
 venv: $(STAMP)
 
@@ -46,6 +46,19 @@ bench: plugin
 # Case 3's solidification time against Ja, Pr and ks/kl (coarse, 100 um: ~8 min on 2 cores)
 study-solidification: plugin
 	$(VENV)/bin/python -m sphsplat.studies.solidification --np $(NP) --set resolution.spacing_m=1.0e-4 --set time.end_s=0.6
+
+# Issue 7's stability matrix: case 1 variants (Re x Fr, thermal spray, a 77 K substrate up to Ja = 5,
+# sound speed, user dt at 0.5/1/2/4x the limit, 4x finer, released at rest, two droplets colliding),
+# each against its expectation (stable, caught by the watchdog, refused); runs/study-stability/<timestamp>/
+# {stability.json,report.md}; exit code 1 if a case ends otherwise.  About 10 minutes on 2 cores.
+study-stability: plugin
+	$(VENV)/bin/python -m sphsplat.studies.stability --np $(NP)
+
+# Error against wall time (issue 6): the exact problems and paper cases 1 and 3 at 4 resolutions,
+# plugin cubic / Lucy and the stock styles, dt at 1x and 0.5x the limit; writes
+# runs/study-error/<timestamp>/{error_vs_runtime.csv,.json,.png,report.md} (under an hour on 2 cores)
+study-error: plugin
+	$(VENV)/bin/python -m sphsplat.studies.error --np $(NP)
 
 # verification against exact solutions: runs/verify/<timestamp>/{verify.json,report.md}
 verify: plugin

@@ -50,6 +50,11 @@ DEFAULTS: dict[str, Any] = {
         "oxide_layer": False,
         "oxide_thickness_over_spacing": 1.0,
         "center_x_m": 0.0,
+        # false: one droplet onto the substrate.  true (2D): two droplets side by side, mirrored
+        # about center_x_m, their closest particles one spacing apart and their lowest a radius
+        # above the wall's standoff, moving towards each other along x at the impact speed
+        # (head-on collision; with gravity_m_s2: 0 they meet in free space)
+        "collision": False,
     },
     "numbers": {
         "Re": None,
@@ -213,6 +218,9 @@ def validate(case: dict) -> dict:
     _num(c, "droplet.center_x_m", positive=False)
     if not isinstance(c["droplet"]["oxide_layer"], bool):
         raise CaseError(f"field 'droplet.oxide_layer' = {c['droplet']['oxide_layer']!r}: expected true or false")
+    if not isinstance(c["droplet"]["collision"], bool):
+        raise CaseError(f"field 'droplet.collision' = {c['droplet']['collision']!r}: expected true (two droplets "
+                        "colliding head-on) or false (one droplet onto the substrate)")
     _num(c, "numbers.Re", allow_none=True)
     _num(c, "numbers.Fr", allow_none=True)
     if c["numbers"]["reference_length"] not in REFERENCE_LENGTHS:
@@ -287,6 +295,12 @@ def validate(case: dict) -> dict:
                             "(rough substrates are 2D profiles)")
         if c["more_droplets"]:
             raise CaseError("field 'more_droplets' with dimension 3: several droplets are 2D only")
+        if c["droplet"]["collision"]:
+            raise CaseError("field 'droplet.collision' = True with dimension 3: expected false (the colliding "
+                            "pair is 2D only)")
+    if c["droplet"]["collision"] and c["more_droplets"]:
+        raise CaseError("field 'droplet.collision' = True with more_droplets: expected one of them (a colliding "
+                        "pair, or droplets inserted during the run)")
 
     if c["wall"]["slip"] not in ("free", "no-slip"):
         raise CaseError(f"field 'wall.slip' = {c['wall']['slip']!r}: expected free or no-slip")
@@ -321,6 +335,18 @@ def validate(case: dict) -> dict:
 
     _num(c, "domain.half_width_m")
     _num(c, "domain.height_m")
+    if c["droplet"]["collision"]:
+        # the pair's outer edges are 2R + dx/2 from its centre: keep half a radius beyond them
+        reach = 2.5 * r + 0.5 * dx + abs(c["droplet"]["center_x_m"])
+        if c["domain"]["half_width_m"] < reach:
+            raise CaseError(f"field 'domain.half_width_m' = {c['domain']['half_width_m']!r} with droplet.collision: "
+                            f"expected at least half a droplet radius beyond the outer edges of the two droplets "
+                            f"({reach:g} m)")
+        need = 3 * r + (c["wall"]["r0_over_spacing"] + 2) * dx
+        if c["domain"]["height_m"] < need:
+            raise CaseError(f"field 'domain.height_m' = {c['domain']['height_m']!r} with droplet.collision: expected "
+                            f"at least {need:g} m (the droplets start a radius above the wall's standoff, and their "
+                            "top needs 2 spacings of room)")
     if c["domain"]["half_width_m"] < 1.5 * r + abs(c["droplet"]["center_x_m"]):
         raise CaseError(f"field 'domain.half_width_m' = {c['domain']['half_width_m']!r}: expected at least "
                         f"1.5 droplet radii beyond the impact point ({1.5 * r + abs(c['droplet']['center_x_m']):g} m)")

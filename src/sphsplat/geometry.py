@@ -5,7 +5,8 @@ Coordinates: the last axis is vertical (2D: x horizontal, y up; 3D: x and y hori
 up), gravity along it downwards.  The substrate's mean surface is at height 0; the droplet
 starts touching the highest point of the substrate, its lowest particle at the wall's
 standoff distance r0, moving down at the impact speed.  3D substrates are smooth: a square
-patch of particle layers under the splat.
+patch of particle layers under the splat.  With ``droplet.collision`` (2D) there are two
+droplets instead, a radius higher, moving towards each other along x (see collision_pair).
 """
 
 from __future__ import annotations
@@ -203,7 +204,12 @@ def build_scene(case: dict, derived: dict) -> Scene:
     center = np.zeros(3)
     center[0] = case["droplet"]["center_x_m"]
     center[up] = top + r0 - drop[:, up].min()
-    drop += center[:dim]
+    collision = bool(case["droplet"].get("collision"))
+    if collision:  # see collision_pair: center is the point where the two droplets meet
+        center[up] += R
+        drop, dtypes, dvel, pair = collision_pair(drop, dtypes, center, dx, derived["impact_velocity_m_s"])
+    else:
+        drop += center[:dim]
     if center[up] + R + 2 * dx > H:
         raise CaseError(f"field 'domain.height_m' = {H!r}: expected room above the droplet top ({center[up] + R + 2 * dx:g} m)")
     n_d, n_w = len(drop), len(wall)
@@ -212,7 +218,10 @@ def build_scene(case: dict, derived: dict) -> Scene:
     pos[n_d:, :wall.shape[1]] = wall
     types = np.concatenate([dtypes, np.full(n_w, types_of["substrate"])])
     vel = np.zeros_like(pos)
-    vel[:n_d, up] = -derived["impact_velocity_m_s"]
+    if collision:
+        vel[:n_d, :2] = dvel
+    else:
+        vel[:n_d, up] = -derived["impact_velocity_m_s"]
     vertical = (surf[:, 1].min() - thick - 2 * dx, H)
     if dim == 2:
         box = ((-W, W), vertical, (-0.5 * dx, 0.5 * dx))
@@ -230,10 +239,32 @@ def build_scene(case: dict, derived: dict) -> Scene:
             "substrate_particles": n_w,
             "substrate_top_m": float(top), "substrate_bottom_m": float(surf[:, 1].min()),
             "droplet_center_m": center.tolist()}
+    if collision:
+        info["collision"] = pair
     if case["substrate"]["kind"] == "rough":
         info["measured_Ra_m"] = float(measured_Ra(surf))
         info["profile_amplitude_m"] = profile_amplitude(case["substrate"]["profile"], case["substrate"]["Ra_m"])
     return Scene(pos, types, vel, surf, center, box, info, esph=esph, cv=cv)
+
+
+def collision_pair(drop: np.ndarray, dtypes: np.ndarray, center: np.ndarray, dx: float,
+                   speed: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, dict]:
+    """Two copies of a 2D droplet lattice (positions relative to its centre), side by side along x
+    and mirrored about ``center``, the point where they meet: their closest particles sit at
+    x = center +- dx/2, one spacing apart, as in one lattice, on the same rows.  The left one moves
+    at +speed along x, the right one at -speed.  Returns (positions, types, velocities (N, 2), info)."""
+    shift = drop[:, 0].max() + 0.5 * dx  # the lattice is symmetric: min x = -max x
+    left = drop + np.array([center[0] - shift, center[1]])
+    right = drop + np.array([center[0] + shift, center[1]])
+    n = len(drop)
+    vel = np.zeros((2 * n, 2))
+    vel[:n, 0], vel[n:, 0] = speed, -speed
+    info = {"centers_m": [[float(center[0] - shift), float(center[1]), 0.0],
+                          [float(center[0] + shift), float(center[1]), 0.0]],
+            "velocities_m_s": [[speed, 0.0, 0.0], [-speed, 0.0, 0.0]],
+            "particles_per_droplet": n,
+            "meeting_point_m": [float(v) for v in center]}
+    return np.vstack([left, right]), np.concatenate([dtypes, dtypes]), vel, info
 
 
 def later_droplet(case: dict, derived: dict, spec: dict, top: float, box) -> Scene:

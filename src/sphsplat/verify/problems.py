@@ -36,6 +36,10 @@ class Result:
     wall_time_s: float
     detail: str = ""
     spacing_m: float | None = None
+    # run facts of problems that run one scene per result (studies/error.py reads them)
+    particles: int | None = None
+    steps: int | None = None
+    dt_s: float | None = None
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -44,6 +48,18 @@ class Result:
 def _result(name, res, err, tol, wall, detail="", spacing=None) -> Result:
     ok = err is not None and math.isfinite(err) and err <= tol
     return Result(name, res, err, tol, bool(ok), wall, detail, spacing)
+
+
+def _with_facts(r: Result, s: VerifyScene) -> Result:
+    r.particles, r.steps, r.dt_s = int(len(s.positions)), int(s.steps), float(s.dt)
+    return r
+
+
+def _variant(kernel: str, dt_factor: float, style: str) -> str:
+    """Scene-name suffix of a non-default setting ('' for the defaults of `make verify`)."""
+    parts = ([] if style == "wcsph" else [style]) + ([] if kernel == "cubic" else [kernel])
+    parts += [] if dt_factor == 1.0 else [f"dt{dt_factor:g}"]
+    return "".join("-" + p for p in parts)
 
 
 def _sph(kernel: str, **kw) -> dict:
@@ -201,7 +217,9 @@ def poiseuille_exact(y: np.ndarray, t: float, L=POIS_L, nu=POIS_NU, F=POIS_F, te
     return u
 
 
-def _poiseuille_scene(n_across: int) -> VerifyScene:
+def _poiseuille_scene(n_across: int, kernel: str = "cubic", dt_factor: float = 1.0) -> VerifyScene:
+    """``kernel`` and ``dt_factor`` (dt = factor x the viscous limit, before rounding to the
+    output times) vary the setting for studies/error.py; the defaults are `make verify`'s."""
     dx = POIS_L / n_across
     h = 1.3 * dx
     # the lattice continued below 0 and above L (Morris et al.); with the boundary velocity
@@ -210,21 +228,21 @@ def _poiseuille_scene(n_across: int) -> VerifyScene:
     c = 10 * POIS_F * POIS_L ** 2 / (8 * POIS_NU) * 100  # Mach 1e-3 at the steady centre-line speed
     # the viscous limit 0.125 h^2 / nu binds (the acoustic one is ~100x larger); dt is shortened so
     # that every output time (all multiples of POIS_DUMP_S) falls on a dumped step
-    nsub = int(math.ceil(POIS_DUMP_S / (0.125 * h * h / POIS_NU)))
+    nsub = int(math.ceil(POIS_DUMP_S / (dt_factor * 0.125 * h * h / POIS_NU)))
     dt = POIS_DUMP_S / nsub
     return VerifyScene(
-        name=f"verify-poiseuille-{n_across}", dimension=2, spacing=dx, positions=pos, types=types,
+        name=f"verify-poiseuille-{n_across}{_variant(kernel, dt_factor, 'wcsph')}", dimension=2, spacing=dx, positions=pos, types=types,
         velocities=np.zeros_like(pos), box=((0.0, width), (-(layers + 1) * dx, POIS_L + (layers + 1) * dx),
                                             (-0.5 * dx, 0.5 * dx)),
         boundary="p f p", types_of={"liquid": 1, "substrate": 2}, rho0=POIS_RHO, sound_speed=c,
         kinematic_viscosity=POIS_NU, h=h, dt=dt, steps=steps_for(POIS_STEADY_T, dt), dump_every=nsub,
         wall_r0_over_spacing=1.0,  # the repulsion vanishes at the lattice distance dx
-        body_force=(POIS_F, (1.0, 0.0, 0.0)), sph=_sph("cubic", delta=0.1),
+        body_force=(POIS_F, (1.0, 0.0, 0.0)), sph=_sph(kernel, delta=0.1),
     )
 
 
-def poiseuille(level: int, runs_root: Path) -> list[Result]:
-    s = _poiseuille_scene(level)
+def poiseuille(level: int, runs_root: Path, kernel: str = "cubic", dt_factor: float = 1.0) -> list[Result]:
+    s = _poiseuille_scene(level, kernel, dt_factor)
     run_dir, info = run_scene(s, runs_root)
     errs = []
     for fr in iter_frames(run_dir / "dump.lammpstrj", dt_s=s.dt):
@@ -239,11 +257,11 @@ def poiseuille(level: int, runs_root: Path) -> list[Result]:
         u_ex = float(np.mean(poiseuille_exact(y[centre], target[0])))
         errs.append((target[0], abs(u_sph - u_ex) / abs(u_ex)))
     if len(errs) < len(POIS_TIMES) + 1 or info["status"] != "ok":
-        return [_result("poiseuille", level, None, POIS_TOL, info["wall_time_s"],
-                        f"run {info['status']}; frames at {len(errs)} of {len(POIS_TIMES) + 1} times", s.spacing)]
+        return [_with_facts(_result("poiseuille", level, None, POIS_TOL, info["wall_time_s"],
+                        f"run {info['status']}; frames at {len(errs)} of {len(POIS_TIMES) + 1} times", s.spacing), s)]
     worst = max(e for _, e in errs)
     detail = "centre-line speed, relative error at t = " + ", ".join(f"{t:g} s: {e:.2%}" for t, e in errs)
-    return [_result("poiseuille", level, worst, POIS_TOL, info["wall_time_s"], detail, s.spacing)]
+    return [_with_facts(_result("poiseuille", level, worst, POIS_TOL, info["wall_time_s"], detail, s.spacing), s)]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -271,7 +289,10 @@ def ellipse_exact(t_end: float = ELL_T, A0: float = ELL_A0, R: float = ELL_R, n:
     return float(y[1]), float(R * R / y[1])
 
 
-def _ellipse_scene(n_radius: int) -> VerifyScene:
+def _ellipse_scene(n_radius: int, kernel: str = "cubic", dt_factor: float = 1.0,
+                   style: str = "wcsph") -> VerifyScene:
+    """``kernel``, ``dt_factor`` (x the acoustic limit) and ``style`` (wcsph, or stock: LAMMPS's
+    sph/taitwater/morris, Lucy kernel with support 2h) vary the setting for studies/error.py."""
     dx = ELL_R / n_radius
     h = 1.3 * dx
     n = n_radius + 1
@@ -282,32 +303,34 @@ def _ellipse_scene(n_radius: int) -> VerifyScene:
     pos = np.column_stack([pts, np.zeros(len(pts))])
     vel = np.column_stack([-ELL_A0 * pts[:, 0], ELL_A0 * pts[:, 1], np.zeros(len(pts))])
     vmax = ELL_A0 * ELL_R * 3
-    dt = 0.25 * h / (ELL_C + vmax)
+    dt = dt_factor * 0.25 * h / (ELL_C + vmax)
     steps = steps_for(ELL_T, dt)
     dt = ELL_T / steps
+    sph = _sph(kernel, delta=0.1) if style == "wcsph" else {"style": style}
     return VerifyScene(
-        name=f"verify-ellipse-{n_radius}", dimension=2, spacing=dx, positions=pos,
+        name=f"verify-ellipse-{n_radius}{_variant(kernel, dt_factor, style)}", dimension=2, spacing=dx, positions=pos,
         types=np.ones(len(pos), dtype=int), velocities=vel, box=((-4.0, 4.0), (-4.0, 4.0), (-0.5 * dx, 0.5 * dx)),
         boundary="f f p", types_of={"liquid": 1}, rho0=ELL_RHO, sound_speed=ELL_C, kinematic_viscosity=0.0,
-        h=h, dt=dt, steps=steps, dump_every=steps, sph=_sph("cubic", delta=0.1),
+        h=h, dt=dt, steps=steps, dump_every=steps, sph=sph,
         limits={"max_density_variation": 0.2},
     )
 
 
-def elliptical_drop(level: int, runs_root: Path) -> list[Result]:
+def elliptical_drop(level: int, runs_root: Path, kernel: str = "cubic", dt_factor: float = 1.0,
+                    style: str = "wcsph") -> list[Result]:
     """Semi-major axis from the second moment: a uniform ellipse has <y^2> = b^2 / 4."""
-    s = _ellipse_scene(level)
+    s = _ellipse_scene(level, kernel, dt_factor, style)
     run_dir, info = run_scene(s, runs_root)
     frames = list(iter_frames(run_dir / "dump.lammpstrj", dt_s=s.dt))
     a_ex, b_ex = ellipse_exact()
     if info["status"] != "ok" or abs(frames[-1].time_s - ELL_T) > 0.5 * s.dt:
-        return [_result("elliptical_drop", level, None, ELL_TOL, info["wall_time_s"], f"run {info['status']}",
-                        s.spacing)]
+        return [_with_facts(_result("elliptical_drop", level, None, ELL_TOL, info["wall_time_s"],
+                                    f"run {info['status']}", s.spacing), s)]
     y = frames[-1].pos[:, 1]
     b = 2.0 * math.sqrt(float(np.mean(y * y)))
     err = abs(b - b_ex) / b_ex
-    return [_result("elliptical_drop", level, err, ELL_TOL, info["wall_time_s"],
-                    f"semi-major axis {b:.4f} m vs {b_ex:.4f} m (ODE) at t = {ELL_T} s", s.spacing)]
+    return [_with_facts(_result("elliptical_drop", level, err, ELL_TOL, info["wall_time_s"],
+                                f"semi-major axis {b:.4f} m vs {b_ex:.4f} m (ODE) at t = {ELL_T} s", s.spacing), s)]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -335,7 +358,10 @@ def stefan_front(t, st: float) -> np.ndarray:
     return 2.0 * neumann_lambda(st) * np.sqrt(alpha * np.asarray(t))
 
 
-def _stefan_scene(level: int, st: float, mode: str = "enthalpy") -> VerifyScene:
+def _stefan_scene(level: int, st: float, mode: str = "enthalpy", kernel: str = "cubic",
+                  dt_factor: float = 1.0) -> VerifyScene:
+    """``kernel`` and ``dt_factor`` (x the conduction limit 0.1 h^2 / alpha) vary the setting
+    for studies/error.py; the defaults are `make verify`'s."""
     dx = STEFAN_DEPTH / level
     h = 1.3 * dx
     height = 1.5 * STEFAN_DEPTH
@@ -344,7 +370,7 @@ def _stefan_scene(level: int, st: float, mode: str = "enthalpy") -> VerifyScene:
     alpha = STEFAN_K / (STEFAN_RHO * STEFAN_CV)
     t_end = (STEFAN_DEPTH / (2 * neumann_lambda(st))) ** 2 / alpha
     nout = 8
-    steps_per_out = int(math.ceil(t_end / nout / (0.1 * h * h / alpha)))  # dt within 0.1 h^2 / alpha
+    steps_per_out = int(math.ceil(t_end / nout / (dt_factor * 0.1 * h * h / alpha)))  # dt within 0.1 h^2 / alpha
     dt = t_end / nout / steps_per_out
     esph = np.where(types == 1, STEFAN_CV * STEFAN_TM + latent,  # liquid at Tm
                     STEFAN_CV * (STEFAN_TM - STEFAN_DT))  # wall held cold
@@ -355,12 +381,12 @@ def _stefan_scene(level: int, st: float, mode: str = "enthalpy") -> VerifyScene:
                "front_K_m2_s": 2 * neumann_lambda(st) ** 2 * alpha,
                "front_K_definition": "2 lambda^2 alpha, the Neumann solution's", "stop_when_solid": False}
     return VerifyScene(
-        name=f"verify-{'stefan' if mode == 'enthalpy' else 'front'}-St{st:g}-{level}", dimension=2, spacing=dx, positions=pos, types=types,
+        name=f"verify-{'stefan' if mode == 'enthalpy' else 'front'}-St{st:g}-{level}{_variant(kernel, dt_factor, 'wcsph')}", dimension=2, spacing=dx, positions=pos, types=types,
         velocities=np.zeros_like(pos), box=((0.0, width), (-(layers + 1) * dx, height + dx), (-0.5 * dx, 0.5 * dx)),
         boundary="p f p", types_of={"liquid": 1, "substrate": 2, "solid": 3}, rho0=STEFAN_RHO,
         sound_speed=0.1 * h / dt,
         kinematic_viscosity=0.0, h=h, dt=dt, steps=nout * steps_per_out, dump_every=steps_per_out,
-        sph=_sph("cubic"), thermal=thermal, esph=esph, cv=np.full(len(pos), STEFAN_CV),
+        sph=_sph(kernel), thermal=thermal, esph=esph, cv=np.full(len(pos), STEFAN_CV),
         # a pure conduction problem: the liquid is held in place (its enthalpy still integrated)
         extra_deck=("unfix           integrate\n"
                     "fix             integrate fluid sph/stationary\n"
@@ -369,12 +395,13 @@ def _stefan_scene(level: int, st: float, mode: str = "enthalpy") -> VerifyScene:
     )
 
 
-def stefan(level: int, runs_root: Path) -> list[Result]:
+def stefan(level: int, runs_root: Path, sts: tuple[float, ...] = (0.1, 0.5, 1.0), kernel: str = "cubic",
+           dt_factor: float = 1.0) -> list[Result]:
     """Front = solid depth: sum over particles of (1 - liquid fraction) V_i / width, so partly
     frozen particles count in part (the enthalpy method's front is smeared over one particle)."""
     out = []
-    for st in (0.1, 0.5, 1.0):
-        s = _stefan_scene(level, st)
+    for st in sts:
+        s = _stefan_scene(level, st, kernel=kernel, dt_factor=dt_factor)
         run_dir, info = run_scene(s, runs_root)
         width = (s.box[0][1] - s.box[0][0])
         u = mda.Universe(str(run_dir / "stefan.lammpstrj"), format="LAMMPSDUMP", additional_columns=["fl"])
@@ -391,7 +418,8 @@ def stefan(level: int, runs_root: Path) -> list[Result]:
         err = max(e for _, e in errs) if ok else None
         detail = (f"St = {st}: solid depth vs 2 lambda sqrt(alpha t), lambda = {neumann_lambda(st):.4f}; "
                   f"worst of {len(errs)} times" if ok else f"St = {st}: run {info['status']}")
-        out.append(_result(f"stefan_St{st:g}", level, err, STEFAN_TOL, info["wall_time_s"], detail, s.spacing))
+        out.append(_with_facts(_result(f"stefan_St{st:g}", level, err, STEFAN_TOL, info["wall_time_s"], detail,
+                                       s.spacing), s))
     return out
 
 
