@@ -15,6 +15,7 @@ norm, its tolerance and where the tolerance comes from.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -272,6 +273,7 @@ ELL_R, ELL_A0, ELL_T, ELL_C, ELL_RHO = 1.0, 100.0, 0.0076, 1400.0, 1000.0
 ELL_TOL = 0.02  # the issue's bound
 
 
+@functools.lru_cache(maxsize=8)  # 200,000 RK4 steps in Python: about 5 s, the same for every level
 def ellipse_exact(t_end: float = ELL_T, A0: float = ELL_A0, R: float = ELL_R, n: int = 200000) -> tuple[float, float]:
     """(a, b) semi-axes at t_end: RK4 on A' = A^2 (a^2 - b^2)/(a^2 + b^2), a' = -A a, b = R^2/a."""
     def rhs(y):
