@@ -78,8 +78,18 @@ def _summary(run_dir: Path, m: dict) -> str:
     return "\n".join(lines)
 
 
+#: ``sphsplat study-<name> ...`` runs ``python -m sphsplat.studies.<module> ...``
+STUDIES = {"study-error": "error", "study-stability": "stability", "study-length": "length",
+           "study-solidification": "solidification", "bench": "bench"}
+
+
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="sphsplat", description=__doc__.splitlines()[0])
+    argv = sys.argv[1:] if argv is None else argv
+    if argv and argv[0] in STUDIES:
+        import importlib
+        return importlib.import_module(f".studies.{STUDIES[argv[0]]}", __package__).main(argv[1:])
+    ap = argparse.ArgumentParser(prog="sphsplat", description=__doc__.splitlines()[0],
+                                 epilog="Studies: " + ", ".join(f"sphsplat {k} [--help]" for k in STUDIES))
     sub = ap.add_subparsers(dest="cmd", required=True)
     p_run = sub.add_parser("run", help="render a case into a new run folder, run it with MPI, postprocess")
     _add_case_args(p_run)
