@@ -1,0 +1,105 @@
+"""The error-against-run-time study (`make study-error`), in its quick form: the CSV's schema,
+errors falling with resolution where convergence is established, a positive observed order,
+and the report and plot."""
+
+import csv
+import json
+import math
+import os
+
+import pytest
+
+from sphsplat.studies import error as E
+
+REQUIRED = ["problem", "setting", "spacing_um", "particles", "steps", "dt_s", "np", "wall_time_s", "error"]
+
+
+@pytest.fixture(scope="module")
+def quick(tmp_path_factory):
+    root = tmp_path_factory.mktemp("runs")
+    np_ = min(2, os.cpu_count() or 1)
+    assert E.main(["--quick", "--np", str(np_), "--runs-dir", str(root)]) == 0
+    out = root / "study-error" / "latest"
+    with open(out / "error_vs_runtime.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    return out, rows, json.loads((out / "error_vs_runtime.json").read_text())
+
+
+@pytest.mark.lammps
+def test_csv_schema(quick):
+    out, rows, _ = quick
+    with open(out / "error_vs_runtime.csv", newline="") as f:
+        header = next(csv.reader(f))
+    assert header[:len(REQUIRED)] == REQUIRED and "quantity" in header
+    assert {r["problem"] for r in rows} >= {"poiseuille", "elliptical_drop", "stefan_St0.5", "case1_r4ms",
+                                            "case3_small_cold"}
+    for r in rows:
+        assert r["setting"] in E.SETTINGS
+        assert float(r["spacing_um"]) > 0 and int(r["particles"]) > 0 and int(r["steps"]) > 0
+        assert float(r["dt_s"]) > 0 and int(r["np"]) >= 1 and float(r["wall_time_s"]) > 0
+        assert r["error"] == "" or float(r["error"]) >= 0
+        assert r["quantity"]
+    paper = [r for r in rows if r["problem"].startswith("case")]
+    assert paper and all(r["quantity"] in ("spread_radius_4ms_mm", "solidification_time_ms") for r in paper)
+    # every paper row that ran has its value and its error against the extrapolated reference
+    assert all(r["error"] != "" for r in paper if r["value"] != "")
+
+
+@pytest.mark.lammps
+def test_errors_fall_with_resolution_where_convergence_is_established(quick):
+    _, rows, _ = quick
+    for problem in ("poiseuille", "stefan_St0.5"):
+        for setting in E.PLUGIN:
+            pts = sorted((float(r["resolution"]), float(r["error"])) for r in rows
+                         if r["problem"] == problem and r["setting"] == setting)
+            if problem == "poiseuille" and setting.endswith("dt1"):
+                assert len(pts) >= 3, (problem, setting)
+            errs = [e for _, e in pts]
+            assert all(b < a for a, b in zip(errs, errs[1:])), (problem, setting, pts)
+
+
+@pytest.mark.lammps
+def test_observed_orders_positive(quick):
+    _, _, res = quick
+    for problem in ("poiseuille", "stefan_St0.5"):
+        for setting, v in res["exact"][problem].items():
+            assert v["order_ls"] is not None and v["order_ls"] > 0.5, (problem, setting, v)
+    # the paper case's observed order comes from its three levels; its reference is finite
+    c1 = res["paper"]["case1_r4ms"]
+    ref = c1["settings"][E.REFERENCE_SETTING]
+    assert ref["order_magnitude"] is not None and (ref["order"] is None or ref["order"] == ref["order_magnitude"])
+    assert c1["reference"] is not None and math.isfinite(c1["reference"]) and 1.0 < c1["reference"] < 3.0
+    assert c1["reference_uncertainty"] is not None and c1["reference_uncertainty"] > 0
+
+
+@pytest.mark.lammps
+def test_report_and_plot_written(quick):
+    out, _, res = quick
+    png = out / "error_vs_runtime.png"
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 10_000
+    text = (out / "report.md").read_text()
+    for part in ("## Results", "## Observed orders", "## Cheapest setting reaching 5% and 1%",
+                 "error_vs_runtime.png", "poiseuille", "case1_r4ms"):
+        assert part in text
+    assert res["cheapest"]["poiseuille"]["0.05"]["setting"] in E.PLUGIN
+
+
+def test_richardson_recovers_a_known_order():
+    """f(h) = 2 + 0.3 h^1.5: the observed order is 1.5 and the extrapolation gives 2."""
+    hs = [100.0, 50.0, 25.0, 12.5]
+    r = E.richardson(hs, [2 + 0.3 * (h / 100) ** 1.5 for h in hs])
+    assert r["order"] == pytest.approx(1.5, rel=1e-9) and r["order_coarse"] == pytest.approx(1.5, rel=1e-9)
+    assert r["extrapolated"] == pytest.approx(2.0, rel=1e-12) and r["monotone"]
+    # unequal ratios (Celik's iteration): 12, 25, 50 particles
+    hs = [1 / 12, 1 / 25, 1 / 50]
+    r = E.richardson(hs, [1 + h ** 2 for h in hs])
+    assert r["order"] == pytest.approx(2.0, rel=1e-6) and r["extrapolated"] == pytest.approx(1.0, abs=1e-9)
+    # oscillating differences: no order, not extrapolated; the finest value with the two-level GCI
+    r = E.richardson([100.0, 50.0, 25.0], [2.92, 2.98, 2.97])
+    assert not r["monotone"] and r["order"] is None and r["extrapolated"] == 2.97
+    assert r["uncertainty"] == pytest.approx(3 * 0.01)
+
+
+def test_ls_order():
+    assert E.ls_order([10, 20, 40], [1e-2, 2.5e-3, 6.25e-4]) == pytest.approx(2.0)
+    assert E.ls_order([10], [1e-2]) is None
