@@ -5,8 +5,12 @@ round-off.  The scene exercises everything the fused loop handles: two fluid typ
 and oxide, one set of constants), boundary particles (Adami no-slip, going through the
 general pair code from inside the fused loop), heat conduction, delta-SPH, the virial on
 thermo steps (the fused loop's ev_tally variant), 2D and 3D, each kernel (cubic, Lucy,
-Wendland C2), and neighbour-list rebuilds.
+Wendland C2), and neighbour-list rebuilds.  The fused loop runs either on its own Verlet
+sub-list (the default: pairs within the support + a fifth of the neighbour skin, rebuilt when a
+particle has moved half that) or, with subskin 0, on LAMMPS's list filtered every step; both
+are checked, and the sub-list must have been rebuilt between LAMMPS's builds.
 """
+import re
 
 import subprocess
 import sys
@@ -53,7 +57,7 @@ def _scene(dim: int, rng: np.random.Generator):
     return rows, box
 
 
-def _write(tmp, dim, rows, box, fastpath, kernel="cubic"):
+def _write(tmp, dim, rows, box, fastpath, kernel="cubic", extra=""):
     m = RHO * DX ** dim
     lines = ["fastpath scene", "", f"{len(rows)} atoms", "3 atom types", ""]
     lines += [f"{lo!r} {hi!r} {a}lo {a}hi" for (lo, hi), a in zip(box, "xyz")]
@@ -72,7 +76,7 @@ boundary p f p
 atom_modify map array sort 50 {h!r}
 read_data scene.data
 plugin load {plugin.build()}
-pair_style sph/wcsph {kernel} delta 0.1 boundary 3 fastpath {fastpath}
+pair_style sph/wcsph {kernel} delta 0.1 boundary 3 fastpath {fastpath} {extra}
 pair_coeff * * {coeff}
 neighbor {0.2 * DX!r} bin
 neigh_modify every 1 delay 0 check yes
@@ -97,15 +101,29 @@ write_dump all custom out2.txt id c_r[1] c_r[2] modify sort id format float %.17
     return state, extra, np.asarray(press, dtype=float)
 
 
+def _builds(tmp):
+    """(sub-list builds, LAMMPS neighbour-list builds) from the run's log"""
+    log = (tmp / "log.scene").read_text()
+    sub = re.search(r"sph/wcsph: sub-list skin \S+ m, built (\d+) times", log)
+    neigh = re.search(r"Neighbor list builds = (\d+)", log)
+    return (int(sub.group(1)) if sub else 0), int(neigh.group(1))
+
+
+@pytest.mark.parametrize("sublist", ["default", "subskin 0"])
 @pytest.mark.parametrize("kernel", ["cubic", "lucy", "wendland"])
 @pytest.mark.parametrize("dim", [2, 3])
-def test_fused_loop_matches_general_loop(tmp_path, dim, kernel):
+def test_fused_loop_matches_general_loop(tmp_path, dim, kernel, sublist):
     rows, box = _scene(dim, np.random.default_rng(7))
     out = {}
     for fp in ("yes", "no"):
         d = tmp_path / fp
         d.mkdir()
-        out[fp] = _write(d, dim, rows, box, fp, kernel)
+        out[fp] = _write(d, dim, rows, box, fp, kernel, "" if sublist == "default" else sublist)
+    sub, neigh = _builds(tmp_path / "yes")
+    if sublist == "default":
+        assert sub > 2 * neigh, (sub, neigh)    # measured: 69 against 13 (2D), 83-87 against 17 (3D)
+    else:
+        assert sub == 0
     (sa, ea, pa), (sb, eb, pb) = out["yes"], out["no"]
     assert sa.shape == sb.shape and len(pa) == len(pb) == 31
     # the particles moved (the scene is not trivially at rest) ...

@@ -71,6 +71,8 @@ using namespace LAMMPS_NS;
 static constexpr double LCORR_MIN_DET = 0.25;
 
 static constexpr double MY_PI = 3.14159265358979323846;
+// the fused loop's dummy neighbour sits this far away (m): r^3 stays finite
+static constexpr double FAR_AWAY = 1.0e30;
 
 /* ---------------------------------------------------------------------- */
 
@@ -114,6 +116,14 @@ PairSPHWCSPH::PairSPHWCSPH(LAMMPS *lmp) : Pair(lmp)
   split_ncalls = -1;
   split_list_ptr = nullptr;
   split_inum = -1;
+  subskin = 0.0;
+  subskin_set = 0.2;
+  nsub_i = 0;
+  nsub_j = nsub_x = 0;
+  sub_off = sub_j = nullptr;
+  sub_x = nullptr;
+  sub_ncalls = -1;
+  nsub_builds = 0;
   dim = 3;
   comm_forward = 6;
   comm_reverse = 6;
@@ -137,6 +147,9 @@ PairSPHWCSPH::~PairSPHWCSPH()
   memory->destroy(packout);
   memory->destroy(split_off);
   memory->destroy(split_j);
+  memory->destroy(sub_off);
+  memory->destroy(sub_j);
+  memory->destroy(sub_x);
   memory->destroy(isbnd);
   if (allocated) {
     memory->destroy(setflag);
@@ -270,7 +283,7 @@ void PairSPHWCSPH::grow_work()
     memory->destroy(pr2);
     memory->destroy(invrho);
     memory->destroy(temp);
-    memory->create(temp, nmax, "pair:temp");
+    memory->create(temp, nmax + 1, "pair:temp");    // + the fused loop's dummy
     memory->create(pr2, nmax, "pair:pr2");
     memory->create(invrho, nmax, "pair:invrho");
     memory->create(rhosum, nmax, "pair:rhosum");
@@ -521,7 +534,17 @@ double PairSPHWCSPH::memory_usage()
 {
   return Pair::memory_usage() + (double) nmax * 20 * sizeof(double) +
       (double) npairbuf * (2 * sizeof(int) + PB_N * sizeof(double)) +
-      (double) (npackin + npackout) * sizeof(double) + (double) (2 * nsplit_i + nsplit_j) * sizeof(int);
+      (double) (npackin + npackout) * sizeof(double) + (double) (2 * nsplit_i + nsplit_j) * sizeof(int) +
+      (double) (nsub_i + nsub_j) * sizeof(int) + (double) nsub_x * sizeof(double);
+}
+
+/* after a run: how often the fused loop's sub-list was rebuilt (rank 0's count) */
+
+void PairSPHWCSPH::finish()
+{
+  if (subskin > 0.0 && comm->me == 0 && nsub_builds > 0)
+    utils::logmesg(lmp, "sph/wcsph: sub-list skin {:.4g} m, built {} times on rank 0\n", subskin, nsub_builds);
+  nsub_builds = 0;
 }
 
 void PairSPHWCSPH::compute(int eflag, int vflag)
@@ -558,6 +581,7 @@ void PairSPHWCSPH::compute(int eflag, int vflag)
     }
     if (heat)
       for (int k = 0; k < nall; k++) temp[k] = temperature(atom->esph[k], atom->cv[k]);
+    temp[nall] = 0.0;
   }
 
   // the fused loop for the cases' physics (Morris viscosity, continuity, optional delta-SPH,
@@ -831,6 +855,58 @@ void PairSPHWCSPH::split_list()
   split_ncalls = neighbor->ncalls;
   split_list_ptr = list->firstneigh;
   split_inum = inum;
+  sub_ncalls = -1;    // the sub-list's atom indices are stale
+}
+
+/* the sub-list: redone after a split, or once any particle (local or ghost) has moved
+   subskin/2 since the last build.  A pair within the support now was then within
+   support + subskin, and LAMMPS's list holds every pair within the support, so filtering
+   that list at support + subskin misses none.  Each rank decides for itself: the list is
+   complete either way, and the forces do not depend on when it was built. */
+
+template <int DIM, int PI> void PairSPHWCSPH::sub_list(const double *pk, int nall)
+{
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  if (inum + 1 > nsub_i) {
+    nsub_i = inum + 64;
+    memory->destroy(sub_off);
+    memory->create(sub_off, nsub_i, "pair:sub_off");
+  }
+  const bigint total = split_off[2 * inum] + (bigint) (SIMD_PAD - 1) * inum + 1;
+  if (total > nsub_j) {
+    nsub_j = total + total / 4 + 64;
+    memory->destroy(sub_j);
+    memory->create(sub_j, nsub_j, "pair:sub_j");
+  }
+  if ((bigint) nall * DIM > nsub_x) {
+    nsub_x = (bigint) (atom->nmax > nall ? atom->nmax : nall) * DIM;
+    memory->destroy(sub_x);
+    memory->create(sub_x, nsub_x, "pair:sub_x");
+  }
+  const double rs = sqrt(uf.cutsq) + subskin;
+  const double cut2 = rs * rs;
+  int m = 0;
+  for (int ii = 0; ii < inum; ii++) {
+    const double *qi = pk + (size_t) PI * ilist[ii];
+    const int *fj = split_j + split_off[2 * ii];
+    const int nff = split_off[2 * ii + 1] - split_off[2 * ii];
+    sub_off[ii] = m;
+    for (int jj = 0; jj < nff; jj++) {    // branch-free compaction
+      const int j = fj[jj];
+      const double *qj = pk + (size_t) PI * j;
+      double rsq = 0.0;
+      for (int d = 0; d < DIM; d++) rsq += (qi[d] - qj[d]) * (qi[d] - qj[d]);
+      sub_j[m] = j;
+      m += rsq < cut2;
+    }
+    while ((m - sub_off[ii]) % SIMD_PAD) sub_j[m++] = nall;    // pads: the far dummy
+  }
+  sub_off[inum] = m;
+  for (int k = 0; k < nall; k++)
+    for (int d = 0; d < DIM; d++) sub_x[(size_t) DIM * k + d] = pk[(size_t) PI * k + d];
+  sub_ncalls = 0;
+  nsub_builds++;
 }
 
 template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fast()
@@ -852,34 +928,52 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
   constexpr int PI = (DIM == 2) ? 8 : 16, PO = (DIM == 2) ? 4 : 8;
   constexpr int X = 0, V = DIM, P2 = 2 * DIM, IR = 2 * DIM + 1, RH = 2 * DIM + 2, M = 2 * DIM + 3;
   constexpr int OD = DIM, OE = DIM + 1;
-  grow_pack(nall, PI, PO);
+  // row nall is a far-away dummy with zero mass: the pads of each i's pair list point at it,
+  // and every kernel is 0 there (no mask needed)
+  grow_pack(nall + 1, PI, PO);
   double *pk = packin, *po = packout;
+  const bool use_sub = subskin > 0.0;
+  bool sub_moved = false;
   {
     const double *xx = atom->x[0], *vv = atom->vest[0], *rho = atom->rho;
+    const bool check = use_sub && sub_ncalls >= 0;
+    const double *sx = sub_x;
+    double dmax = 0.0;
     for (int k = 0; k < nall; k++) {
       double *q = pk + (size_t) PI * k;
+      double d2 = 0.0;
       for (int d = 0; d < DIM; d++) {
         q[X + d] = xx[3 * k + d];
         q[V + d] = vv[3 * k + d];
+        if (check) {
+          const double e = xx[3 * k + d] - sx[(size_t) DIM * k + d];
+          d2 += e * e;
+        }
       }
+      dmax = d2 > dmax ? d2 : dmax;
       q[P2] = pr2[k];
       q[IR] = invrho[k];
       q[RH] = rho[k];
       q[M] = mass[type[k]];
     }
-    std::fill(po, po + (size_t) PO * nall, 0.0);
+    double *q = pk + (size_t) PI * nall;
+    for (int c = 0; c < PI; c++) q[c] = 0.0;
+    for (int d = 0; d < DIM; d++) q[X + d] = FAR_AWAY;
+    std::fill(po, po + (size_t) PO * (nall + 1), 0.0);
+    sub_moved = check && dmax > 0.25 * subskin * subskin;
   }
   const double cutsq_ff = uf.cutsq, ki = uf.kinv, kdn_ = uf.kdn, mu2_ = uf.mu2, eta2_ = uf.eta2;
   const double dc = uf.dcoef, kc = uf.kcond;
+  const double rsq_min = 1e-24 * cutsq_ff;    // r >= 1e-12 support
 
   int maxneigh = 0;
   for (int ii = 0; ii < inum; ii++) maxneigh = std::max(maxneigh, split_off[2 * ii + 1] - split_off[2 * ii]);
-  grow_pairbuf(maxneigh);
-  int *bj = pj;
+  grow_pairbuf(maxneigh + SIMD_PAD);
+  if (use_sub && (sub_ncalls < 0 || sub_moved)) sub_list<DIM, PI>(pk, nall);
   double *bdx = pbuf + PB_DX * npairbuf, *bdy = pbuf + PB_DY * npairbuf, *bdz = pbuf + PB_DZ * npairbuf;
-  double *brsq = pbuf + PB_RSQ * npairbuf;
   double *bfx = pbuf + PB_FX * npairbuf, *bfy = pbuf + PB_FY * npairbuf, *bfz = pbuf + PB_FZ * npairbuf;
   double *bdr = pbuf + PB_DRHO * npairbuf, *bde = pbuf + PB_DE * npairbuf, *bfp = pbuf + PB_FPAIR * npairbuf;
+  double *brsq = pbuf + PB_RSQ * npairbuf;
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
@@ -908,25 +1002,49 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
       if (EVFLAG) ev_tally(i, j, nlocal, newton_pair, 0.0, 0.0, fp, dx, dy, dz);
     }
 
-    // pass 1: keep the fluid-fluid pairs within the support (branch-free compaction)
+    // the fluid-fluid pairs: those of the sub-list, or (without one) pass 1 keeps those
+    // within the support (branch-free compaction)
     int n = 0;
-    for (int jj = 0; jj < nff; jj++) {
-      const int j = fj[jj];
-      const double *qj = pk + (size_t) PI * j;
-      const double dx = xi - qj[X], dy = yi - qj[X + 1];
-      const double dz = (DIM == 3) ? zi - qj[X + 2] : 0.0;
-      const double rsq = dx * dx + dy * dy + dz * dz;
-      bj[n] = j;
-      brsq[n] = rsq;
-      n += (rsq < cutsq_ff) & (rsq > 0.0);
+    const int *bj = pj;
+    if (use_sub) {
+      bj = sub_j + sub_off[ii];
+      n = sub_off[ii + 1] - sub_off[ii];
+    } else {
+      for (int jj = 0; jj < nff; jj++) {
+        const int j = fj[jj];
+        const double *qj = pk + (size_t) PI * j;
+        const double dx = xi - qj[X], dy = yi - qj[X + 1];
+        const double dz = (DIM == 3) ? zi - qj[X + 2] : 0.0;
+        const double rsq = dx * dx + dy * dy + dz * dz;
+        pj[n] = j;
+        brsq[n] = rsq;
+        n += (rsq < cutsq_ff) & (rsq > 0.0);
+      }
+      while (n % SIMD_PAD) {    // pads: the far dummy
+        brsq[n] = cutsq_ff;
+        pj[n++] = nall;
+      }
     }
 
-    // pass 2: the kept pairs, vectorised
+    // pass 2: the distances first, in a short SIMD loop of their own (so that the main loop's
+    // long sqrt and division chain starts at once from a contiguous load, not after the
+    // gathers: 0.54 against 0.63 s on the bench scene)
+    if (use_sub) {
+#pragma omp simd
+      for (int k = 0; k < n; k++) {
+        const int jo = PI * bj[k];
+        const double dx = xi - pk[jo + X], dy = yi - pk[jo + X + 1];
+        const double dz = (DIM == 3) ? zi - pk[jo + X + 2] : 0.0;
+        brsq[k] = dx * dx + dy * dy + dz * dz;
+      }
+    }
     double fxi = 0.0, fyi = 0.0, fzi = 0.0, drhoi = 0.0, dei = 0.0;
 #pragma omp simd reduction(+ : fxi, fyi, fzi, drhoi, dei)
     for (int k = 0; k < n; k++) {
       const int jo = PI * bj[k];    // int offsets: gathers
-      const double rsq = brsq[k];
+      // every kernel below is 0 beyond the support, where the sub-list's extra pairs and the
+      // pads lie; a (never seen) coincident pair gives its r -> 0 limit, not a division by 0
+      const double rsq = brsq[k] > rsq_min ? brsq[k] : rsq_min;
       const double dx = xi - pk[jo + X], dy = yi - pk[jo + X + 1];
       const double dz = (DIM == 3) ? zi - pk[jo + X + 2] : 0.0;
       if (EVFLAG) {
@@ -941,17 +1059,19 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
       if (KERNEL == CUBIC) {
         // W = a [(2 - q)^3 - 4 (1 - q)_+^3] / 6, so dW/dr = (a/h) [2 (1 - q)_+^2 - (2 - q)^2 / 2]
         const double d = 1.0 / (r * e2);    // gives 1/r and 1/(r^2 + 0.01 h^2)
-        const double t = 2.0 - q;
-        const double u1 = 1.0 - q;
+        const double t1 = 2.0 - q, u1 = 1.0 - q;
+        const double t = t1 > 0.0 ? t1 : 0.0;
         const double u = u1 > 0.0 ? u1 : 0.0;
         F = kdn_ * (2.0 * u * u - 0.5 * t * t) * e2 * d;
         G = rsq * r * d;
       } else if (KERNEL == WENDLAND) {
-        const double t = 1.0 - q;
+        const double t1 = 1.0 - q;
+        const double t = t1 > 0.0 ? t1 : 0.0;
         F = -kdn_ * ki * t * t * t;
         G = rsq / e2;
       } else {
-        const double t = 1.0 - q;
+        const double t1 = 1.0 - q;
+        const double t = t1 > 0.0 ? t1 : 0.0;
         F = -kdn_ * ki * t * t;
         G = rsq / e2;
       }
@@ -994,7 +1114,7 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
         o[OD] += bdr[k];
         if (HEAT) o[OE] += bde[k];
       }
-      if (EVFLAG) ev_tally(i, j, nlocal, newton_pair, 0.0, 0.0, bfp[k], bdx[k], bdy[k], bdz[k]);
+      if (EVFLAG && j < nall) ev_tally(i, j, nlocal, newton_pair, 0.0, 0.0, bfp[k], bdx[k], bdy[k], bdz[k]);
     }
     double *o = po + (size_t) PO * i;
     o[0] += fxi + acc[0];
@@ -1054,6 +1174,10 @@ void PairSPHWCSPH::settings(int narg, char **arg)
       if (tensile_eps < 0.0 || tensile_dp <= 0.0)
         error->all(FLERR, "sph/wcsph tensile: expected eps >= 0 and dp > 0");
       iarg += 1;
+    } else if (strcmp(arg[iarg], "subskin") == 0) {
+      subskin_set = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (subskin_set < 0.0 || subskin_set > 1.0)
+        error->all(FLERR, "sph/wcsph subskin {} must be a fraction of the neighbour skin, 0 to 1 (0: off)", subskin_set);
     } else if (strcmp(arg[iarg], "fastpath") == 0) {
       fastpath = utils::logical(FLERR, arg[iarg + 1], false, lmp);
     } else if (strcmp(arg[iarg], "cavitation") == 0) {
@@ -1135,6 +1259,8 @@ void PairSPHWCSPH::init_style()
     error->all(FLERR, "Pair style sph/wcsph requires atom style sph (rho, drho, vest)");
   dim = domain->dimension;
   neighbor->add_request(this);
+  subskin = subskin_set * neighbor->skin;
+  sub_ncalls = -1;
 }
 
 double PairSPHWCSPH::init_one(int i, int j)

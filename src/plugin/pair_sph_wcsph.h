@@ -27,6 +27,7 @@ class PairSPHWCSPH : public Pair {
   int pack_reverse_comm(int, int, double *) override;
   void unpack_reverse_comm(int, int *, double *) override;
   double memory_usage() override;
+  void finish() override;
 
   // kernel value and radial derivative dW/dr at distance r for smoothing length h
   // (public so a unit test can call them through the library interface)
@@ -118,6 +119,9 @@ class PairSPHWCSPH : public Pair {
   int fastpath;           // 1: the fused, compile-time specialised loop where it applies
   // per-i pair buffers of the fused loop: j and its type, then PB_N doubles per pair
   enum { PB_DX = 0, PB_DY, PB_DZ, PB_RSQ, PB_FX, PB_FY, PB_FZ, PB_DRHO, PB_DE, PB_FPAIR, PB_N };
+  // each i's pair count is padded to a multiple of this with i itself (r = 0, masked out),
+  // so the SIMD loop (4 pairs an iteration: int offsets in a 16-byte vector) has no scalar tail
+  static constexpr int SIMD_PAD = 1;
   int npairbuf;
   int *pj;
   double *pbuf;
@@ -134,6 +138,18 @@ class PairSPHWCSPH : public Pair {
   int **split_list_ptr;
   int split_inum;
   void split_list();
+  // the fused loop's own Verlet sub-list: the fluid-fluid pairs within support + subskin,
+  // filtered from the split list and redone only when a particle has moved subskin/2 since
+  // (complete by the triangle inequality, LAMMPS's list being complete within the support)
+  double subskin;         // metres (init_style: subskin_set x the neighbour skin); 0: off
+  double subskin_set;     // keyword subskin: a fraction of the neighbour skin
+  int nsub_i;
+  bigint nsub_j, nsub_x;
+  int *sub_off, *sub_j;
+  double *sub_x;          // positions at the sub-list's build, DIM per atom
+  bigint sub_ncalls;
+  bigint nsub_builds;     // sub-list builds so far (for the doc's measurements)
+  template <int DIM, int PI> void sub_list(const double *pk, int nall);
   // the fluid-fluid pair constants when every fluid type pair shares them
   struct {
     double cutsq, kinv, kdn, mu2, eta2, dcoef, kcond;
