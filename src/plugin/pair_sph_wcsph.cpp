@@ -71,8 +71,6 @@ using namespace LAMMPS_NS;
 static constexpr double LCORR_MIN_DET = 0.25;
 
 static constexpr double MY_PI = 3.14159265358979323846;
-// the fused loop's dummy neighbour sits this far away (m): r^3 stays finite
-static constexpr double FAR_AWAY = 1.0e30;
 
 /* ---------------------------------------------------------------------- */
 
@@ -283,7 +281,7 @@ void PairSPHWCSPH::grow_work()
     memory->destroy(pr2);
     memory->destroy(invrho);
     memory->destroy(temp);
-    memory->create(temp, nmax + 1, "pair:temp");    // + the fused loop's dummy
+    memory->create(temp, nmax, "pair:temp");
     memory->create(pr2, nmax, "pair:pr2");
     memory->create(invrho, nmax, "pair:invrho");
     memory->create(rhosum, nmax, "pair:rhosum");
@@ -581,7 +579,6 @@ void PairSPHWCSPH::compute(int eflag, int vflag)
     }
     if (heat)
       for (int k = 0; k < nall; k++) temp[k] = temperature(atom->esph[k], atom->cv[k]);
-    temp[nall] = 0.0;
   }
 
   // the fused loop for the cases' physics (Morris viscosity, continuity, optional delta-SPH,
@@ -873,7 +870,7 @@ template <int DIM, int PI> void PairSPHWCSPH::sub_list(const double *pk, int nal
     memory->destroy(sub_off);
     memory->create(sub_off, nsub_i, "pair:sub_off");
   }
-  const bigint total = split_off[2 * inum] + (bigint) (SIMD_PAD - 1) * inum + 1;
+  const bigint total = split_off[2 * inum] + 1;
   if (total > nsub_j) {
     nsub_j = total + total / 4 + 64;
     memory->destroy(sub_j);
@@ -900,7 +897,6 @@ template <int DIM, int PI> void PairSPHWCSPH::sub_list(const double *pk, int nal
       sub_j[m] = j;
       m += rsq < cut2;
     }
-    while ((m - sub_off[ii]) % SIMD_PAD) sub_j[m++] = nall;    // pads: the far dummy
   }
   sub_off[inum] = m;
   for (int k = 0; k < nall; k++)
@@ -928,9 +924,7 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
   constexpr int PI = (DIM == 2) ? 8 : 16, PO = (DIM == 2) ? 4 : 8;
   constexpr int X = 0, V = DIM, P2 = 2 * DIM, IR = 2 * DIM + 1, RH = 2 * DIM + 2, M = 2 * DIM + 3;
   constexpr int OD = DIM, OE = DIM + 1;
-  // row nall is a far-away dummy with zero mass: the pads of each i's pair list point at it,
-  // and every kernel is 0 there (no mask needed)
-  grow_pack(nall + 1, PI, PO);
+  grow_pack(nall, PI, PO);
   double *pk = packin, *po = packout;
   const bool use_sub = subskin > 0.0;
   bool sub_moved = false;
@@ -956,10 +950,7 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
       q[RH] = rho[k];
       q[M] = mass[type[k]];
     }
-    double *q = pk + (size_t) PI * nall;
-    for (int c = 0; c < PI; c++) q[c] = 0.0;
-    for (int d = 0; d < DIM; d++) q[X + d] = FAR_AWAY;
-    std::fill(po, po + (size_t) PO * (nall + 1), 0.0);
+    std::fill(po, po + (size_t) PO * nall, 0.0);
     sub_moved = check && dmax > 0.25 * subskin * subskin;
   }
   const double cutsq_ff = uf.cutsq, ki = uf.kinv, kdn_ = uf.kdn, mu2_ = uf.mu2, eta2_ = uf.eta2;
@@ -968,7 +959,7 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
 
   int maxneigh = 0;
   for (int ii = 0; ii < inum; ii++) maxneigh = std::max(maxneigh, split_off[2 * ii + 1] - split_off[2 * ii]);
-  grow_pairbuf(maxneigh + SIMD_PAD);
+  grow_pairbuf(maxneigh);
   if (use_sub && (sub_ncalls < 0 || sub_moved)) sub_list<DIM, PI>(pk, nall);
   double *bdx = pbuf + PB_DX * npairbuf, *bdy = pbuf + PB_DY * npairbuf, *bdz = pbuf + PB_DZ * npairbuf;
   double *bfx = pbuf + PB_FX * npairbuf, *bfy = pbuf + PB_FY * npairbuf, *bfz = pbuf + PB_FZ * npairbuf;
@@ -1020,10 +1011,6 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
         brsq[n] = rsq;
         n += (rsq < cutsq_ff) & (rsq > 0.0);
       }
-      while (n % SIMD_PAD) {    // pads: the far dummy
-        brsq[n] = cutsq_ff;
-        pj[n++] = nall;
-      }
     }
 
     // pass 2: the distances first, in a short SIMD loop of their own (so that the main loop's
@@ -1042,8 +1029,8 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
 #pragma omp simd reduction(+ : fxi, fyi, fzi, drhoi, dei)
     for (int k = 0; k < n; k++) {
       const int jo = PI * bj[k];    // int offsets: gathers
-      // every kernel below is 0 beyond the support, where the sub-list's extra pairs and the
-      // pads lie; a (never seen) coincident pair gives its r -> 0 limit, not a division by 0
+      // every kernel below is 0 beyond the support, where the sub-list's extra pairs lie; a
+      // (never seen) coincident pair gives its r -> 0 limit, not a division by 0
       const double rsq = brsq[k] > rsq_min ? brsq[k] : rsq_min;
       const double dx = xi - pk[jo + X], dy = yi - pk[jo + X + 1];
       const double dz = (DIM == 3) ? zi - pk[jo + X + 2] : 0.0;
@@ -1114,7 +1101,7 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
         o[OD] += bdr[k];
         if (HEAT) o[OE] += bde[k];
       }
-      if (EVFLAG && j < nall) ev_tally(i, j, nlocal, newton_pair, 0.0, 0.0, bfp[k], bdx[k], bdy[k], bdz[k]);
+      if (EVFLAG) ev_tally(i, j, nlocal, newton_pair, 0.0, 0.0, bfp[k], bdx[k], bdy[k], bdz[k]);
     }
     double *o = po + (size_t) PO * i;
     o[0] += fxi + acc[0];

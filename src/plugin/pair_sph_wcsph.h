@@ -119,9 +119,6 @@ class PairSPHWCSPH : public Pair {
   int fastpath;           // 1: the fused, compile-time specialised loop where it applies
   // per-i pair buffers of the fused loop: j and its type, then PB_N doubles per pair
   enum { PB_DX = 0, PB_DY, PB_DZ, PB_RSQ, PB_FX, PB_FY, PB_FZ, PB_DRHO, PB_DE, PB_FPAIR, PB_N };
-  // each i's pair count is padded to a multiple of this with i itself (r = 0, masked out),
-  // so the SIMD loop (4 pairs an iteration: int offsets in a 16-byte vector) has no scalar tail
-  static constexpr int SIMD_PAD = 1;
   int npairbuf;
   int *pj;
   double *pbuf;
