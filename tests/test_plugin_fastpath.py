@@ -57,7 +57,14 @@ def _scene(dim: int, rng: np.random.Generator):
     return rows, box
 
 
-def _write(tmp, dim, rows, box, fastpath, kernel="cubic", extra=""):
+def _integrator(dim: int, verlet: bool) -> str:
+    """fix sph/verlet (the plugin's fused step), or the stock fix sph + gravity (+ enforce2d)"""
+    if verlet:
+        return "fix 1 fluid sph/verlet gravity 9.81 0 -1 0"
+    return "fix 1 fluid sph\nfix 2 fluid gravity 9.81 vector 0 -1 0" + ("\nfix 3 all enforce2d" if dim == 2 else "")
+
+
+def _write(tmp, dim, rows, box, fastpath, kernel="cubic", extra="", verlet=False):
     m = RHO * DX ** dim
     lines = ["fastpath scene", "", f"{len(rows)} atoms", "3 atom types", ""]
     lines += [f"{lo!r} {hi!r} {a}lo {a}hi" for (lo, hi), a in zip(box, "xyz")]
@@ -81,9 +88,7 @@ pair_coeff * * {coeff}
 neighbor {0.2 * DX!r} bin
 neigh_modify every 1 delay 0 check yes
 group fluid type 1 2
-fix 1 fluid sph
-fix 2 fluid gravity 9.81 vector 0 -1 0
-{'fix 3 all enforce2d' if dim == 2 else ''}
+{_integrator(dim, verlet)}
 timestep 2e-6
 thermo_style custom step press
 thermo_modify format float %.15g

@@ -62,6 +62,22 @@ def test_stock_deck_loads_no_plugin(case_path, tmp_path):
     assert "plugin" not in cmds and "sph/taitwater/morris" in cmds
 
 
+def test_integrator_is_fused_on_the_plugin_and_stock_otherwise(case_path, tmp_path):
+    """the plugin's decks step with fix sph/verlet (gravity and 2D motion inside it); the stock
+    baseline keeps fix sph, fix gravity and fix enforce2d"""
+    cmds = commands(render(case_path, tmp_path, "case1")[0])
+    assert "fix             integrate fluid sph/verlet gravity 9.81 0.0 -1.0 0.0" in cmds
+    assert not [c for c in cmds if re.search(r"\b(enforce2d|gravity \S+ vector)\b|fluid sph$", c)]
+    stock = commands(render(case_path, tmp_path / "stock", "case1", "sph.style=stock", "wall.slip=free")[0])
+    assert "fix             integrate fluid sph" in stock
+    assert "fix             gravity fluid gravity 9.81 vector 0.0 -1.0 0.0" in stock
+    assert "fix             plane all enforce2d" in stock
+    # no gravity, no gravity keyword
+    nog = commands(render(case_path, tmp_path / "nog", "case1", "gravity_m_s2=0.0", "numbers.Fr=null",
+                          "droplet.velocity_m_s=0.05")[0])
+    assert "fix             integrate fluid sph/verlet" in nog
+
+
 def test_free_slip_deck_has_no_boundary_drag(case_path, tmp_path):
     deck, _, _ = render(case_path, tmp_path, "case1", "wall.slip=free")
     pair = [l for l in commands(deck) if l.startswith("pair_style")]

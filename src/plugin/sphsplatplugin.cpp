@@ -8,6 +8,7 @@
 #include "fix_sph_capture.h"
 #include "fix_sph_watchdog.h"
 #include "fix_sph_shift.h"
+#include "fix_sph_verlet.h"
 #include "pair_sph_wcsph.h"
 
 extern "C" {
@@ -55,6 +56,11 @@ static Fix *fix_sph_shift_creator(LAMMPS *lmp, int argc, char **argv)
   return new FixSPHShift(lmp, argc, argv);
 }
 
+static Fix *fix_sph_verlet_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixSPHVerlet(lmp, argc, argv);
+}
+
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
 {
   lammpsplugin_t plugin;
@@ -85,5 +91,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "sph/shift";
   plugin.info = "sphsplat particle shifting (concentration gradient, free-surface aware)";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_sph_shift_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.style = "fix";
+  plugin.name = "sph/verlet";
+  plugin.info = "sphsplat SPH velocity Verlet fused with gravity and 2D motion";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_sph_verlet_creator;
   (*register_plugin)(&plugin, lmp);
 }

@@ -1,0 +1,164 @@
+/* ----------------------------------------------------------------------
+   sphsplat plugin: fix sph/verlet (see fix_sph_verlet.h)
+
+   fix ID group sph/verlet [gravity g ux uy uz]
+
+   Per atom of the group, with a = f/m + g (g = g u/|u|):
+     initial: esph += dt/2 desph, rho += dt/2 drho, vest = v + dt a, v += dt/2 a, x += dt v
+     final:   v += dt/2 a, rho += dt/2 drho, esph += dt/2 desph
+   which is fix sph's step with fix gravity's m g added to f.  In 2D only x and y move.
+------------------------------------------------------------------------- */
+
+#include "fix_sph_verlet.h"
+
+#include "atom.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "update.h"
+#include "utils.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+FixSPHVerlet::FixSPHVerlet(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg)
+{
+  if (!atom->esph_flag || !atom->rho_flag || !atom->vest_flag)
+    error->all(FLERR, "Fix sph/verlet requires atom style sph (esph, rho, vest)");
+  time_integrate = 1;
+  grav[0] = grav[1] = grav[2] = 0.0;
+  dtv = dtf = 0.0;
+  dim = 3;
+  int iarg = 3;
+  while (iarg < narg) {
+    if (strcmp(arg[iarg], "gravity") == 0) {
+      if (iarg + 5 > narg) error->all(FLERR, "fix sph/verlet gravity needs g ux uy uz");
+      const double g = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      double u[3];
+      for (int d = 0; d < 3; d++) u[d] = utils::numeric(FLERR, arg[iarg + 2 + d], false, lmp);
+      const double len = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+      if (!(g >= 0.0) || !std::isfinite(g))
+        error->all(FLERR, "fix sph/verlet gravity g = {}: expected a finite value >= 0 (m/s^2)", g);
+      if (len == 0.0) error->all(FLERR, "fix sph/verlet gravity: the direction (ux uy uz) is zero");
+      for (int d = 0; d < 3; d++) grav[d] = g * u[d] / len;
+      iarg += 5;
+    } else {
+      error->all(FLERR, "Unknown fix sph/verlet keyword {}: expected gravity", arg[iarg]);
+    }
+  }
+}
+
+/* PRE_FORCE so that setup_pre_force is called (LAMMPS calls it only for fixes in its pre-force
+   list); pre_force itself does nothing */
+
+int FixSPHVerlet::setmask()
+{
+  return INITIAL_INTEGRATE | FINAL_INTEGRATE | PRE_FORCE;
+}
+
+void FixSPHVerlet::init()
+{
+  dim = domain->dimension;
+  if (dim == 2 && grav[2] != 0.0)
+    error->all(FLERR, "fix sph/verlet in 2D: gravity has a z component ({}); expected ux uy 0", grav[2]);
+  if (domain->deform_vremap)
+    error->all(FLERR, "fix sph/verlet does not support fix deform remap v (use fix sph)");
+  reset_dt();
+}
+
+void FixSPHVerlet::reset_dt()
+{
+  dtv = update->dt;
+  dtf = 0.5 * update->dt * force->ftm2v;
+}
+
+/* as fix sph: the first force evaluation sees vest = v */
+
+void FixSPHVerlet::setup_pre_force(int)
+{
+  double **v = atom->v, **vest = atom->vest;
+  const int *mask = atom->mask;
+  const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
+  for (int i = 0; i < nlocal; i++)
+    if (mask[i] & groupbit)
+      for (int d = 0; d < 3; d++) vest[i][d] = v[i][d];
+}
+
+void FixSPHVerlet::pre_force(int) {}
+
+template <int DIM, int RMASS> void FixSPHVerlet::initial()
+{
+  double *x = atom->x[0], *v = atom->v[0], *vest = atom->vest[0];
+  const double *f = atom->f[0];
+  double *rho = atom->rho, *esph = atom->esph;
+  const double *drho = atom->drho, *desph = atom->desph;
+  const double *mass = atom->mass, *rmass = atom->rmass;
+  const int *type = atom->type, *mask = atom->mask;
+  const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
+  const int bit = groupbit;
+  const double dt = dtv, h = dtf;
+  const double g0 = grav[0], g1 = grav[1], g2 = grav[2];
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & bit)) continue;
+    const double dtfm = h / (RMASS ? rmass[i] : mass[type[i]]);
+    esph[i] += h * desph[i];
+    rho[i] += h * drho[i];
+    const int k = 3 * i;
+    const double a0 = dtfm * f[k] + h * g0, a1 = dtfm * f[k + 1] + h * g1;    // dt/2 a
+    vest[k] = v[k] + 2.0 * a0;
+    vest[k + 1] = v[k + 1] + 2.0 * a1;
+    v[k] += a0;
+    v[k + 1] += a1;
+    x[k] += dt * v[k];
+    x[k + 1] += dt * v[k + 1];
+    if (DIM == 3) {
+      const double a2 = dtfm * f[k + 2] + h * g2;
+      vest[k + 2] = v[k + 2] + 2.0 * a2;
+      v[k + 2] += a2;
+      x[k + 2] += dt * v[k + 2];
+    } else {
+      vest[k + 2] = v[k + 2];
+    }
+  }
+}
+
+template <int DIM, int RMASS> void FixSPHVerlet::final()
+{
+  double *v = atom->v[0];
+  const double *f = atom->f[0];
+  double *rho = atom->rho, *esph = atom->esph;
+  const double *drho = atom->drho, *desph = atom->desph;
+  const double *mass = atom->mass, *rmass = atom->rmass;
+  const int *type = atom->type, *mask = atom->mask;
+  const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
+  const int bit = groupbit;
+  const double h = dtf;
+  const double g0 = grav[0], g1 = grav[1], g2 = grav[2];
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & bit)) continue;
+    const double dtfm = h / (RMASS ? rmass[i] : mass[type[i]]);
+    const int k = 3 * i;
+    v[k] += dtfm * f[k] + h * g0;
+    v[k + 1] += dtfm * f[k + 1] + h * g1;
+    if (DIM == 3) v[k + 2] += dtfm * f[k + 2] + h * g2;
+    rho[i] += h * drho[i];
+    esph[i] += h * desph[i];
+  }
+}
+
+void FixSPHVerlet::initial_integrate(int)
+{
+  const bool rm = atom->rmass_flag != 0;
+  if (dim == 2) rm ? initial<2, 1>() : initial<2, 0>();
+  else rm ? initial<3, 1>() : initial<3, 0>();
+}
+
+void FixSPHVerlet::final_integrate()
+{
+  const bool rm = atom->rmass_flag != 0;
+  if (dim == 2) rm ? final<2, 1>() : final<2, 0>();
+  else rm ? final<3, 1>() : final<3, 0>();
+}

@@ -1,0 +1,37 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   sphsplat plugin: fix sph/verlet
+   The SPH velocity-Verlet step of the SPH package's fix sph (x, v, the extrapolated velocity
+   vest, rho and esph), fused with a uniform gravity and, in 2D, with the in-plane motion that
+   fix enforce2d would impose: one pass over the atoms per half step instead of three.
+   See docs/styles/fix_sph_verlet.md.
+------------------------------------------------------------------------- */
+
+#ifndef SPHSPLAT_FIX_SPH_VERLET_H
+#define SPHSPLAT_FIX_SPH_VERLET_H
+
+#include "fix.h"
+
+namespace LAMMPS_NS {
+
+class FixSPHVerlet : public Fix {
+ public:
+  FixSPHVerlet(class LAMMPS *, int, char **);
+  int setmask() override;
+  void init() override;
+  void setup_pre_force(int) override;
+  void pre_force(int) override;
+  void initial_integrate(int) override;
+  void final_integrate() override;
+  void reset_dt() override;
+
+ protected:
+  double dtv, dtf;     // dt and dt/2 (times ftm2v)
+  double grav[3];      // gravitational acceleration vector (m/s^2); 0: none
+  int dim;             // 2: z is not integrated (vest_z = v_z, x_z and v_z unchanged)
+  template <int DIM, int RMASS> void initial();
+  template <int DIM, int RMASS> void final();
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
