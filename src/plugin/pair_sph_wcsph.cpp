@@ -122,6 +122,10 @@ PairSPHWCSPH::PairSPHWCSPH(LAMMPS *lmp) : Pair(lmp)
   sub_x = nullptr;
   sub_ncalls = -1;
   nsub_builds = 0;
+  nsph = nsph_max = 0;
+  sph_idx = nullptr;
+  sph_ncalls = -1;
+  sph_nlocal = sph_nall = -1;
   dim = 3;
   comm_forward = 6;
   comm_reverse = 6;
@@ -148,6 +152,7 @@ PairSPHWCSPH::~PairSPHWCSPH()
   memory->destroy(sub_off);
   memory->destroy(sub_j);
   memory->destroy(sub_x);
+  memory->destroy(sph_idx);
   memory->destroy(isbnd);
   if (allocated) {
     memory->destroy(setflag);
@@ -533,7 +538,28 @@ double PairSPHWCSPH::memory_usage()
   return Pair::memory_usage() + (double) nmax * 20 * sizeof(double) +
       (double) npairbuf * (2 * sizeof(int) + PB_N * sizeof(double)) +
       (double) (npackin + npackout) * sizeof(double) + (double) (2 * nsplit_i + nsplit_j) * sizeof(int) +
-      (double) (nsub_i + nsub_j) * sizeof(int) + (double) nsub_x * sizeof(double);
+      (double) (nsub_i + nsub_j + nsph_max) * sizeof(int) + (double) nsub_x * sizeof(double);
+}
+
+/* the local and ghost atoms of this style's types (rho0 set by init_one), after each
+   neighbour build (atoms are reordered and ghosts redone only then) */
+
+void PairSPHWCSPH::sph_atoms()
+{
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  if (sph_ncalls == neighbor->ncalls && sph_nlocal == nlocal && sph_nall == nall) return;
+  if (nall > nsph_max) {
+    nsph_max = atom->nmax > nall ? atom->nmax : nall;
+    memory->destroy(sph_idx);
+    memory->create(sph_idx, nsph_max, "pair:sph_idx");
+  }
+  const int *type = atom->type;
+  nsph = 0;
+  for (int k = 0; k < nall; k++)
+    if (rho0[type[k]] > 0.0) sph_idx[nsph++] = k;
+  sph_ncalls = neighbor->ncalls;
+  sph_nlocal = nlocal;
+  sph_nall = nall;
 }
 
 /* after a run: how often the fused loop's sub-list was rebuilt (rank 0's count) */
@@ -561,24 +587,31 @@ void PairSPHWCSPH::compute(int eflag, int vflag)
   if (visc == VISC_TENSOR) compute_strain_rate();
   {    // once per atom (ghosts' rho and esph are current: forward-communicated by the atom style):
        // 1/rho, p/rho^2 and, with heat conduction, the temperature
+    // only for atoms of this style's types (the others, e.g. a substrate under hybrid, never
+    // appear in its neighbour list): the list of them is redone after each neighbour build
     double *rho_ = atom->rho;
     const int *type_ = atom->type;
-    const int nall = atom->nlocal + atom->nghost;
+    sph_atoms();
+    const int *ka = sph_idx;
+    const int na = nsph;
     if (cavitate)    // the liquid holds no pressure below the floor: a receding neighbour opens a
                      // void instead of stretching the particle (its density stops at the floor's)
-      for (int k = 0; k < nall; k++) {
+      for (int a = 0; a < na; a++) {
+        const int k = ka[a];
         const int t = type_[k];
         if (rho0[t] > 0.0 && !isbnd[t]) {
           const double rmin = density_at(pfloor, t);
           if (rho_[k] < rmin) rho_[k] = rmin;
         }
       }
-    for (int k = 0; k < nall; k++) {
+    for (int a = 0; a < na; a++) {
+      const int k = ka[a];
       invrho[k] = 1.0 / rho_[k];
+      // (a type changed since the build, by sph/capture, may have left this style)
       pr2[k] = rho0[type_[k]] > 0.0 ? pressure(rho_[k], type_[k]) * invrho[k] * invrho[k] : 0.0;
     }
     if (heat)
-      for (int k = 0; k < nall; k++) temp[k] = temperature(atom->esph[k], atom->cv[k]);
+      for (int a = 0; a < na; a++) temp[ka[a]] = temperature(atom->esph[ka[a]], atom->cv[ka[a]]);
   }
 
   // the fused loop for the cases' physics (Morris viscosity, continuity, optional delta-SPH,
@@ -899,8 +932,10 @@ template <int DIM, int PI> void PairSPHWCSPH::sub_list(const double *pk, int nal
     }
   }
   sub_off[inum] = m;
-  for (int k = 0; k < nall; k++)
-    for (int d = 0; d < DIM; d++) sub_x[(size_t) DIM * k + d] = pk[(size_t) PI * k + d];
+  for (int a = 0; a < nsph; a++) {
+    const size_t k = sph_idx[a];
+    for (int d = 0; d < DIM; d++) sub_x[DIM * k + d] = pk[PI * k + d];
+  }
   sub_ncalls = 0;
   nsub_builds++;
 }
@@ -933,7 +968,9 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
     const bool check = use_sub && sub_ncalls >= 0;
     const double *sx = sub_x;
     double dmax = 0.0;
-    for (int k = 0; k < nall; k++) {
+    // rows of this style's atoms only: the others are never a neighbour
+    for (int a = 0; a < nsph; a++) {
+      const int k = sph_idx[a];
       double *q = pk + (size_t) PI * k;
       double d2 = 0.0;
       for (int d = 0; d < DIM; d++) {
@@ -950,7 +987,8 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
       q[RH] = rho[k];
       q[M] = mass[type[k]];
     }
-    std::fill(po, po + (size_t) PO * nall, 0.0);
+    for (int a = 0; a < nsph; a++)
+      for (int c = 0; c < PO; c++) po[(size_t) PO * sph_idx[a] + c] = 0.0;
     sub_moved = check && dmax > 0.25 * subskin * subskin;
   }
   const double cutsq_ff = uf.cutsq, ki = uf.kinv, kdn_ = uf.kdn, mu2_ = uf.mu2, eta2_ = uf.eta2;
@@ -1112,7 +1150,8 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
   }
 
   double *ff = atom->f[0];
-  for (int k = 0; k < nall; k++) {
+  for (int a = 0; a < nsph; a++) {
+    const int k = sph_idx[a];
     const double *o = po + (size_t) PO * k;
     for (int d = 0; d < DIM; d++) ff[3 * k + d] += o[d];
     drho[k] += o[OD];

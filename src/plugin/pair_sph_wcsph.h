@@ -147,6 +147,12 @@ class PairSPHWCSPH : public Pair {
   bigint sub_ncalls;
   bigint nsub_builds;     // sub-list builds so far (for the doc's measurements)
   template <int DIM, int PI> void sub_list(const double *pk, int nall);
+  // the local and ghost atoms of this style's types, redone after each neighbour build
+  int nsph, nsph_max;
+  int *sph_idx;
+  bigint sph_ncalls;
+  int sph_nlocal, sph_nall;
+  void sph_atoms();
   // the fluid-fluid pair constants when every fluid type pair shares them
   struct {
     double cutsq, kinv, kdn, mu2, eta2, dcoef, kcond;
