@@ -122,8 +122,8 @@ PairSPHWCSPH::PairSPHWCSPH(LAMMPS *lmp) : Pair(lmp)
   sub_x = nullptr;
   sub_ncalls = -1;
   nsub_builds = 0;
-  nsph = nsph_max = 0;
-  sph_idx = nullptr;
+  nsph_run = nsph_max = 0;
+  sph_run = nullptr;
   sph_ncalls = -1;
   sph_nlocal = sph_nall = -1;
   dim = 3;
@@ -152,7 +152,7 @@ PairSPHWCSPH::~PairSPHWCSPH()
   memory->destroy(sub_off);
   memory->destroy(sub_j);
   memory->destroy(sub_x);
-  memory->destroy(sph_idx);
+  memory->destroy(sph_run);
   memory->destroy(isbnd);
   if (allocated) {
     memory->destroy(setflag);
@@ -548,15 +548,24 @@ void PairSPHWCSPH::sph_atoms()
 {
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
   if (sph_ncalls == neighbor->ncalls && sph_nlocal == nlocal && sph_nall == nall) return;
-  if (nall > nsph_max) {
-    nsph_max = atom->nmax > nall ? atom->nmax : nall;
-    memory->destroy(sph_idx);
-    memory->create(sph_idx, nsph_max, "pair:sph_idx");
+  if (nall + 2 > nsph_max) {
+    nsph_max = (atom->nmax > nall ? atom->nmax : nall) + 2;
+    memory->destroy(sph_run);
+    memory->create(sph_run, nsph_max, "pair:sph_run");
   }
+  // runs [start, end) of consecutive atoms (sorted spatially, the liquid's are mostly
+  // consecutive), so the per-atom passes are plain loops
   const int *type = atom->type;
-  nsph = 0;
-  for (int k = 0; k < nall; k++)
-    if (rho0[type[k]] > 0.0) sph_idx[nsph++] = k;
+  nsph_run = 0;
+  int k = 0;
+  while (k < nall) {
+    while (k < nall && !(rho0[type[k]] > 0.0)) k++;
+    if (k == nall) break;
+    sph_run[2 * nsph_run] = k;
+    while (k < nall && rho0[type[k]] > 0.0) k++;
+    sph_run[2 * nsph_run + 1] = k;
+    nsph_run++;
+  }
   sph_ncalls = neighbor->ncalls;
   sph_nlocal = nlocal;
   sph_nall = nall;
@@ -592,26 +601,21 @@ void PairSPHWCSPH::compute(int eflag, int vflag)
     double *rho_ = atom->rho;
     const int *type_ = atom->type;
     sph_atoms();
-    const int *ka = sph_idx;
-    const int na = nsph;
     if (cavitate)    // the liquid holds no pressure below the floor: a receding neighbour opens a
                      // void instead of stretching the particle (its density stops at the floor's)
-      for (int a = 0; a < na; a++) {
-        const int k = ka[a];
+      each_sph([&](int k) {
         const int t = type_[k];
         if (rho0[t] > 0.0 && !isbnd[t]) {
           const double rmin = density_at(pfloor, t);
           if (rho_[k] < rmin) rho_[k] = rmin;
         }
-      }
-    for (int a = 0; a < na; a++) {
-      const int k = ka[a];
+      });
+    each_sph([&](int k) {
       invrho[k] = 1.0 / rho_[k];
       // (a type changed since the build, by sph/capture, may have left this style)
       pr2[k] = rho0[type_[k]] > 0.0 ? pressure(rho_[k], type_[k]) * invrho[k] * invrho[k] : 0.0;
-    }
-    if (heat)
-      for (int a = 0; a < na; a++) temp[ka[a]] = temperature(atom->esph[ka[a]], atom->cv[ka[a]]);
+    });
+    if (heat) each_sph([&](int k) { temp[k] = temperature(atom->esph[k], atom->cv[k]); });
   }
 
   // the fused loop for the cases' physics (Morris viscosity, continuity, optional delta-SPH,
@@ -932,10 +936,9 @@ template <int DIM, int PI> void PairSPHWCSPH::sub_list(const double *pk, int nal
     }
   }
   sub_off[inum] = m;
-  for (int a = 0; a < nsph; a++) {
-    const size_t k = sph_idx[a];
-    for (int d = 0; d < DIM; d++) sub_x[DIM * k + d] = pk[PI * k + d];
-  }
+  each_sph([&](int k) {
+    for (int d = 0; d < DIM; d++) sub_x[(size_t) DIM * k + d] = pk[(size_t) PI * k + d];
+  });
   sub_ncalls = 0;
   nsub_builds++;
 }
@@ -969,26 +972,32 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
     const double *sx = sub_x;
     double dmax = 0.0;
     // rows of this style's atoms only: the others are never a neighbour
-    for (int a = 0; a < nsph; a++) {
-      const int k = sph_idx[a];
-      double *q = pk + (size_t) PI * k;
-      double d2 = 0.0;
-      for (int d = 0; d < DIM; d++) {
-        q[X + d] = xx[3 * k + d];
-        q[V + d] = vv[3 * k + d];
-        if (check) {
-          const double e = xx[3 * k + d] - sx[(size_t) DIM * k + d];
-          d2 += e * e;
+    for (int r = 0; r < nsph_run; r++) {
+      const int k0 = sph_run[2 * r], k1 = sph_run[2 * r + 1];
+      for (int k = k0; k < k1; k++) {
+        double *q = pk + (size_t) PI * k;
+        for (int d = 0; d < DIM; d++) {
+          q[X + d] = xx[3 * k + d];
+          q[V + d] = vv[3 * k + d];
+        }
+        q[P2] = pr2[k];
+        q[IR] = invrho[k];
+        q[RH] = rho[k];
+        q[M] = mass[type[k]];
+      }
+      if (check) {
+#pragma omp simd reduction(max : dmax)
+        for (int k = k0; k < k1; k++) {
+          double d2 = 0.0;
+          for (int d = 0; d < DIM; d++) {
+            const double e = xx[3 * k + d] - sx[(size_t) DIM * k + d];
+            d2 += e * e;
+          }
+          dmax = d2 > dmax ? d2 : dmax;
         }
       }
-      dmax = d2 > dmax ? d2 : dmax;
-      q[P2] = pr2[k];
-      q[IR] = invrho[k];
-      q[RH] = rho[k];
-      q[M] = mass[type[k]];
+      std::fill(po + (size_t) PO * k0, po + (size_t) PO * k1, 0.0);
     }
-    for (int a = 0; a < nsph; a++)
-      for (int c = 0; c < PO; c++) po[(size_t) PO * sph_idx[a] + c] = 0.0;
     sub_moved = check && dmax > 0.25 * subskin * subskin;
   }
   const double cutsq_ff = uf.cutsq, ki = uf.kinv, kdn_ = uf.kdn, mu2_ = uf.mu2, eta2_ = uf.eta2;
@@ -1150,13 +1159,12 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
   }
 
   double *ff = atom->f[0];
-  for (int a = 0; a < nsph; a++) {
-    const int k = sph_idx[a];
+  each_sph([&](int k) {
     const double *o = po + (size_t) PO * k;
     for (int d = 0; d < DIM; d++) ff[3 * k + d] += o[d];
     drho[k] += o[OD];
     if (HEAT) desph[k] += o[OE];
-  }
+  });
 }
 
 /* ----------------------------------------------------------------------

@@ -148,8 +148,13 @@ class PairSPHWCSPH : public Pair {
   bigint nsub_builds;     // sub-list builds so far (for the doc's measurements)
   template <int DIM, int PI> void sub_list(const double *pk, int nall);
   // the local and ghost atoms of this style's types, redone after each neighbour build
-  int nsph, nsph_max;
-  int *sph_idx;
+  int nsph_run, nsph_max;
+  int *sph_run;           // runs [start, end) of consecutive such atoms
+  template <class F> void each_sph(F &&f) const
+  {
+    for (int r = 0; r < nsph_run; r++)
+      for (int k = sph_run[2 * r]; k < sph_run[2 * r + 1]; k++) f(k);
+  }
   bigint sph_ncalls;
   int sph_nlocal, sph_nall;
   void sph_atoms();
