@@ -73,6 +73,11 @@ void FixSPHVerlet::reset_dt()
 {
   dtv = update->dt;
   dtf = 0.5 * update->dt * force->ftm2v;
+  // dt/2 / m per type (no division per atom); per-atom masses divide in the loop
+  dtfm_type.assign(atom->ntypes + 1, 0.0);
+  if (atom->mass)
+    for (int t = 1; t <= atom->ntypes; t++)
+      if (atom->mass[t] > 0.0) dtfm_type[t] = dtf / atom->mass[t];
 }
 
 /* as fix sph: the first force evaluation sees vest = v */
@@ -95,7 +100,7 @@ template <int DIM, int RMASS> void FixSPHVerlet::initial()
   const double *f = atom->f[0];
   double *rho = atom->rho, *esph = atom->esph;
   const double *drho = atom->drho, *desph = atom->desph;
-  const double *mass = atom->mass, *rmass = atom->rmass;
+  const double *rmass = atom->rmass, *dtfm_t = dtfm_type.data();
   const int *type = atom->type, *mask = atom->mask;
   const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
   const int bit = groupbit;
@@ -103,7 +108,7 @@ template <int DIM, int RMASS> void FixSPHVerlet::initial()
   const double g0 = grav[0], g1 = grav[1], g2 = grav[2];
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & bit)) continue;
-    const double dtfm = h / (RMASS ? rmass[i] : mass[type[i]]);
+    const double dtfm = RMASS ? h / rmass[i] : dtfm_t[type[i]];
     esph[i] += h * desph[i];
     rho[i] += h * drho[i];
     const int k = 3 * i;
@@ -131,7 +136,7 @@ template <int DIM, int RMASS> void FixSPHVerlet::final()
   const double *f = atom->f[0];
   double *rho = atom->rho, *esph = atom->esph;
   const double *drho = atom->drho, *desph = atom->desph;
-  const double *mass = atom->mass, *rmass = atom->rmass;
+  const double *rmass = atom->rmass, *dtfm_t = dtfm_type.data();
   const int *type = atom->type, *mask = atom->mask;
   const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
   const int bit = groupbit;
@@ -139,7 +144,7 @@ template <int DIM, int RMASS> void FixSPHVerlet::final()
   const double g0 = grav[0], g1 = grav[1], g2 = grav[2];
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & bit)) continue;
-    const double dtfm = h / (RMASS ? rmass[i] : mass[type[i]]);
+    const double dtfm = RMASS ? h / rmass[i] : dtfm_t[type[i]];
     const int k = 3 * i;
     v[k] += dtfm * f[k] + h * g0;
     v[k + 1] += dtfm * f[k + 1] + h * g1;

@@ -11,6 +11,8 @@
 
 #include "fix.h"
 
+#include <vector>
+
 namespace LAMMPS_NS {
 
 class FixSPHVerlet : public Fix {
@@ -26,6 +28,7 @@ class FixSPHVerlet : public Fix {
 
  protected:
   double dtv, dtf;     // dt and dt/2 (times ftm2v)
+  std::vector<double> dtfm_type;    // dtf / m per type
   double grav[3];      // gravitational acceleration vector (m/s^2); 0: none
   int dim;             // 2: z is not integrated (vest_z = v_z, x_z and v_z unchanged)
   template <int DIM, int RMASS> void initial();

@@ -123,6 +123,8 @@ PairSPHWCSPH::PairSPHWCSPH(LAMMPS *lmp) : Pair(lmp)
   sub_ncalls = -1;
   nsub_builds = 0;
   nsph_run = nsph_max = 0;
+  pack_ncalls = -1;
+  split_maxff = 0;
   sph_run = nullptr;
   sph_ncalls = -1;
   sph_nlocal = sph_nall = -1;
@@ -791,15 +793,16 @@ template <int EVFLAG> void PairSPHWCSPH::eval_fast_dispatch()
   }
 }
 
-void PairSPHWCSPH::grow_pack(int n, int in_stride, int out_stride)
+bool PairSPHWCSPH::grow_pack(int n, int in_stride, int out_stride)
 {
-  if ((size_t) n * in_stride <= npackin && (size_t) n * out_stride <= npackout) return;
+  if ((size_t) n * in_stride <= npackin && (size_t) n * out_stride <= npackout) return false;
   npackin = std::max(npackin, (size_t) (n + 256) * in_stride);
   npackout = std::max(npackout, (size_t) (n + 256) * out_stride);
   memory->destroy(packin);
   memory->destroy(packout);
   memory->create(packin, (bigint) npackin, "pair:packin");
   memory->create(packout, (bigint) npackout, "pair:packout");
+  return true;
 }
 
 void PairSPHWCSPH::grow_pairbuf(int n)
@@ -886,6 +889,8 @@ void PairSPHWCSPH::split_list()
     }
   }
   split_off[2 * inum] = m;
+  split_maxff = 0;
+  for (int ii = 0; ii < inum; ii++) split_maxff = std::max(split_maxff, split_off[2 * ii + 1] - split_off[2 * ii]);
   split_ncalls = neighbor->ncalls;
   split_list_ptr = list->firstneigh;
   split_inum = inum;
@@ -957,12 +962,13 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
   const double *temp_ = temp;
   if (split_ncalls != neighbor->ncalls || split_list_ptr != list->firstneigh || split_inum != inum) split_list();
 
-  // what a pair reads of j, packed into one cache line per atom (2D: x y vx vy p/rho^2 1/rho
-  // rho m; 3D: x y z vx vy vz p/rho^2 1/rho rho m), and what it adds to j (fx fy [fz] drho de)
+  // what a pair reads of j, packed into one cache line per atom (2D: x y vx vy p/rho^2 m/rho
+  // rho m; 3D: x y z vx vy vz p/rho^2 m/rho rho m), and what it adds to j (fx fy [fz] drho de).
+  // The mass is written only when the atoms' order may have changed (a neighbour build).
   constexpr int PI = (DIM == 2) ? 8 : 16, PO = (DIM == 2) ? 4 : 8;
-  constexpr int X = 0, V = DIM, P2 = 2 * DIM, IR = 2 * DIM + 1, RH = 2 * DIM + 2, M = 2 * DIM + 3;
+  constexpr int X = 0, V = DIM, P2 = 2 * DIM, VOL = 2 * DIM + 1, RH = 2 * DIM + 2, M = 2 * DIM + 3;
   constexpr int OD = DIM, OE = DIM + 1;
-  grow_pack(nall, PI, PO);
+  const bool repack = grow_pack(nall, PI, PO) || pack_ncalls != sph_ncalls;
   double *pk = packin, *po = packout;
   const bool use_sub = subskin > 0.0;
   bool sub_moved = false;
@@ -981,9 +987,9 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
           q[V + d] = vv[3 * k + d];
         }
         q[P2] = pr2[k];
-        q[IR] = invrho[k];
         q[RH] = rho[k];
-        q[M] = mass[type[k]];
+        if (repack) q[M] = mass[type[k]];
+        q[VOL] = q[M] * invrho[k];
       }
       if (check) {
 #pragma omp simd reduction(max : dmax)
@@ -999,14 +1005,13 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
       std::fill(po + (size_t) PO * k0, po + (size_t) PO * k1, 0.0);
     }
     sub_moved = check && dmax > 0.25 * subskin * subskin;
+    pack_ncalls = sph_ncalls;
   }
   const double cutsq_ff = uf.cutsq, ki = uf.kinv, kdn_ = uf.kdn, mu2_ = uf.mu2, eta2_ = uf.eta2;
   const double dc = uf.dcoef, kc = uf.kcond;
   const double rsq_min = 1e-24 * cutsq_ff;    // r >= 1e-12 support
 
-  int maxneigh = 0;
-  for (int ii = 0; ii < inum; ii++) maxneigh = std::max(maxneigh, split_off[2 * ii + 1] - split_off[2 * ii]);
-  grow_pairbuf(maxneigh);
+  grow_pairbuf(split_maxff);
   if (use_sub && (sub_ncalls < 0 || sub_moved)) sub_list<DIM, PI>(pk, nall);
   double *bdx = pbuf + PB_DX * npairbuf, *bdy = pbuf + PB_DY * npairbuf, *bdz = pbuf + PB_DZ * npairbuf;
   double *bfx = pbuf + PB_FX * npairbuf, *bfy = pbuf + PB_FY * npairbuf, *bfz = pbuf + PB_FZ * npairbuf;
@@ -1019,7 +1024,9 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
     const double *qi = pk + (size_t) PI * i;
     const double xi = qi[X], yi = qi[X + 1], zi = (DIM == 3) ? qi[X + 2] : 0.0;
     const double vxi = qi[V], vyi = qi[V + 1], vzi = (DIM == 3) ? qi[V + 2] : 0.0;
-    const double mi = qi[M], rhoi = qi[RH], pr2i = qi[P2], irhoi = qi[IR];
+    const double mi = qi[M], rhoi = qi[RH], pr2i = qi[P2], Vi = qi[VOL];
+    const double irhoi = HEAT ? invrho[i] : 0.0;
+    const double mu2Vi = mu2_ * Vi;
     const double Ti = HEAT ? temp_[i] : 0.0;
     const int *fj = split_j + split_off[2 * ii];
     const int nff = split_off[2 * ii + 1] - split_off[2 * ii];
@@ -1112,25 +1119,25 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
       const double mj = pk[jo + M];
       const double dvx = vxi - pk[jo + V], dvy = vyi - pk[jo + V + 1];
       const double dvz = (DIM == 3) ? vzi - pk[jo + V + 2] : 0.0;
-      const double irhoj = pk[jo + IR];
-      const double mm = mi * mj;
-      const double fpair = -mm * (pr2i + pk[jo + P2]) * F;
-      const double fvisc = mm * mu2_ * irhoi * irhoj * F * G;
+      const double Vj = pk[jo + VOL];
+      // m_i m_j 2 mu / (rho_i rho_j) = 2 mu V_i V_j; delta-SPH: psi m_j / rho_j = psi V_j
+      const double fpair = -(mi * mj) * (pr2i + pk[jo + P2]) * F;
+      const double fvisc = (mu2Vi * Vj) * (F * G);
       const double fx = dx * fpair + dvx * fvisc;
       const double fy = dy * fpair + dvy * fvisc;
       const double fz = (DIM == 3) ? dz * fpair + dvz * fvisc : 0.0;
       const double Fxv = F * (dx * dvx + dy * dvy + dz * dvz);
-      const double psi = -dc * (pk[jo + RH] - rhoi) * F;
+      const double psi = dc * (pk[jo + RH] - rhoi) * F;    // 2 delta h c (rho_j - rho_i) F
       fxi += fx;
       fyi += fy;
       fzi += fz;
-      drhoi += mj * (Fxv + psi * irhoj);
+      drhoi += mj * Fxv - psi * Vj;
       bfx[k] = fx;
       bfy[k] = fy;
       bfz[k] = fz;
-      bdr[k] = mi * (Fxv - psi * irhoi);
+      bdr[k] = mi * Fxv + psi * Vi;
       if (HEAT) {
-        const double qh = kc * (Ti - temp_[bj[k]]) * F * irhoi * irhoj;
+        const double qh = kc * (Ti - temp_[bj[k]]) * F * irhoi * invrho[bj[k]];
         dei += mj * qh;
         bde[k] = -mi * qh;
       }
@@ -1295,6 +1302,7 @@ void PairSPHWCSPH::init_style()
   neighbor->add_request(this);
   subskin = subskin_set * neighbor->skin;
   sub_ncalls = -1;
+  pack_ncalls = -1;    // masses may have changed between runs
 }
 
 double PairSPHWCSPH::init_one(int i, int j)

@@ -126,7 +126,8 @@ class PairSPHWCSPH : public Pair {
   // per-atom inputs and outputs of the fused loop, packed (one cache line per atom in 2D)
   size_t npackin, npackout;
   double *packin, *packout;
-  void grow_pack(int n, int in_stride, int out_stride);
+  bigint pack_ncalls;     // the neighbour build whose atom order the packed masses follow
+  bool grow_pack(int n, int in_stride, int out_stride);    // true: reallocated
   // the neighbour list split into fluid-fluid and boundary pairs, redone after each build
   int nsplit_i;
   bigint nsplit_j;
@@ -134,6 +135,7 @@ class PairSPHWCSPH : public Pair {
   bigint split_ncalls;
   int **split_list_ptr;
   int split_inum;
+  int split_maxff;        // most fluid-fluid pairs of one i
   void split_list();
   // the fused loop's own Verlet sub-list: the fluid-fluid pairs within support + subskin,
   // filtered from the split list and redone only when a particle has moved subskin/2 since
