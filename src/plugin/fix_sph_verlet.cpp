@@ -96,10 +96,12 @@ void FixSPHVerlet::pre_force(int) {}
 
 template <int DIM, int RMASS> void FixSPHVerlet::initial()
 {
-  double *x = atom->x[0], *v = atom->v[0], *vest = atom->vest[0];
-  const double *f = atom->f[0];
-  double *rho = atom->rho, *esph = atom->esph;
-  const double *drho = atom->drho, *desph = atom->desph;
+  // restrict, and each value read once into a local: otherwise every store (v) forces the
+  // next read (for x) to wait on it
+  double *__restrict x = atom->x[0], *__restrict v = atom->v[0], *__restrict vest = atom->vest[0];
+  const double *__restrict f = atom->f[0];
+  double *__restrict rho = atom->rho, *__restrict esph = atom->esph;
+  const double *__restrict drho = atom->drho, *__restrict desph = atom->desph;
   const double *rmass = atom->rmass, *dtfm_t = dtfm_type.data();
   const int *type = atom->type, *mask = atom->mask;
   const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
@@ -112,30 +114,23 @@ template <int DIM, int RMASS> void FixSPHVerlet::initial()
     esph[i] += h * desph[i];
     rho[i] += h * drho[i];
     const int k = 3 * i;
-    const double a0 = dtfm * f[k] + h * g0, a1 = dtfm * f[k + 1] + h * g1;    // dt/2 a
-    vest[k] = v[k] + 2.0 * a0;
-    vest[k + 1] = v[k + 1] + 2.0 * a1;
-    v[k] += a0;
-    v[k + 1] += a1;
-    x[k] += dt * v[k];
-    x[k + 1] += dt * v[k + 1];
-    if (DIM == 3) {
-      const double a2 = dtfm * f[k + 2] + h * g2;
-      vest[k + 2] = v[k + 2] + 2.0 * a2;
-      v[k + 2] += a2;
-      x[k + 2] += dt * v[k + 2];
-    } else {
-      vest[k + 2] = v[k + 2];
+    for (int d = 0; d < DIM; d++) {
+      const double a = dtfm * f[k + d] + h * (d == 0 ? g0 : d == 1 ? g1 : g2);    // dt/2 a
+      const double vh = v[k + d] + a;
+      vest[k + d] = vh + a;
+      v[k + d] = vh;
+      x[k + d] += dt * vh;
     }
+    if (DIM == 2) vest[k + 2] = v[k + 2];
   }
 }
 
 template <int DIM, int RMASS> void FixSPHVerlet::final()
 {
-  double *v = atom->v[0];
-  const double *f = atom->f[0];
-  double *rho = atom->rho, *esph = atom->esph;
-  const double *drho = atom->drho, *desph = atom->desph;
+  double *__restrict v = atom->v[0];
+  const double *__restrict f = atom->f[0];
+  double *__restrict rho = atom->rho, *__restrict esph = atom->esph;
+  const double *__restrict drho = atom->drho, *__restrict desph = atom->desph;
   const double *rmass = atom->rmass, *dtfm_t = dtfm_type.data();
   const int *type = atom->type, *mask = atom->mask;
   const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
