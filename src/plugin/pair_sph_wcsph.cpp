@@ -441,21 +441,42 @@ void PairSPHWCSPH::compute_strain_rate()
 
 void PairSPHWCSPH::compute_wall_velocity()
 {
+  // over the split list's pairs with a boundary particle only (the fluid-fluid pairs, most of
+  // the list, cannot contribute), with the kernel from the cached constants: on the case 5
+  // scene (3D, no-slip) this pass took 35% of the run over the whole list
   double **v = atom->vest;
+  const double *x = atom->x[0];
   const int *type = atom->type;
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
   const int newton_pair = force->newton_pair;
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  split_refresh();
   for (int i = 0; i < nall; i++)
-    for (int k = 0; k < 4; k++) wallv[i][k] = 0.0;
-  each_pair([&](int i, int j, int itype, int jtype, double, double, double, double rsq) {
-    if ((isbnd[itype] != 0) == (isbnd[jtype] != 0)) return;
-    const int b = isbnd[itype] ? i : j, f = (b == i) ? j : i;
-    if (!(b == i || newton_pair || j < nlocal)) return;
-    const double w = kernel_w(sqrt(rsq), hsmooth[itype][jtype]);
-    for (int k = 0; k < 3; k++) wallv[b][k] += v[f][k] * w;
-    wallv[b][3] += w;
-  });
+    if (isbnd[type[i]])
+      for (int k = 0; k < 4; k++) wallv[i][k] = 0.0;
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int itype = type[i];
+    const int bi = isbnd[itype];
+    const int *wj = split_j + split_off[2 * ii + 1];
+    const int nw = split_off[2 * ii + 2] - split_off[2 * ii + 1];
+    for (int jj = 0; jj < nw; jj++) {
+      const int j = wj[jj];
+      const int jtype = type[j];
+      if ((bi != 0) == (isbnd[jtype] != 0)) continue;    // boundary-boundary
+      const int b = bi ? i : j, f = bi ? j : i;
+      if (!(bi || newton_pair || j < nlocal)) continue;
+      const double dx = x[3 * i] - x[3 * j], dy = x[3 * i + 1] - x[3 * j + 1], dz = x[3 * i + 2] - x[3 * j + 2];
+      const double rsq = dx * dx + dy * dy + dz * dz;
+      if (rsq >= cutsq[itype][jtype]) continue;
+      double w, F;
+      kernel_wF(sqrt(rsq), itype, jtype, w, F);
+      for (int k = 0; k < 3; k++) wallv[b][k] += v[f][k] * w;
+      wallv[b][3] += w;
+    }
+  }
   commflag = COMM_WALLV;
   if (newton_pair) comm->reverse_comm(this, 4);
   for (int ii = 0; ii < list->inum; ii++) {
@@ -897,6 +918,11 @@ void PairSPHWCSPH::split_list()
   sub_ncalls = -1;    // the sub-list's atom indices are stale
 }
 
+void PairSPHWCSPH::split_refresh()
+{
+  if (split_ncalls != neighbor->ncalls || split_list_ptr != list->firstneigh || split_inum != list->inum) split_list();
+}
+
 /* the sub-list: redone after a split, or once any particle (local or ghost) has moved
    subskin/2 since the last build.  A pair within the support now was then within
    support + subskin, and LAMMPS's list holds every pair within the support, so filtering
@@ -960,7 +986,7 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
   const int inum = list->inum;
   const int *ilist = list->ilist;
   const double *temp_ = temp;
-  if (split_ncalls != neighbor->ncalls || split_list_ptr != list->firstneigh || split_inum != inum) split_list();
+  split_refresh();
 
   // what a pair reads of j, packed into one cache line per atom (2D: x y vx vy p/rho^2 m/rho
   // rho m; 3D: x y z vx vy vz p/rho^2 m/rho rho m), and what it adds to j (fx fy [fz] drho de).

@@ -137,6 +137,7 @@ class PairSPHWCSPH : public Pair {
   int split_inum;
   int split_maxff;        // most fluid-fluid pairs of one i
   void split_list();
+  void split_refresh();    // split_list() if the neighbour list was rebuilt since
   // the fused loop's own Verlet sub-list: the fluid-fluid pairs within support + subskin,
   // filtered from the split list and redone only when a particle has moved subskin/2 since
   // (complete by the triangle inequality, LAMMPS's list being complete within the support)
