@@ -986,6 +986,7 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
   const int inum = list->inum;
   const int *ilist = list->ilist;
   const double *temp_ = temp;
+  double **vest_ = atom->vest, **f_ = atom->f;
   split_refresh();
 
   // what a pair reads of j, packed into one cache line per atom (2D: x y vx vy p/rho^2 m/rho
@@ -1069,6 +1070,35 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
       const double dz = (DIM == 3) ? zi - qj[X + 2] : 0.0;
       const double rsq = dx * dx + dy * dy + dz * dz;
       if (rsq >= cutsq[itype][jtype] || rsq == 0.0) continue;
+      const int bi = isbnd[itype], bj2 = isbnd[jtype];
+      if ((bi == WALL && bj2 == FLUID) || (bi == FLUID && bj2 == WALL)) {
+        // fluid-wall, the no-slip substrate of the cases: only the viscous drag towards the
+        // wall's extrapolated velocity (and heat), inline; as general_pair computes it
+        const double F = kernel_F(sqrt(rsq), itype, jtype);
+        const double *vi_ = bi ? wallv[i] : vest_[i];
+        const double *vj_ = bj2 ? wallv[j] : vest_[j];
+        const double dvx = vi_[0] - vj_[0], dvy = vi_[1] - vj_[1];
+        const double dvz = (DIM == 3) ? vi_[2] - vj_[2] : 0.0;
+        const double mj = mass[jtype], ir = invrho[i] * invrho[j];
+        const double fvisc = mi * mj * mu2[itype][jtype] * ir * F * rsq / (rsq + eta2[itype][jtype]);
+        const double fx = dvx * fvisc, fy = dvy * fvisc, fz = (DIM == 3) ? dvz * fvisc : 0.0;
+        acc[0] += fx;
+        acc[1] += fy;
+        acc[2] += fz;
+        const bool jown = newton_pair || j < nlocal;
+        if (jown) {
+          f_[j][0] -= fx;
+          f_[j][1] -= fy;
+          if (DIM == 3) f_[j][2] -= fz;
+        }
+        if (HEAT) {
+          const double qh = kcond[itype][jtype] * (temp_[i] - temp_[j]) * F * ir;
+          desph[i] += mj * qh;
+          if (jown) desph[j] -= mi * qh;
+        }
+        if (EVFLAG) ev_tally(i, j, nlocal, newton_pair, 0.0, 0.0, 0.0, dx, dy, dz);
+        continue;
+      }
       const double fp = general_pair(i, j, itype, jtype, dx, dy, dz, rsq, acc);
       if (EVFLAG) ev_tally(i, j, nlocal, newton_pair, 0.0, 0.0, fp, dx, dy, dz);
     }
