@@ -122,7 +122,8 @@ PairSPHWCSPH::PairSPHWCSPH(LAMMPS *lmp) : Pair(lmp)
   sub_x = nullptr;
   sub_ncalls = -1;
   nsub_builds = 0;
-  nsph_run = nsph_max = 0;
+  nsph_run = nfl_run = nsph_max = 0;
+  fl_run = nullptr;
   pack_ncalls = -1;
   split_maxff = 0;
   sph_run = nullptr;
@@ -155,6 +156,7 @@ PairSPHWCSPH::~PairSPHWCSPH()
   memory->destroy(sub_j);
   memory->destroy(sub_x);
   memory->destroy(sph_run);
+  memory->destroy(fl_run);
   memory->destroy(isbnd);
   if (allocated) {
     memory->destroy(setflag);
@@ -561,7 +563,7 @@ double PairSPHWCSPH::memory_usage()
   return Pair::memory_usage() + (double) nmax * 20 * sizeof(double) +
       (double) npairbuf * (2 * sizeof(int) + PB_N * sizeof(double)) +
       (double) (npackin + npackout) * sizeof(double) + (double) (2 * nsplit_i + nsplit_j) * sizeof(int) +
-      (double) (nsub_i + nsub_j + nsph_max) * sizeof(int) + (double) nsub_x * sizeof(double);
+      (double) (nsub_i + nsub_j + 2 * nsph_max) * sizeof(int) + (double) nsub_x * sizeof(double);
 }
 
 /* the local and ghost atoms of this style's types (rho0 set by init_one), after each
@@ -574,21 +576,28 @@ void PairSPHWCSPH::sph_atoms()
   if (nall + 2 > nsph_max) {
     nsph_max = (atom->nmax > nall ? atom->nmax : nall) + 2;
     memory->destroy(sph_run);
+    memory->destroy(fl_run);
     memory->create(sph_run, nsph_max, "pair:sph_run");
+    memory->create(fl_run, nsph_max, "pair:fl_run");
   }
   // runs [start, end) of consecutive atoms (sorted spatially, the liquid's are mostly
-  // consecutive), so the per-atom passes are plain loops
+  // consecutive), so the per-atom passes are plain loops: all of this style's atoms, and its
+  // fluid atoms (not boundary or frozen), the only ones the fused loop's packed data serves
   const int *type = atom->type;
-  nsph_run = 0;
-  int k = 0;
-  while (k < nall) {
-    while (k < nall && !(rho0[type[k]] > 0.0)) k++;
-    if (k == nall) break;
-    sph_run[2 * nsph_run] = k;
-    while (k < nall && rho0[type[k]] > 0.0) k++;
-    sph_run[2 * nsph_run + 1] = k;
-    nsph_run++;
-  }
+  auto runs = [&](int *run, auto &&in) {
+    int nr = 0, k = 0;
+    while (k < nall) {
+      while (k < nall && !in(type[k])) k++;
+      if (k == nall) break;
+      run[2 * nr] = k;
+      while (k < nall && in(type[k])) k++;
+      run[2 * nr + 1] = k;
+      nr++;
+    }
+    return nr;
+  };
+  nsph_run = runs(sph_run, [&](int t) { return rho0[t] > 0.0; });
+  nfl_run = runs(fl_run, [&](int t) { return rho0[t] > 0.0 && !isbnd[t]; });
   sph_ncalls = neighbor->ncalls;
   sph_nlocal = nlocal;
   sph_nall = nall;
@@ -967,7 +976,7 @@ template <int DIM, int PI> void PairSPHWCSPH::sub_list(const double *pk, int nal
     }
   }
   sub_off[inum] = m;
-  each_sph([&](int k) {
+  each_fluid([&](int k) {
     for (int d = 0; d < DIM; d++) sub_x[(size_t) DIM * k + d] = pk[(size_t) PI * k + d];
   });
   sub_ncalls = 0;
@@ -987,6 +996,7 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
   const int *ilist = list->ilist;
   const double *temp_ = temp;
   double **vest_ = atom->vest, **f_ = atom->f;
+  const double *xa = atom->x[0];
   split_refresh();
 
   // what a pair reads of j, packed into one cache line per atom (2D: x y vx vy p/rho^2 m/rho
@@ -1004,9 +1014,10 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
     const bool check = use_sub && sub_ncalls >= 0;
     const double *sx = sub_x;
     double dmax = 0.0;
-    // rows of this style's atoms only: the others are never a neighbour
-    for (int r = 0; r < nsph_run; r++) {
-      const int k0 = sph_run[2 * r], k1 = sph_run[2 * r + 1];
+    // rows of this style's fluid atoms only: the others are never a fluid-fluid neighbour
+    // (the pairs with a boundary read the atom arrays)
+    for (int r = 0; r < nfl_run; r++) {
+      const int k0 = fl_run[2 * r], k1 = fl_run[2 * r + 1];
       for (int k = k0; k < k1; k++) {
         double *q = pk + (size_t) PI * k;
         for (int d = 0; d < DIM; d++) {
@@ -1048,12 +1059,9 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     const int itype = type[i];
-    const double *qi = pk + (size_t) PI * i;
-    const double xi = qi[X], yi = qi[X + 1], zi = (DIM == 3) ? qi[X + 2] : 0.0;
-    const double vxi = qi[V], vyi = qi[V + 1], vzi = (DIM == 3) ? qi[V + 2] : 0.0;
-    const double mi = qi[M], rhoi = qi[RH], pr2i = qi[P2], Vi = qi[VOL];
-    const double irhoi = HEAT ? invrho[i] : 0.0;
-    const double mu2Vi = mu2_ * Vi;
+    const int ibnd = isbnd[itype];
+    const double xi = xa[3 * i], yi = xa[3 * i + 1], zi = (DIM == 3) ? xa[3 * i + 2] : 0.0;
+    const double mi = mass[itype];
     const double Ti = HEAT ? temp_[i] : 0.0;
     const int *fj = split_j + split_off[2 * ii];
     const int nff = split_off[2 * ii + 1] - split_off[2 * ii];
@@ -1061,13 +1069,13 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
     const int nw = split_off[2 * ii + 2] - split_off[2 * ii + 1];
     double acc[4] = {0.0, 0.0, 0.0, 0.0};    // from general_pair (pairs with a boundary)
 
-    // pairs with a boundary or frozen particle: the general code
+    // pairs with a boundary or frozen particle: the general code (positions from the atom
+    // arrays: a boundary particle has no packed row)
     for (int jj = 0; jj < nw; jj++) {
       const int j = wj[jj];
       const int jtype = type[j];
-      const double *qj = pk + (size_t) PI * j;
-      const double dx = xi - qj[X], dy = yi - qj[X + 1];
-      const double dz = (DIM == 3) ? zi - qj[X + 2] : 0.0;
+      const double dx = xi - xa[3 * j], dy = yi - xa[3 * j + 1];
+      const double dz = (DIM == 3) ? zi - xa[3 * j + 2] : 0.0;
       const double rsq = dx * dx + dy * dy + dz * dz;
       if (rsq >= cutsq[itype][jtype] || rsq == 0.0) continue;
       const int bi = isbnd[itype], bj2 = isbnd[jtype];
@@ -1102,6 +1110,16 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
       const double fp = general_pair(i, j, itype, jtype, dx, dy, dz, rsq, acc);
       if (EVFLAG) ev_tally(i, j, nlocal, newton_pair, 0.0, 0.0, fp, dx, dy, dz);
     }
+    if (ibnd) {    // a boundary or frozen i has no fluid-fluid pairs and no packed row
+      for (int d = 0; d < DIM; d++) f_[i][d] += acc[d];
+      drho[i] += acc[3];
+      continue;
+    }
+    const double *qi = pk + (size_t) PI * i;
+    const double vxi = qi[V], vyi = qi[V + 1], vzi = (DIM == 3) ? qi[V + 2] : 0.0;
+    const double rhoi = qi[RH], pr2i = qi[P2], Vi = qi[VOL];
+    const double irhoi = HEAT ? invrho[i] : 0.0;
+    const double mu2Vi = mu2_ * Vi;
 
     // the fluid-fluid pairs: those of the sub-list, or (without one) pass 1 keeps those
     // within the support (branch-free compaction)
@@ -1222,7 +1240,7 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
   }
 
   double *ff = atom->f[0];
-  each_sph([&](int k) {
+  each_fluid([&](int k) {
     const double *o = po + (size_t) PO * k;
     for (int d = 0; d < DIM; d++) ff[3 * k + d] += o[d];
     drho[k] += o[OD];

@@ -151,8 +151,14 @@ class PairSPHWCSPH : public Pair {
   bigint nsub_builds;     // sub-list builds so far (for the doc's measurements)
   template <int DIM, int PI> void sub_list(const double *pk, int nall);
   // the local and ghost atoms of this style's types, redone after each neighbour build
-  int nsph_run, nsph_max;
+  int nsph_run, nfl_run, nsph_max;
   int *sph_run;           // runs [start, end) of consecutive such atoms
+  int *fl_run;            // the same for its fluid atoms (not boundary, not frozen)
+  template <class F> void each_fluid(F &&f) const
+  {
+    for (int r = 0; r < nfl_run; r++)
+      for (int k = fl_run[2 * r]; k < fl_run[2 * r + 1]; k++) f(k);
+  }
   template <class F> void each_sph(F &&f) const
   {
     for (int r = 0; r < nsph_run; r++)
