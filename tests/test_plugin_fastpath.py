@@ -64,7 +64,16 @@ def _integrator(dim: int, verlet: bool) -> str:
     return "fix 1 fluid sph\nfix 2 fluid gravity 9.81 vector 0 -1 0" + ("\nfix 3 all enforce2d" if dim == 2 else "")
 
 
-def _write(tmp, dim, rows, box, fastpath, kernel="cubic", extra="", verlet=False):
+def _wall_coeff(wall_mu) -> str:
+    """fluid-wall pairs with their own viscosity (the fused loop's inline wall pairs must take
+    the type pair's constants, not the fluid's)"""
+    if wall_mu is None:
+        return ""
+    h = 1.3 * DX
+    return "\n".join(f"pair_coeff {t} 3 {RHO} {C} {wall_mu} {h!r} {K}" for t in (1, 2))
+
+
+def _write(tmp, dim, rows, box, fastpath, kernel="cubic", extra="", verlet=False, wall_mu=None):
     m = RHO * DX ** dim
     lines = ["fastpath scene", "", f"{len(rows)} atoms", "3 atom types", ""]
     lines += [f"{lo!r} {hi!r} {a}lo {a}hi" for (lo, hi), a in zip(box, "xyz")]
@@ -85,6 +94,7 @@ read_data scene.data
 plugin load {plugin.build()}
 pair_style sph/wcsph {kernel} delta 0.1 boundary 3 fastpath {fastpath} {extra}
 pair_coeff * * {coeff}
+{_wall_coeff(wall_mu)}
 neighbor {0.2 * DX!r} bin
 neigh_modify every 1 delay 0 check yes
 group fluid type 1 2
@@ -143,3 +153,20 @@ def test_fused_loop_matches_general_loop(tmp_path, dim, kernel, sublist):
     assert np.max(np.abs(ea[:, 2] - eb[:, 2])) < 1e-11 * CV * 1000.0
     assert np.allclose(pa, pb, rtol=1e-10, atol=1e-10 * np.max(np.abs(pb)))
     assert np.max(np.abs(pb)) > 0.0
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_fused_loop_takes_the_wall_pairs_own_constants(tmp_path, dim):
+    """the wall's viscosity 4 times the liquid's: the fused and the general loop still agree,
+    and the trajectory differs from the one with the liquid's viscosity at the wall"""
+    rows, box = _scene(dim, np.random.default_rng(5))
+    out = {}
+    for fp, mu in (("yes", 4 * MU), ("no", 4 * MU), ("same", None)):
+        d = tmp_path / fp
+        d.mkdir()
+        out[fp] = _write(d, dim, rows, box, "no" if fp == "no" else "yes", wall_mu=mu)
+    (sa, _, _), (sb, _, _), (sc, _, _) = out["yes"], out["no"], out["same"]
+    assert np.max(np.abs(sa[:, 1:4] - sb[:, 1:4])) < 1e-10 * DX
+    assert np.max(np.abs(sa[:, 4:7] - sb[:, 4:7])) < 1e-10 * 0.2
+    # the wall's viscosity acts: velocities near the wall differ by far more than round-off
+    assert np.max(np.abs(sa[:, 4:7] - sc[:, 4:7])) > 1e-4 * 0.2
