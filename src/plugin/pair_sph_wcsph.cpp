@@ -1204,11 +1204,11 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
       const double psi = dc * (pk[jo + RH] - rhoi) * F;    // 2 delta h c (rho_j - rho_i) F
       fxi += fx;
       fyi += fy;
-      fzi += fz;
+      if (DIM == 3) fzi += fz;
       drhoi += mj * Fxv - psi * Vj;
       bfx[k] = fx;
       bfy[k] = fy;
-      bfz[k] = fz;
+      if (DIM == 3) bfz[k] = fz;
       bdr[k] = mi * Fxv + psi * Vi;
       if (HEAT) {
         const double qh = kc * (Ti - temp_[bj[k]]) * F * irhoi * invrho[bj[k]];
