@@ -107,7 +107,7 @@ template <int DIM, int RMASS> void FixSPHVerlet::initial()
   const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
   const int bit = groupbit;
   const double dt = dtv, h = dtf;
-  const double g0 = grav[0], g1 = grav[1], g2 = grav[2];
+  const double g[3] = {grav[0], grav[1], grav[2]};
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & bit)) continue;
     const double dtfm = RMASS ? h / rmass[i] : dtfm_t[type[i]];
@@ -115,7 +115,7 @@ template <int DIM, int RMASS> void FixSPHVerlet::initial()
     rho[i] += h * drho[i];
     const int k = 3 * i;
     for (int d = 0; d < DIM; d++) {
-      const double a = dtfm * f[k + d] + h * (d == 0 ? g0 : d == 1 ? g1 : g2);    // dt/2 a
+      const double a = dtfm * f[k + d] + h * g[d];    // dt/2 a
       const double vh = v[k + d] + a;
       vest[k + d] = vh + a;
       v[k + d] = vh;
@@ -136,14 +136,12 @@ template <int DIM, int RMASS> void FixSPHVerlet::final()
   const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
   const int bit = groupbit;
   const double h = dtf;
-  const double g0 = grav[0], g1 = grav[1], g2 = grav[2];
+  const double g[3] = {grav[0], grav[1], grav[2]};
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & bit)) continue;
     const double dtfm = RMASS ? h / rmass[i] : dtfm_t[type[i]];
     const int k = 3 * i;
-    v[k] += dtfm * f[k] + h * g0;
-    v[k + 1] += dtfm * f[k + 1] + h * g1;
-    if (DIM == 3) v[k + 2] += dtfm * f[k + 2] + h * g2;
+    for (int d = 0; d < DIM; d++) v[k + d] += dtfm * f[k + d] + h * g[d];
     rho[i] += h * drho[i];
     esph[i] += h * desph[i];
   }
