@@ -120,7 +120,7 @@ PairSPHWCSPH::PairSPHWCSPH(LAMMPS *lmp) : Pair(lmp)
   nsub_j = nsub_x = 0;
   sub_off = sub_j = nullptr;
   sub_x = nullptr;
-  sub_ncalls = -1;
+  sub_valid = 0;
   nsub_builds = 0;
   nsph_run = nfl_run = nsph_max = 0;
   fl_run = nullptr;
@@ -924,7 +924,7 @@ void PairSPHWCSPH::split_list()
   split_ncalls = neighbor->ncalls;
   split_list_ptr = list->firstneigh;
   split_inum = inum;
-  sub_ncalls = -1;    // the sub-list's atom indices are stale
+  sub_valid = 0;    // the sub-list's atom indices are stale
 }
 
 void PairSPHWCSPH::split_refresh()
@@ -979,7 +979,7 @@ template <int DIM, int PI> void PairSPHWCSPH::sub_list(const double *pk, int nal
   each_fluid([&](int k) {
     for (int d = 0; d < DIM; d++) sub_x[(size_t) DIM * k + d] = pk[(size_t) PI * k + d];
   });
-  sub_ncalls = 0;
+  sub_valid = 1;
   nsub_builds++;
 }
 
@@ -1011,7 +1011,7 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
   bool sub_moved = false;
   {
     const double *xx = atom->x[0], *vv = atom->vest[0], *rho = atom->rho;
-    const bool check = use_sub && sub_ncalls >= 0;
+    const bool check = use_sub && sub_valid;
     const double *sx = sub_x;
     double dmax = 0.0;
     // rows of this style's fluid atoms only: the others are never a fluid-fluid neighbour
@@ -1050,7 +1050,7 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
   const double rsq_min = 1e-24 * cutsq_ff;    // r >= 1e-12 support
 
   grow_pairbuf(split_maxff);
-  if (use_sub && (sub_ncalls < 0 || sub_moved)) sub_list<DIM, PI>(pk, nall);
+  if (use_sub && (!sub_valid || sub_moved)) sub_list<DIM, PI>(pk, nall);
   double *bdx = pbuf + PB_DX * npairbuf, *bdy = pbuf + PB_DY * npairbuf, *bdz = pbuf + PB_DZ * npairbuf;
   double *bfx = pbuf + PB_FX * npairbuf, *bfy = pbuf + PB_FY * npairbuf, *bfz = pbuf + PB_FZ * npairbuf;
   double *bdr = pbuf + PB_DRHO * npairbuf, *bde = pbuf + PB_DE * npairbuf, *bfp = pbuf + PB_FPAIR * npairbuf;
@@ -1375,7 +1375,7 @@ void PairSPHWCSPH::init_style()
   dim = domain->dimension;
   neighbor->add_request(this);
   subskin = subskin_set * neighbor->skin;
-  sub_ncalls = -1;
+  sub_valid = 0;
   pack_ncalls = -1;    // masses may have changed between runs
 }
 

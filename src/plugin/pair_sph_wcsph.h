@@ -147,23 +147,20 @@ class PairSPHWCSPH : public Pair {
   bigint nsub_j, nsub_x;
   int *sub_off, *sub_j;
   double *sub_x;          // positions at the sub-list's build, DIM per atom
-  bigint sub_ncalls;
-  bigint nsub_builds;     // sub-list builds so far (for the doc's measurements)
+  int sub_valid;          // 0: redo the sub-list at the next step (a split, a new run)
+  bigint nsub_builds;     // sub-list builds in this run (printed by finish(), read by a test)
   template <int DIM, int PI> void sub_list(const double *pk, int nall);
   // the local and ghost atoms of this style's types, redone after each neighbour build
   int nsph_run, nfl_run, nsph_max;
   int *sph_run;           // runs [start, end) of consecutive such atoms
   int *fl_run;            // the same for its fluid atoms (not boundary, not frozen)
-  template <class F> void each_fluid(F &&f) const
+  template <class F> static void each_in_runs(const int *run, int nrun, F &&f)
   {
-    for (int r = 0; r < nfl_run; r++)
-      for (int k = fl_run[2 * r]; k < fl_run[2 * r + 1]; k++) f(k);
+    for (int r = 0; r < nrun; r++)
+      for (int k = run[2 * r]; k < run[2 * r + 1]; k++) f(k);
   }
-  template <class F> void each_sph(F &&f) const
-  {
-    for (int r = 0; r < nsph_run; r++)
-      for (int k = sph_run[2 * r]; k < sph_run[2 * r + 1]; k++) f(k);
-  }
+  template <class F> void each_fluid(F &&f) const { each_in_runs(fl_run, nfl_run, f); }
+  template <class F> void each_sph(F &&f) const { each_in_runs(sph_run, nsph_run, f); }
   bigint sph_ncalls;
   int sph_nlocal, sph_nall;
   void sph_atoms();
