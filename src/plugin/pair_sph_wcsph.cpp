@@ -118,7 +118,8 @@ PairSPHWCSPH::PairSPHWCSPH(LAMMPS *lmp) : Pair(lmp)
   subskin_set = 0.2;
   nsub_i = 0;
   nsub_j = nsub_x = 0;
-  sub_off = sub_j = nullptr;
+  sub_off = sub_j = subw_off = nullptr;
+  use_sub = 0;
   sub_x = nullptr;
   sub_valid = 0;
   nsub_builds = 0;
@@ -153,6 +154,7 @@ PairSPHWCSPH::~PairSPHWCSPH()
   memory->destroy(split_off);
   memory->destroy(split_j);
   memory->destroy(sub_off);
+  memory->destroy(subw_off);
   memory->destroy(sub_j);
   memory->destroy(sub_x);
   memory->destroy(sph_run);
@@ -462,8 +464,8 @@ void PairSPHWCSPH::compute_wall_velocity()
     const int i = ilist[ii];
     const int itype = type[i];
     const int bi = isbnd[itype];
-    const int *wj = split_j + split_off[2 * ii + 1];
-    const int nw = split_off[2 * ii + 2] - split_off[2 * ii + 1];
+    const int *wj = use_sub ? sub_j + subw_off[ii] : split_j + split_off[2 * ii + 1];
+    const int nw = use_sub ? subw_off[ii + 1] - subw_off[ii] : split_off[2 * ii + 2] - split_off[2 * ii + 1];
     for (int jj = 0; jj < nw; jj++) {
       const int j = wj[jj];
       const int jtype = type[j];
@@ -563,7 +565,7 @@ double PairSPHWCSPH::memory_usage()
   return Pair::memory_usage() + (double) nmax * 20 * sizeof(double) +
       (double) npairbuf * (2 * sizeof(int) + PB_N * sizeof(double)) +
       (double) (npackin + npackout) * sizeof(double) + (double) (2 * nsplit_i + nsplit_j) * sizeof(int) +
-      (double) (nsub_i + nsub_j + 2 * nsph_max) * sizeof(int) + (double) nsub_x * sizeof(double);
+      (double) (2 * nsub_i + nsub_j + 2 * nsph_max) * sizeof(int) + (double) nsub_x * sizeof(double);
 }
 
 /* the local and ghost atoms of this style's types (rho0 set by init_one), after each
@@ -623,6 +625,13 @@ void PairSPHWCSPH::compute(int eflag, int vflag)
     commflag = COMM_VEST;
     comm->forward_comm(this, 3);
   }
+  // the fused loop for the cases' physics (Morris viscosity, continuity, optional delta-SPH,
+  // heat and boundary types), specialised at compile time; anything else, and steps that
+  // tally energy or virial, take the general loop.  Both give the same forces (tested).
+  const bool fast = fastpath && visc == VISC_MORRIS && density == DENSITY_CONTINUITY && alpha == 0.0 &&
+      tensile_eps == 0.0 && uniform_fluid();
+  use_sub = fast && subskin > 0.0;
+  if (use_sub) sub_update();
   if (density == DENSITY_SUMMATION) compute_summation_density();
   if (nboundary) compute_wall_velocity();
   if (visc == VISC_TENSOR) compute_strain_rate();
@@ -650,11 +659,6 @@ void PairSPHWCSPH::compute(int eflag, int vflag)
     if (heat) each_sph([&](int k) { temp[k] = temperature(atom->esph[k], atom->cv[k]); });
   }
 
-  // the fused loop for the cases' physics (Morris viscosity, continuity, optional delta-SPH,
-  // heat and boundary types), specialised at compile time; anything else, and steps that
-  // tally energy or virial, take the general loop.  Both give the same forces (tested).
-  const bool fast = fastpath && visc == VISC_MORRIS && density == DENSITY_CONTINUITY && alpha == 0.0 &&
-      tensile_eps == 0.0 && uniform_fluid();
   if (!fast) {
     eval_general();
   } else if (vflag_either) {    // SPH pairs tally no energy: only a virial needs ev_tally
@@ -938,14 +942,46 @@ void PairSPHWCSPH::split_refresh()
    that list at support + subskin misses none.  Each rank decides for itself: the list is
    complete either way, and the forces do not depend on when it was built. */
 
-template <int DIM, int PI> void PairSPHWCSPH::sub_list(const double *pk, int nall)
+void PairSPHWCSPH::sub_update()
+{
+  split_refresh();
+  sph_atoms();
+  const double *x = atom->x[0];
+  if (sub_valid) {
+    double dmax = 0.0;
+    for (int r = 0; r < nsph_run; r++) {
+      const int k0 = sph_run[2 * r], k1 = sph_run[2 * r + 1];
+#pragma omp simd reduction(max : dmax)
+      for (int k = k0; k < k1; k++) {
+        double d2 = 0.0;
+        for (int d = 0; d < 3; d++) {
+          const double e = x[3 * k + d] - sub_x[3 * (size_t) k + d];
+          d2 += e * e;
+        }
+        dmax = d2 > dmax ? d2 : dmax;
+      }
+    }
+    if (dmax <= 0.25 * subskin * subskin) return;
+  }
+  sub_build();
+}
+
+/* both sub-lists from the split list: its fluid-fluid pairs within the support + subskin,
+   and its pairs with a boundary particle within their type pair's support + subskin */
+
+void PairSPHWCSPH::sub_build()
 {
   const int inum = list->inum;
   const int *ilist = list->ilist;
+  const int *type = atom->type;
+  const int nall = atom->nlocal + atom->nghost;
+  const double *x = atom->x[0];
   if (inum + 1 > nsub_i) {
     nsub_i = inum + 64;
     memory->destroy(sub_off);
+    memory->destroy(subw_off);
     memory->create(sub_off, nsub_i, "pair:sub_off");
+    memory->create(subw_off, nsub_i, "pair:subw_off");
   }
   const bigint total = split_off[2 * inum] + 1;
   if (total > nsub_j) {
@@ -953,31 +989,47 @@ template <int DIM, int PI> void PairSPHWCSPH::sub_list(const double *pk, int nal
     memory->destroy(sub_j);
     memory->create(sub_j, nsub_j, "pair:sub_j");
   }
-  if ((bigint) nall * DIM > nsub_x) {
-    nsub_x = (bigint) (atom->nmax > nall ? atom->nmax : nall) * DIM;
+  if ((bigint) nall * 3 > nsub_x) {
+    nsub_x = (bigint) (atom->nmax > nall ? atom->nmax : nall) * 3;
     memory->destroy(sub_x);
     memory->create(sub_x, nsub_x, "pair:sub_x");
   }
   const double rs = sqrt(uf.cutsq) + subskin;
   const double cut2 = rs * rs;
+  auto rsq_of = [&](int i, int j) {
+    const double dx = x[3 * i] - x[3 * j], dy = x[3 * i + 1] - x[3 * j + 1], dz = x[3 * i + 2] - x[3 * j + 2];
+    return dx * dx + dy * dy + dz * dz;
+  };
   int m = 0;
   for (int ii = 0; ii < inum; ii++) {
-    const double *qi = pk + (size_t) PI * ilist[ii];
+    const int i = ilist[ii];
     const int *fj = split_j + split_off[2 * ii];
     const int nff = split_off[2 * ii + 1] - split_off[2 * ii];
     sub_off[ii] = m;
     for (int jj = 0; jj < nff; jj++) {    // branch-free compaction
       const int j = fj[jj];
-      const double *qj = pk + (size_t) PI * j;
-      double rsq = 0.0;
-      for (int d = 0; d < DIM; d++) rsq += (qi[d] - qj[d]) * (qi[d] - qj[d]);
       sub_j[m] = j;
-      m += rsq < cut2;
+      m += rsq_of(i, j) < cut2;
     }
   }
   sub_off[inum] = m;
-  each_fluid([&](int k) {
-    for (int d = 0; d < DIM; d++) sub_x[(size_t) DIM * k + d] = pk[(size_t) PI * k + d];
+  // the pairs with a boundary particle follow in the same array
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int itype = type[i];
+    const int *wj = split_j + split_off[2 * ii + 1];
+    const int nw = split_off[2 * ii + 2] - split_off[2 * ii + 1];
+    subw_off[ii] = m;
+    for (int jj = 0; jj < nw; jj++) {
+      const int j = wj[jj];
+      const double r = sqrt(cutsq[itype][type[j]]) + subskin;
+      sub_j[m] = j;
+      m += rsq_of(i, j) < r * r;
+    }
+  }
+  subw_off[inum] = m;
+  each_sph([&](int k) {
+    for (int d = 0; d < 3; d++) sub_x[3 * (size_t) k + d] = x[3 * k + d];
   });
   sub_valid = 1;
   nsub_builds++;
@@ -1007,13 +1059,8 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
   constexpr int OD = DIM, OE = DIM + 1;
   const bool repack = grow_pack(nall, PI, PO) || pack_ncalls != sph_ncalls;
   double *pk = packin, *po = packout;
-  const bool use_sub = subskin > 0.0;
-  bool sub_moved = false;
   {
     const double *xx = atom->x[0], *vv = atom->vest[0], *rho = atom->rho;
-    const bool check = use_sub && sub_valid;
-    const double *sx = sub_x;
-    double dmax = 0.0;
     // rows of this style's fluid atoms only: the others are never a fluid-fluid neighbour
     // (the pairs with a boundary read the atom arrays)
     for (int r = 0; r < nfl_run; r++) {
@@ -1029,20 +1076,8 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
         if (repack) q[M] = mass[type[k]];
         q[VOL] = q[M] * invrho[k];
       }
-      if (check) {
-#pragma omp simd reduction(max : dmax)
-        for (int k = k0; k < k1; k++) {
-          double d2 = 0.0;
-          for (int d = 0; d < DIM; d++) {
-            const double e = xx[3 * k + d] - sx[(size_t) DIM * k + d];
-            d2 += e * e;
-          }
-          dmax = d2 > dmax ? d2 : dmax;
-        }
-      }
       std::fill(po + (size_t) PO * k0, po + (size_t) PO * k1, 0.0);
     }
-    sub_moved = check && dmax > 0.25 * subskin * subskin;
     pack_ncalls = sph_ncalls;
   }
   const double cutsq_ff = uf.cutsq, ki = uf.kinv, kdn_ = uf.kdn, mu2_ = uf.mu2, eta2_ = uf.eta2;
@@ -1050,7 +1085,6 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
   const double rsq_min = 1e-24 * cutsq_ff;    // r >= 1e-12 support
 
   grow_pairbuf(split_maxff);
-  if (use_sub && (!sub_valid || sub_moved)) sub_list<DIM, PI>(pk, nall);
   double *bdx = pbuf + PB_DX * npairbuf, *bdy = pbuf + PB_DY * npairbuf, *bdz = pbuf + PB_DZ * npairbuf;
   double *bfx = pbuf + PB_FX * npairbuf, *bfy = pbuf + PB_FY * npairbuf, *bfz = pbuf + PB_FZ * npairbuf;
   double *bdr = pbuf + PB_DRHO * npairbuf, *bde = pbuf + PB_DE * npairbuf, *bfp = pbuf + PB_FPAIR * npairbuf;
@@ -1065,8 +1099,8 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
     const double Ti = HEAT ? temp_[i] : 0.0;
     const int *fj = split_j + split_off[2 * ii];
     const int nff = split_off[2 * ii + 1] - split_off[2 * ii];
-    const int *wj = split_j + split_off[2 * ii + 1];
-    const int nw = split_off[2 * ii + 2] - split_off[2 * ii + 1];
+    const int *wj = use_sub ? sub_j + subw_off[ii] : split_j + split_off[2 * ii + 1];
+    const int nw = use_sub ? subw_off[ii + 1] - subw_off[ii] : split_off[2 * ii + 2] - split_off[2 * ii + 1];
     double acc[4] = {0.0, 0.0, 0.0, 0.0};    // from general_pair (pairs with a boundary)
 
     // pairs with a boundary or frozen particle: the general code (positions from the atom

@@ -145,11 +145,14 @@ class PairSPHWCSPH : public Pair {
   double subskin_set;     // keyword subskin: a fraction of the neighbour skin
   int nsub_i;
   bigint nsub_j, nsub_x;
-  int *sub_off, *sub_j;
-  double *sub_x;          // positions at the sub-list's build, DIM per atom
+  int *sub_off, *sub_j;   // CSR: the fluid-fluid pairs, then (from subw_off) those with a boundary
+  int *subw_off;
+  double *sub_x;          // positions at the sub-lists' build, 3 per atom
+  int use_sub;            // this step's fused loop runs on the sub-lists
   int sub_valid;          // 0: redo the sub-list at the next step (a split, a new run)
   bigint nsub_builds;     // sub-list builds in this run (printed by finish(), read by a test)
-  template <int DIM, int PI> void sub_list(const double *pk, int nall);
+  void sub_update();      // rebuild the sub-lists if stale or a particle moved subskin/2
+  void sub_build();
   // the local and ghost atoms of this style's types, redone after each neighbour build
   int nsph_run, nfl_run, nsph_max;
   int *sph_run;           // runs [start, end) of consecutive such atoms
