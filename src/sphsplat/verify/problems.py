@@ -187,6 +187,52 @@ def kernel_moments(level: int, runs_root: Path) -> list[Result]:
             out.append(_result(f"kernel_gradient_moment_{dim}d_{kernel}", KERNEL_H_OVER_DX,
                                float(np.max(np.abs(M_lmp - np.eye(dim)))), KERNEL_TOL, 0.0,
                                f"max |M - I| on a square lattice, h = {KERNEL_H_OVER_DX} dx", s.spacing))
+    return out + kernel_other_lattices()
+
+
+def lattice_offsets(kind: str, reach: float) -> np.ndarray:
+    """Neighbour offsets (including 0) within ``reach`` on a lattice of unit volume per
+    particle: 2D 'square' or 'hex', 3D 'sc', 'fcc' or 'bcc'."""
+    if kind in ("square", "hex"):
+        a = 1.0 if kind == "square" else math.sqrt(2.0 / math.sqrt(3.0))
+        n = int(math.ceil(reach / a)) + 2
+        i, j = np.meshgrid(np.arange(-n, n + 1), np.arange(-n, n + 1), indexing="ij")
+        if kind == "square":
+            pts = np.column_stack([i.ravel(), j.ravel(), np.zeros(i.size)]).astype(float)
+        else:
+            pts = np.column_stack([(i + 0.5 * j).ravel() * a, (j * math.sqrt(3.0) / 2.0).ravel() * a, np.zeros(i.size)])
+    else:
+        basis = {"sc": [[0, 0, 0]], "fcc": [[0, 0, 0], [.5, .5, 0], [.5, 0, .5], [0, .5, .5]],
+                 "bcc": [[0, 0, 0], [.5, .5, .5]]}[kind]
+        b = len(basis) ** (1.0 / 3.0)    # cube side for unit volume per particle
+        n = int(math.ceil(reach / b)) + 2
+        g = np.stack(np.meshgrid(*([np.arange(-n, n + 1)] * 3), indexing="ij"), -1).reshape(-1, 3)
+        pts = ((g[:, None, :] + np.asarray(basis, float)[None]) * b).reshape(-1, 3)
+    return pts[np.linalg.norm(pts, axis=1) <= reach]
+
+
+#: the lattices of kernel_other_lattices: is the bound met on any simple lattice?
+OTHER_LATTICES = {2: ("square", "hex"), 3: ("sc", "fcc", "bcc")}
+
+
+def kernel_other_lattices() -> list[Result]:
+    """The issue's 1e-3 bound on |M - I| at h = 1.3 dx on the other simple lattices of unit
+    volume per particle (exact sums, kernel_reference: the one LAMMPS matches to 1e-12).  The
+    error is the best lattice's; the detail lists each."""
+    out = []
+    h = KERNEL_H_OVER_DX
+    for dim, kinds in OTHER_LATTICES.items():
+        for kernel in KERNELS:
+            errs = {}
+            for kind in kinds:
+                rel = lattice_offsets(kind, 2 * h + 1e-9)
+                _, M = kernel_reference(kernel, dim, h, rel)
+                errs[kind] = float(np.max(np.abs(M - np.eye(dim))))
+            best = min(errs, key=errs.get)
+            detail = (f"min over lattices of max |M - I|, h = {h} dx, unit volume per particle: "
+                      + ", ".join(f"{k} {v:.2e}" for k, v in errs.items()))
+            out.append(_result(f"kernel_gradient_moment_best_lattice_{dim}d_{kernel}", h, errs[best],
+                               KERNEL_TOL, 0.0, detail))
     return out
 
 
