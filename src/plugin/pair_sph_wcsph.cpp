@@ -805,13 +805,14 @@ void PairSPHWCSPH::eval_general()
   }
 }
 
-/* the fused loop.  For each particle i, a first pass over its neighbour list keeps the
-   fluid-fluid pairs within the support (branch-free: every entry is written, the count
-   advances only for the kept ones) and hands pairs with a boundary or frozen particle to
-   general_pair; a second pass computes the kept pairs' forces, density rates and heat in
-   one SIMD loop (the per-type-pair constants of init_one: 2 mu, 0.01 h^2, 2 delta h c, the
+/* the fused loop.  For each particle i: its pairs with a boundary particle (fluid-wall inline,
+   frozen and boundary-boundary pairs through general_pair); then its fluid-fluid pairs, from
+   the Verlet sub-list (sub_update; with subskin 0, a branch-free pass keeps those within the
+   support): their distances in a short SIMD loop, their forces, density rates and heat in a
+   second one (the per-type-pair constants of init_one: 2 mu, 0.01 h^2, 2 delta h c, the
    harmonic conductivity; both shells of the cubic spline in one expression; one division
-   for 1/r and 1/(r^2 + 0.01 h^2)); a third pass adds the j shares. */
+   for 1/r and 1/(r^2 + 0.01 h^2); every kernel 0 beyond the support); a last pass adds the
+   j shares.  Only the fluid atoms have packed rows. */
 
 template <int EVFLAG> void PairSPHWCSPH::eval_fast_dispatch()
 {
