@@ -69,6 +69,13 @@ void FixSPHVerlet::init()
   reset_dt();
 }
 
+/* as fix sph: a group that is atom_modify first needs only the first atoms */
+
+int FixSPHVerlet::nlocal_group() const
+{
+  return (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
+}
+
 void FixSPHVerlet::reset_dt()
 {
   dtv = update->dt;
@@ -86,7 +93,7 @@ void FixSPHVerlet::setup_pre_force(int)
 {
   double **v = atom->v, **vest = atom->vest;
   const int *mask = atom->mask;
-  const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
+  const int nlocal = nlocal_group();
   for (int i = 0; i < nlocal; i++)
     if (mask[i] & groupbit)
       for (int d = 0; d < 3; d++) vest[i][d] = v[i][d];
@@ -104,7 +111,7 @@ template <int DIM, int RMASS> void FixSPHVerlet::initial()
   const double *__restrict drho = atom->drho, *__restrict desph = atom->desph;
   const double *rmass = atom->rmass, *dtfm_t = dtfm_type.data();
   const int *type = atom->type, *mask = atom->mask;
-  const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
+  const int nlocal = nlocal_group();
   const int bit = groupbit;
   const double dt = dtv, h = dtf;
   const double g[3] = {grav[0], grav[1], grav[2]};
@@ -133,7 +140,7 @@ template <int DIM, int RMASS> void FixSPHVerlet::final()
   const double *__restrict drho = atom->drho, *__restrict desph = atom->desph;
   const double *rmass = atom->rmass, *dtfm_t = dtfm_type.data();
   const int *type = atom->type, *mask = atom->mask;
-  const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
+  const int nlocal = nlocal_group();
   const int bit = groupbit;
   const double h = dtf;
   const double g[3] = {grav[0], grav[1], grav[2]};

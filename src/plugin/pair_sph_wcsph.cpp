@@ -563,7 +563,7 @@ void PairSPHWCSPH::unpack_reverse_comm(int n, int *list_, double *buf)
 double PairSPHWCSPH::memory_usage()
 {
   return Pair::memory_usage() + (double) nmax * 20 * sizeof(double) +
-      (double) npairbuf * (2 * sizeof(int) + PB_N * sizeof(double)) +
+      (double) npairbuf * (sizeof(int) + PB_N * sizeof(double)) +
       (double) (npackin + npackout) * sizeof(double) + (double) (2 * nsplit_i + nsplit_j) * sizeof(int) +
       (double) (2 * nsub_i + nsub_j + 2 * nsph_max) * sizeof(int) + (double) nsub_x * sizeof(double);
 }
@@ -846,7 +846,7 @@ void PairSPHWCSPH::grow_pairbuf(int n)
   npairbuf = n + 64;
   memory->destroy(pj);
   memory->destroy(pbuf);
-  memory->create(pj, 2 * npairbuf, "pair:pj");
+  memory->create(pj, npairbuf, "pair:pj");
   memory->create(pbuf, PB_N * npairbuf, "pair:pbuf");
 }
 
