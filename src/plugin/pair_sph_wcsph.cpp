@@ -1053,13 +1053,14 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
   split_refresh();
 
   // what a pair reads of j, packed into one cache line per atom (2D: x y vx vy p/rho^2 m/rho
-  // rho m; 3D: x y z vx vy vz p/rho^2 m/rho rho m), and what it adds to j (fx fy [fz] drho de).
+  // 2 delta h c rho, m; 3D: x y z vx vy vz p/rho^2 m/rho 2 delta h c rho, m), and what it adds to j (fx fy [fz] drho de).
   // The mass is written only when the atoms' order may have changed (a neighbour build).
   constexpr int PI = (DIM == 2) ? 8 : 16, PO = (DIM == 2) ? 4 : 8;
   constexpr int X = 0, V = DIM, P2 = 2 * DIM, VOL = 2 * DIM + 1, RH = 2 * DIM + 2, M = 2 * DIM + 3;
   constexpr int OD = DIM, OE = DIM + 1;
   const bool repack = grow_pack(nall, PI, PO) || pack_ncalls != sph_ncalls;
   double *pk = packin, *po = packout;
+  const double dcf = uf.dcoef;
   {
     const double *xx = atom->x[0], *vv = atom->vest[0], *rho = atom->rho;
     // rows of this style's fluid atoms only: the others are never a fluid-fluid neighbour
@@ -1073,7 +1074,7 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
           q[V + d] = vv[3 * k + d];
         }
         q[P2] = pr2[k];
-        q[RH] = rho[k];
+        q[RH] = dcf * rho[k];    // scaled by the delta-SPH coefficient: one product less per pair
         if (repack) q[M] = mass[type[k]];
         q[VOL] = q[M] * invrho[k];
       }
@@ -1082,14 +1083,14 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
     pack_ncalls = sph_ncalls;
   }
   const double cutsq_ff = uf.cutsq, ki = uf.kinv, kdn_ = uf.kdn, mu2_ = uf.mu2, eta2_ = uf.eta2;
-  const double dc = uf.dcoef, kc = uf.kcond;
+  const double kc = uf.kcond;
   const double rsq_min = 1e-24 * cutsq_ff;    // r >= 1e-12 support
 
   grow_pairbuf(split_maxff);
   double *bdx = pbuf + PB_DX * npairbuf, *bdy = pbuf + PB_DY * npairbuf, *bdz = pbuf + PB_DZ * npairbuf;
   double *bfx = pbuf + PB_FX * npairbuf, *bfy = pbuf + PB_FY * npairbuf, *bfz = pbuf + PB_FZ * npairbuf;
   double *bdr = pbuf + PB_DRHO * npairbuf, *bde = pbuf + PB_DE * npairbuf, *bfp = pbuf + PB_FPAIR * npairbuf;
-  double *brsq = pbuf + PB_RSQ * npairbuf;
+  double *brsq = pbuf + PB_RSQ * npairbuf, *bdi = pbuf + PB_DRHOI * npairbuf;
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
@@ -1152,7 +1153,7 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
     }
     const double *qi = pk + (size_t) PI * i;
     const double vxi = qi[V], vyi = qi[V + 1], vzi = (DIM == 3) ? qi[V + 2] : 0.0;
-    const double rhoi = qi[RH], pr2i = qi[P2], Vi = qi[VOL];
+    const double crhoi = qi[RH], pr2i = qi[P2], Vi = qi[VOL];
     const double irhoi = HEAT ? invrho[i] : 0.0;
     const double mu2Vi = mu2_ * Vi;
 
@@ -1169,9 +1170,12 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
         const double *qj = pk + (size_t) PI * j;
         const double dx = xi - qj[X], dy = yi - qj[X + 1];
         const double dz = (DIM == 3) ? zi - qj[X + 2] : 0.0;
-        const double rsq = dx * dx + dy * dy + dz * dz;
+        const double rsq = (DIM == 3) ? dx * dx + dy * dy + dz * dz : dx * dx + dy * dy;
         pj[n] = j;
-        brsq[n] = rsq;
+        brsq[n] = rsq > rsq_min ? rsq : rsq_min;
+        bdx[n] = dx;
+        bdy[n] = dy;
+        if (DIM == 3) bdz[n] = dz;
         n += (rsq < cutsq_ff) & (rsq > 0.0);
       }
     }
@@ -1185,23 +1189,22 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
         const int jo = PI * bj[k];
         const double dx = xi - pk[jo + X], dy = yi - pk[jo + X + 1];
         const double dz = (DIM == 3) ? zi - pk[jo + X + 2] : 0.0;
-        brsq[k] = dx * dx + dy * dy + dz * dz;
+        // every kernel below is 0 beyond the support, where the sub-list's extra pairs lie; a
+        // (never seen) coincident pair gives its r -> 0 limit, not a division by 0
+        const double rsq = (DIM == 3) ? dx * dx + dy * dy + dz * dz : dx * dx + dy * dy;
+        brsq[k] = rsq > rsq_min ? rsq : rsq_min;
+        bdx[k] = dx;
+        bdy[k] = dy;
+        if (DIM == 3) bdz[k] = dz;
       }
     }
     double fxi = 0.0, fyi = 0.0, fzi = 0.0, drhoi = 0.0, dei = 0.0;
-#pragma omp simd reduction(+ : fxi, fyi, fzi, drhoi, dei)
+#pragma omp simd reduction(+ : dei)
     for (int k = 0; k < n; k++) {
       const int jo = PI * bj[k];    // int offsets: gathers
-      // every kernel below is 0 beyond the support, where the sub-list's extra pairs lie; a
-      // (never seen) coincident pair gives its r -> 0 limit, not a division by 0
-      const double rsq = brsq[k] > rsq_min ? brsq[k] : rsq_min;
-      const double dx = xi - pk[jo + X], dy = yi - pk[jo + X + 1];
-      const double dz = (DIM == 3) ? zi - pk[jo + X + 2] : 0.0;
-      if (EVFLAG) {
-        bdx[k] = dx;
-        bdy[k] = dy;
-        bdz[k] = dz;
-      }
+      const double rsq = brsq[k];
+      const double dx = bdx[k], dy = bdy[k];
+      const double dz = (DIM == 3) ? bdz[k] : 0.0;
       const double r = sqrt(rsq);
       const double q = r * ki;
       const double e2 = rsq + eta2_;
@@ -1210,8 +1213,8 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
         // W = a [(2 - q)^3 - 4 (1 - q)_+^3] / 6, so dW/dr = (a/h) [2 (1 - q)_+^2 - (2 - q)^2 / 2]
         const double d = 1.0 / (r * e2);    // gives 1/r and 1/(r^2 + 0.01 h^2)
         const double t1 = 2.0 - q, u1 = 1.0 - q;
-        const double t = t1 > 0.0 ? t1 : 0.0;
-        const double u = u1 > 0.0 ? u1 : 0.0;
+        const double t = t1 < 0.0 ? 0.0 : t1;    // the form that compiles to one max
+        const double u = u1 < 0.0 ? 0.0 : u1;
         F = kdn_ * (2.0 * u * u - 0.5 * t * t) * e2 * d;
         G = rsq * r * d;
       } else if (KERNEL == WENDLAND) {
@@ -1230,17 +1233,15 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
       const double dvz = (DIM == 3) ? vzi - pk[jo + V + 2] : 0.0;
       const double Vj = pk[jo + VOL];
       // m_i m_j 2 mu / (rho_i rho_j) = 2 mu V_i V_j; delta-SPH: psi m_j / rho_j = psi V_j
-      const double fpair = -(mi * mj) * (pr2i + pk[jo + P2]) * F;
+      // (in 2D no z terms at all: 0 * dvz + ... is not folded away, -0 + 0 being +0)
+      const double fpn = (mi * mj) * (pr2i + pk[jo + P2]) * F;    // minus the pressure pair force
       const double fvisc = (mu2Vi * Vj) * (F * G);
-      const double fx = dx * fpair + dvx * fvisc;
-      const double fy = dy * fpair + dvy * fvisc;
-      const double fz = (DIM == 3) ? dz * fpair + dvz * fvisc : 0.0;
-      const double Fxv = F * (dx * dvx + dy * dvy + dz * dvz);
-      const double psi = dc * (pk[jo + RH] - rhoi) * F;    // 2 delta h c (rho_j - rho_i) F
-      fxi += fx;
-      fyi += fy;
-      if (DIM == 3) fzi += fz;
-      drhoi += mj * Fxv - psi * Vj;
+      const double fx = dvx * fvisc - dx * fpn;
+      const double fy = dvy * fvisc - dy * fpn;
+      const double fz = (DIM == 3) ? dvz * fvisc - dz * fpn : 0.0;
+      const double Fxv = F * ((DIM == 3) ? dx * dvx + dy * dvy + dz * dvz : dx * dvx + dy * dvy);
+      const double psi = (pk[jo + RH] - crhoi) * F;    // 2 delta h c (rho_j - rho_i) F
+      bdi[k] = mj * Fxv - psi * Vj;
       bfx[k] = fx;
       bfy[k] = fy;
       if (DIM == 3) bfz[k] = fz;
@@ -1250,12 +1251,18 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
         dei += mj * qh;
         bde[k] = -mi * qh;
       }
-      if (EVFLAG) bfp[k] = fpair;
+      if (EVFLAG) bfp[k] = -fpn;
     }
 
     // pass 3: j's shares
     for (int k = 0; k < n; k++) {
       const int j = bj[k];
+      // i's sums, here and not in the main loop: reductions there hold registers (with them
+      // it spills, and takes 0.48 against 0.45 s on the bench scene)
+      fxi += bfx[k];
+      fyi += bfy[k];
+      if (DIM == 3) fzi += bfz[k];
+      drhoi += bdi[k];
       if (newton_pair || j < nlocal) {
         double *o = po + (size_t) PO * j;
         o[0] -= bfx[k];

@@ -118,7 +118,7 @@ class PairSPHWCSPH : public Pair {
   double *temp;           // per atom: temperature of this step (with heat conduction)
   int fastpath;           // 1: the fused, compile-time specialised loop where it applies
   // per-i pair buffers of the fused loop: j (pass 1, without a sub-list), then PB_N doubles per pair
-  enum { PB_DX = 0, PB_DY, PB_DZ, PB_RSQ, PB_FX, PB_FY, PB_FZ, PB_DRHO, PB_DE, PB_FPAIR, PB_N };
+  enum { PB_DX = 0, PB_DY, PB_DZ, PB_RSQ, PB_FX, PB_FY, PB_FZ, PB_DRHO, PB_DRHOI, PB_DE, PB_FPAIR, PB_N };
   int npairbuf;
   int *pj;
   double *pbuf;
