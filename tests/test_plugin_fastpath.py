@@ -3,7 +3,8 @@
 The two evaluate the same equations in a different order of operations, so they agree to
 round-off.  The scene exercises everything the fused loop handles: two fluid types (liquid
 and oxide, one set of constants), boundary particles (Adami no-slip, going through the
-general pair code from inside the fused loop), heat conduction, delta-SPH, the virial on
+general pair code from inside the fused loop), heat conduction (on and off: without it, 2D runs
+the hand-vectorised two-lane loops), delta-SPH, the virial on
 thermo steps (the fused loop's ev_tally variant), 2D and 3D, each kernel (cubic, Lucy,
 Wendland C2), and neighbour-list rebuilds.  The fused loop runs either on its own Verlet
 sub-list (the default: pairs within the support + a fifth of the neighbour skin, rebuilt when a
@@ -73,7 +74,7 @@ def _wall_coeff(wall_mu) -> str:
     return "\n".join(f"pair_coeff {t} 3 {RHO} {C} {wall_mu} {h!r} {K}" for t in (1, 2))
 
 
-def _write(tmp, dim, rows, box, fastpath, kernel="cubic", extra="", verlet=False, wall_mu=None):
+def _write(tmp, dim, rows, box, fastpath, kernel="cubic", extra="", verlet=False, wall_mu=None, heat=True):
     m = RHO * DX ** dim
     lines = ["fastpath scene", "", f"{len(rows)} atoms", "3 atom types", ""]
     lines += [f"{lo!r} {hi!r} {a}lo {a}hi" for (lo, hi), a in zip(box, "xyz")]
@@ -84,7 +85,7 @@ def _write(tmp, dim, rows, box, fastpath, kernel="cubic", extra="", verlet=False
     lines += [f"{k + 1} {float(v[0])!r} {float(v[1])!r} {float(v[2])!r}" for k, (_, _, v, _) in enumerate(rows)]
     (tmp / "scene.data").write_text("\n".join(lines) + "\n")
     h = 1.3 * DX
-    coeff = f"{RHO} {C} {MU} {h!r} {K}"
+    coeff = f"{RHO} {C} {MU} {h!r}" + (f" {K}" if heat else "")    # no conductivity: no heat
     (tmp / "in.scene").write_text(f"""units si
 dimension {dim}
 atom_style sph
@@ -124,16 +125,19 @@ def _builds(tmp):
     return (int(sub.group(1)) if sub else 0), int(neigh.group(1))
 
 
+@pytest.mark.parametrize("heat", [True, False], ids=["heat", "noheat"])
 @pytest.mark.parametrize("sublist", ["default", "subskin 0"])
 @pytest.mark.parametrize("kernel", ["cubic", "lucy", "wendland"])
 @pytest.mark.parametrize("dim", [2, 3])
-def test_fused_loop_matches_general_loop(tmp_path, dim, kernel, sublist):
+def test_fused_loop_matches_general_loop(tmp_path, dim, kernel, sublist, heat):
+    """without heat conduction, 2D runs the two-lane SSE2 loops (x86-64); with it, the
+    compiler-vectorised loop"""
     rows, box = _scene(dim, np.random.default_rng(7))
     out = {}
     for fp in ("yes", "no"):
         d = tmp_path / fp
         d.mkdir()
-        out[fp] = _write(d, dim, rows, box, fp, kernel, "" if sublist == "default" else sublist)
+        out[fp] = _write(d, dim, rows, box, fp, kernel, "" if sublist == "default" else sublist, heat=heat)
     sub, neigh = _builds(tmp_path / "yes")
     if sublist == "default":
         assert sub > 2 * neigh, (sub, neigh)    # measured: 69 against 13 (2D), 83-87 against 17 (3D)

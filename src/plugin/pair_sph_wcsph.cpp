@@ -63,6 +63,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
 
 using namespace LAMMPS_NS;
 
@@ -1036,6 +1039,89 @@ void PairSPHWCSPH::sub_build()
   nsub_builds++;
 }
 
+#if defined(__SSE2__)
+namespace {
+/* The 2D fluid-fluid pairs of one i, two at a time in SSE2 vectors. A packed row (x y vx vy
+   p/rho^2 m/rho c_rho m) holds its values in adjacent pairs, so two rows give four vectors of
+   two lanes by one load and one unpack each, where the compiler's own vectorisation loads
+   every value of every lane by itself. An odd last pair runs with its j in both lanes; the
+   buffers have room for the second lane's results, and nothing reads them. The arithmetic is
+   that of the generic loop in eval_fast, term by term. */
+
+using v2d = __m128d;
+inline v2d lo(v2d a, v2d b) { return _mm_unpacklo_pd(a, b); }
+inline v2d hi(v2d a, v2d b) { return _mm_unpackhi_pd(a, b); }
+inline v2d ld(const double *p) { return _mm_loadu_pd(p); }
+inline v2d bc(double a) { return _mm_set1_pd(a); }
+
+// brsq, bdx, bdy of n pairs (clamped at rsq_min, as the generic loop)
+void distances_2d(int n, const int *bj, const double *pk, double xi, double yi, double rsq_min,
+                  double *brsq, double *bdx, double *bdy)
+{
+  const v2d xi2 = bc(xi), yi2 = bc(yi), rmin = bc(rsq_min);
+  for (int k = 0; k < n; k += 2) {
+    const int j0 = bj[k], j1 = (k + 1 < n) ? bj[k + 1] : j0;
+    const v2d a0 = ld(pk + 8 * (size_t) j0), a1 = ld(pk + 8 * (size_t) j1);
+    const v2d dx = xi2 - lo(a0, a1), dy = yi2 - hi(a0, a1);
+    _mm_storeu_pd(brsq + k, _mm_max_pd(dx * dx + dy * dy, rmin));
+    _mm_storeu_pd(bdx + k, dx);
+    _mm_storeu_pd(bdy + k, dy);
+  }
+}
+
+struct PairI2D {    // what the pairs of one i share
+  double vxi, vyi, crhoi, pr2i, Vi, mi, mu2Vi;
+  double ki, kdn, eta2;
+};
+
+template <int KERNEL>
+void pairs_2d(int n, const int *bj, const double *pk, const double *brsq, const double *bdx,
+              const double *bdy, const PairI2D &c, double *bfx, double *bfy, double *bdr, double *bdi)
+{
+  const v2d vxi = bc(c.vxi), vyi = bc(c.vyi), crhoi = bc(c.crhoi), pr2i = bc(c.pr2i);
+  const v2d Vi = bc(c.Vi), mi = bc(c.mi), mu2Vi = bc(c.mu2Vi);
+  const v2d ki = bc(c.ki), kdn = bc(c.kdn), eta2 = bc(c.eta2), zero = _mm_setzero_pd();
+  for (int k = 0; k < n; k += 2) {
+    const int j0 = bj[k], j1 = (k + 1 < n) ? bj[k + 1] : j0;
+    const double *q0 = pk + 8 * (size_t) j0, *q1 = pk + 8 * (size_t) j1;
+    const v2d rsq = ld(brsq + k), dx = ld(bdx + k), dy = ld(bdy + k);
+    const v2d r = _mm_sqrt_pd(rsq);
+    const v2d q = r * ki;
+    const v2d e2 = rsq + eta2;
+    v2d F, G;
+    if (KERNEL == PairSPHWCSPH::CUBIC) {
+      const v2d d = bc(1.0) / (r * e2);
+      const v2d t = _mm_max_pd(bc(2.0) - q, zero), u = _mm_max_pd(bc(1.0) - q, zero);
+      F = kdn * (bc(2.0) * u * u - bc(0.5) * t * t) * e2 * d;
+      G = rsq * r * d;
+    } else if (KERNEL == PairSPHWCSPH::WENDLAND) {
+      const v2d t = _mm_max_pd(bc(1.0) - q, zero);
+      F = -(kdn * ki) * t * t * t;
+      G = rsq / e2;
+    } else {
+      const v2d t = _mm_max_pd(bc(1.0) - q, zero);
+      F = -(kdn * ki) * t * t;
+      G = rsq / e2;
+    }
+    const v2d v0 = ld(q0 + 2), v1 = ld(q1 + 2);
+    const v2d dvx = vxi - lo(v0, v1), dvy = vyi - hi(v0, v1);
+    const v2d w0 = ld(q0 + 4), w1 = ld(q1 + 4);
+    const v2d p2j = lo(w0, w1), Vj = hi(w0, w1);
+    const v2d s0 = ld(q0 + 6), s1 = ld(q1 + 6);
+    const v2d crj = lo(s0, s1), mj = hi(s0, s1);
+    const v2d fpn = (mi * mj) * (pr2i + p2j) * F;
+    const v2d fvisc = (mu2Vi * Vj) * (F * G);
+    const v2d Fxv = F * (dx * dvx + dy * dvy);
+    const v2d psi = (crj - crhoi) * F;
+    _mm_storeu_pd(bdi + k, mj * Fxv - psi * Vj);
+    _mm_storeu_pd(bfx + k, dvx * fvisc - dx * fpn);
+    _mm_storeu_pd(bfy + k, dvy * fvisc - dy * fpn);
+    _mm_storeu_pd(bdr + k, mi * Fxv + psi * Vi);
+  }
+}
+}    // namespace
+#endif
+
 template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fast()
 {
   double *drho = atom->drho;
@@ -1183,7 +1269,16 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
     // pass 2: the distances first, in a short SIMD loop of their own (so that the main loop's
     // long sqrt and division chain starts at once from a contiguous load, not after the
     // gathers: 0.54 against 0.63 s on the bench scene)
-    if (use_sub) {
+#if defined(__SSE2__)
+    constexpr bool X2 = (DIM == 2) && !HEAT && !EVFLAG;    // the two-lane 2D loops above
+#else
+    constexpr bool X2 = false;
+#endif
+    if (X2 && use_sub) {
+#if defined(__SSE2__)
+      distances_2d(n, bj, pk, xi, yi, rsq_min, brsq, bdx, bdy);
+#endif
+    } else if (use_sub) {
 #pragma omp simd
       for (int k = 0; k < n; k++) {
         const int jo = PI * bj[k];
@@ -1199,8 +1294,19 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
       }
     }
     double fxi = 0.0, fyi = 0.0, fzi = 0.0, drhoi = 0.0, dei = 0.0;
+#if defined(__SSE2__)
+    if (X2) {
+      if (n & 1) {    // the odd last pair's second lane: a copy of its first
+        brsq[n] = brsq[n - 1];
+        bdx[n] = bdx[n - 1];
+        bdy[n] = bdy[n - 1];
+      }
+      const PairI2D c = {vxi, vyi, crhoi, pr2i, Vi, mi, mu2Vi, ki, kdn_, eta2_};
+      pairs_2d<KERNEL>(n, bj, pk, brsq, bdx, bdy, c, bfx, bfy, bdr, bdi);
+    }
+#endif
 #pragma omp simd reduction(+ : dei)
-    for (int k = 0; k < n; k++) {
+    for (int k = 0; k < (X2 ? 0 : n); k++) {
       const int jo = PI * bj[k];    // int offsets: gathers
       const double rsq = brsq[k];
       const double dx = bdx[k], dy = bdy[k];
