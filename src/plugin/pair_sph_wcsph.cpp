@@ -1080,7 +1080,8 @@ void pairs_2d(int n, const int *bj, const double *pk, const double *brsq, const 
 {
   const v2d vxi = bc(c.vxi), vyi = bc(c.vyi), crhoi = bc(c.crhoi), pr2i = bc(c.pr2i);
   const v2d Vi = bc(c.Vi), mi = bc(c.mi), mu2Vi = bc(c.mu2Vi);
-  const v2d ki = bc(c.ki), kdn = bc(c.kdn), eta2 = bc(c.eta2), zero = _mm_setzero_pd();
+  const v2d ki = bc(c.ki), eta2 = bc(c.eta2), zero = _mm_setzero_pd();
+  const v2d kdn2 = bc(2.0 * c.kdn), kdn05 = bc(0.5 * c.kdn), kw = bc(-c.kdn * c.ki);
   for (int k = 0; k < n; k += 2) {
     const int j0 = bj[k], j1 = (k + 1 < n) ? bj[k + 1] : j0;
     const double *q0 = pk + 8 * (size_t) j0, *q1 = pk + 8 * (size_t) j1;
@@ -1088,20 +1089,20 @@ void pairs_2d(int n, const int *bj, const double *pk, const double *brsq, const 
     const v2d r = _mm_sqrt_pd(rsq);
     const v2d q = r * ki;
     const v2d e2 = rsq + eta2;
-    v2d F, G;
+    v2d F, FG;    // F and F G (see the generic loop)
     if (KERNEL == PairSPHWCSPH::CUBIC) {
-      const v2d d = bc(1.0) / (r * e2);
       const v2d t = _mm_max_pd(bc(2.0) - q, zero), u = _mm_max_pd(bc(1.0) - q, zero);
-      F = kdn * (bc(2.0) * u * u - bc(0.5) * t * t) * e2 * d;
-      G = rsq * r * d;
+      const v2d Pd = (kdn2 * u * u - kdn05 * t * t) / (r * e2);
+      F = Pd * e2;
+      FG = Pd * rsq;
     } else if (KERNEL == PairSPHWCSPH::WENDLAND) {
       const v2d t = _mm_max_pd(bc(1.0) - q, zero);
-      F = -(kdn * ki) * t * t * t;
-      G = rsq / e2;
+      F = kw * t * t * t;
+      FG = F * rsq / e2;
     } else {
       const v2d t = _mm_max_pd(bc(1.0) - q, zero);
-      F = -(kdn * ki) * t * t;
-      G = rsq / e2;
+      F = kw * t * t;
+      FG = F * rsq / e2;
     }
     const v2d v0 = ld(q0 + 2), v1 = ld(q1 + 2);
     const v2d dvx = vxi - lo(v0, v1), dvy = vyi - hi(v0, v1);
@@ -1110,7 +1111,7 @@ void pairs_2d(int n, const int *bj, const double *pk, const double *brsq, const 
     const v2d s0 = ld(q0 + 6), s1 = ld(q1 + 6);
     const v2d crj = lo(s0, s1), mj = hi(s0, s1);
     const v2d fpn = (mi * mj) * (pr2i + p2j) * F;
-    const v2d fvisc = (mu2Vi * Vj) * (F * G);
+    const v2d fvisc = (mu2Vi * Vj) * FG;
     const v2d Fxv = F * (dx * dvx + dy * dvy);
     const v2d psi = (crj - crhoi) * F;
     _mm_storeu_pd(bdi + k, mj * Fxv - psi * Vj);
@@ -1170,6 +1171,7 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
   }
   const double cutsq_ff = uf.cutsq, ki = uf.kinv, kdn_ = uf.kdn, mu2_ = uf.mu2, eta2_ = uf.eta2;
   const double kc = uf.kcond;
+  const double kdn2 = 2.0 * kdn_, kdn05 = 0.5 * kdn_, kw = -kdn_ * ki;    // kernel constants
   const double rsq_min = 1e-24 * cutsq_ff;    // r >= 1e-12 support
 
   grow_pairbuf(split_maxff);
@@ -1314,25 +1316,27 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
       const double r = sqrt(rsq);
       const double q = r * ki;
       const double e2 = rsq + eta2_;
-      double F, G;    // (dW/dr)/r and the Morris factor r^2 / (r^2 + 0.01 h^2)
+      // F = (dW/dr)/r and F G, G the Morris factor r^2 / (r^2 + 0.01 h^2)
+      double F, FG;
       if (KERNEL == CUBIC) {
         // W = a [(2 - q)^3 - 4 (1 - q)_+^3] / 6, so dW/dr = (a/h) [2 (1 - q)_+^2 - (2 - q)^2 / 2]
-        const double d = 1.0 / (r * e2);    // gives 1/r and 1/(r^2 + 0.01 h^2)
+        // = P: then F = P / r = (P / (r e2)) e2 and F G = (P / (r e2)) r^2, one division
         const double t1 = 2.0 - q, u1 = 1.0 - q;
         const double t = t1 < 0.0 ? 0.0 : t1;    // the form that compiles to one max
         const double u = u1 < 0.0 ? 0.0 : u1;
-        F = kdn_ * (2.0 * u * u - 0.5 * t * t) * e2 * d;
-        G = rsq * r * d;
+        const double Pd = (kdn2 * u * u - kdn05 * t * t) / (r * e2);
+        F = Pd * e2;
+        FG = Pd * rsq;
       } else if (KERNEL == WENDLAND) {
         const double t1 = 1.0 - q;
-        const double t = t1 > 0.0 ? t1 : 0.0;
-        F = -kdn_ * ki * t * t * t;
-        G = rsq / e2;
+        const double t = t1 < 0.0 ? 0.0 : t1;
+        F = kw * t * t * t;
+        FG = F * rsq / e2;
       } else {
         const double t1 = 1.0 - q;
-        const double t = t1 > 0.0 ? t1 : 0.0;
-        F = -kdn_ * ki * t * t;
-        G = rsq / e2;
+        const double t = t1 < 0.0 ? 0.0 : t1;
+        F = kw * t * t;
+        FG = F * rsq / e2;
       }
       const double mj = pk[jo + M];
       const double dvx = vxi - pk[jo + V], dvy = vyi - pk[jo + V + 1];
@@ -1341,7 +1345,7 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
       // m_i m_j 2 mu / (rho_i rho_j) = 2 mu V_i V_j; delta-SPH: psi m_j / rho_j = psi V_j
       // (in 2D no z terms at all: 0 * dvz + ... is not folded away, -0 + 0 being +0)
       const double fpn = (mi * mj) * (pr2i + pk[jo + P2]) * F;    // minus the pressure pair force
-      const double fvisc = (mu2Vi * Vj) * (F * G);
+      const double fvisc = (mu2Vi * Vj) * FG;
       const double fx = dvx * fvisc - dx * fpn;
       const double fy = dvy * fvisc - dy * fpn;
       const double fz = (DIM == 3) ? dvz * fvisc - dz * fpn : 0.0;
