@@ -1120,6 +1120,49 @@ void pairs_2d(int n, const int *bj, const double *pk, const double *brsq, const 
     _mm_storeu_pd(bdr + k, mi * Fxv + psi * Vi);
   }
 }
+
+/* j's shares of the 2D pairs of one i (rows of 4: fx fy drho de of packout), and i's sums;
+   j >= jend (a ghost without newton) gets nothing.  (fx, fy) of a pair is one vector. */
+void scatter_2d(int n, const int *bj, double *po, const double *bfx, const double *bfy,
+                const double *bdr, const double *bdi, int jend, double &fxi, double &fyi, double &drhoi)
+{
+  v2d sf = _mm_setzero_pd(), sd = _mm_setzero_pd();
+  int k = 0;
+  for (; k + 1 < n; k += 2) {
+    const v2d fx2 = ld(bfx + k), fy2 = ld(bfy + k);
+    const v2d a = lo(fx2, fy2), b = hi(fx2, fy2);    // (fx, fy) of pairs k and k + 1
+    sf = sf + (a + b);
+    sd = sd + ld(bdi + k);
+    const int j0 = bj[k], j1 = bj[k + 1];
+    if (j0 < jend) {
+      double *o = po + 4 * (size_t) j0;
+      _mm_storeu_pd(o, ld(o) - a);
+      o[2] += bdr[k];
+    }
+    if (j1 < jend) {
+      double *o = po + 4 * (size_t) j1;
+      _mm_storeu_pd(o, ld(o) - b);
+      o[2] += bdr[k + 1];
+    }
+  }
+  double fx = _mm_cvtsd_f64(sf), fy = _mm_cvtsd_f64(_mm_unpackhi_pd(sf, sf));
+  double dr = _mm_cvtsd_f64(sd) + _mm_cvtsd_f64(_mm_unpackhi_pd(sd, sd));
+  if (k < n) {
+    fx += bfx[k];
+    fy += bfy[k];
+    dr += bdi[k];
+    const int j = bj[k];
+    if (j < jend) {
+      double *o = po + 4 * (size_t) j;
+      o[0] -= bfx[k];
+      o[1] -= bfy[k];
+      o[2] += bdr[k];
+    }
+  }
+  fxi += fx;
+  fyi += fy;
+  drhoi += dr;
+}
 }    // namespace
 #endif
 
@@ -1365,7 +1408,10 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
     }
 
     // pass 3: j's shares
-    for (int k = 0; k < n; k++) {
+#if defined(__SSE2__)
+    if (X2) scatter_2d(n, bj, po, bfx, bfy, bdr, bdi, newton_pair ? nall : nlocal, fxi, fyi, drhoi);
+#endif
+    for (int k = 0; k < (X2 ? 0 : n); k++) {
       const int j = bj[k];
       // i's sums, here and not in the main loop: reductions there hold registers (with them
       // it spills, and takes 0.48 against 0.45 s on the bench scene)
