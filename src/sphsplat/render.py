@@ -72,14 +72,17 @@ def sph_pair(case: dict, derived: dict, boundary_types: list[int] | None = None,
 
 
 def interaction_table(case: dict, derived: dict, types: dict[str, int], thermal: dict | None) -> dict:
-    """The pair style line, every pair_coeff and the neighbour exclusions of a scene.
+    """The pair style line and every pair_coeff of a scene.
 
     Fluid types (liquid, oxide) interact by SPH.  Wall types (substrate, and solid in a
     solidifying scene: solid is substrate to the liquid) repel the fluid with eq. 13; with a
     no-slip or conducting wall they also take part in sph/wcsph as boundary particles.  Wall
     pairs exist only where heat flows through them (solid-solid, solid-substrate, and
-    substrate-substrate when the substrate conducts); the other wall pairs are excluded from
-    the neighbour lists."""
+    substrate-substrate when the substrate conducts); the other wall pairs are hybrid's
+    "none", which no sub-style's list holds.  They are not also excluded with neigh_modify:
+    that test runs on every candidate pair of every build, and cost more than it saved
+    (bench scene: Neigh 0.056 -> 0.034 s without it, 3D case 5 scene 0.138 -> 0.075 s; the
+    trajectories are bitwise the same)."""
     fluid = [types[k] for k in ("liquid", "oxide") if k in types]
     walls = [types[k] for k in ("substrate", "solid") if k in types]
     frozen = [types["solid"]] if "solid" in types else []
@@ -97,7 +100,7 @@ def interaction_table(case: dict, derived: dict, types: dict[str, int], thermal:
     def sph_args(a: int) -> str:  # per-type rho0, c, k are taken from the first type of a pair
         return args + (f" {k[a]!r}" if heat else "")
 
-    coeffs, excluded = [], []
+    coeffs = []
     for a, b in itertools.combinations_with_replacement(sorted(fluid + walls), 2):
         if a in fluid and b in fluid:
             coeffs.append((a, b, style, sph_args(a)))
@@ -114,7 +117,6 @@ def interaction_table(case: dict, derived: dict, types: dict[str, int], thermal:
                 coeffs.append((a, b, style, sph_args(a)))
             else:
                 coeffs.append((a, b, "none", ""))
-                excluded.append((a, b))
     if walls:
         kind = "hybrid/overlay" if noslip else "hybrid"
         line = f"{kind} {style}{' ' + settings if settings else ''} mie/cut {derived['wall']['r0_m']!r}"
@@ -122,7 +124,7 @@ def interaction_table(case: dict, derived: dict, types: dict[str, int], thermal:
     else:  # a single pair style: no sub-style names
         line = f"{style}{' ' + settings if settings else ''}"
         lines = [f"{a} {b} {c}" for a, b, _, c in coeffs]
-    return {"pair_style": line, "pair_coeffs": lines, "excluded_pairs": excluded, "noslip": noslip,
+    return {"pair_style": line, "pair_coeffs": lines, "noslip": noslip,
             "sph_pair_style": style}
 
 
