@@ -3,8 +3,8 @@
 The two evaluate the same equations in a different order of operations, so they agree to
 round-off.  The scene exercises everything the fused loop handles: two fluid types (liquid
 and oxide, one set of constants), boundary particles (Adami no-slip, going through the
-general pair code from inside the fused loop), heat conduction (on and off: without it, 2D runs
-the hand-vectorised two-lane loops), delta-SPH, the virial on
+general pair code from inside the fused loop), heat conduction (on and off: without it, the fused
+loop runs the hand-vectorised two-lane loops), delta-SPH, the virial on
 thermo steps (the fused loop's ev_tally variant), 2D and 3D, each kernel (cubic, Lucy,
 Wendland C2), and neighbour-list rebuilds.  The fused loop runs either on its own Verlet
 sub-list (the default: pairs within the support + a fifth of the neighbour skin, rebuilt when a
@@ -130,8 +130,8 @@ def _builds(tmp):
 @pytest.mark.parametrize("kernel", ["cubic", "lucy", "wendland"])
 @pytest.mark.parametrize("dim", [2, 3])
 def test_fused_loop_matches_general_loop(tmp_path, dim, kernel, sublist, heat):
-    """without heat conduction, 2D runs the two-lane SSE2 loops (x86-64); with it, the
-    compiler-vectorised loop"""
+    """without heat conduction the fused loop runs the two-lane SSE2 loops (x86-64); with it,
+    the compiler-vectorised loop"""
     rows, box = _scene(dim, np.random.default_rng(7))
     out = {}
     for fp in ("yes", "no"):

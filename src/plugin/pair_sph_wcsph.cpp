@@ -1041,12 +1041,13 @@ void PairSPHWCSPH::sub_build()
 
 #if defined(__SSE2__)
 namespace {
-/* The 2D fluid-fluid pairs of one i, two at a time in SSE2 vectors. A packed row (x y vx vy
-   p/rho^2 m/rho c_rho m) holds its values in adjacent pairs, so two rows give four vectors of
-   two lanes by one load and one unpack each, where the compiler's own vectorisation loads
-   every value of every lane by itself. An odd last pair runs with its j in both lanes; the
-   buffers have room for the second lane's results, and nothing reads them. The arithmetic is
-   that of the generic loop in eval_fast, term by term. */
+/* The fluid-fluid pairs of one i, two at a time in SSE2 vectors (2D and 3D, without heat and
+   without the virial). A packed row (2D: x y vx vy p/rho^2 m/rho c_rho m; 3D: x y z vx vy vz
+   p/rho^2 m/rho c_rho m) holds its values in adjacent pairs, so two rows give two lanes of two
+   values by one load each and an unpack, where the compiler's own vectorisation loads every
+   value of every lane by itself. An odd last pair runs with its j in both lanes; the buffers
+   have room for the second lane's results, and nothing reads them. The arithmetic is that of
+   the generic loop in eval_fast, term by term. */
 
 using v2d = __m128d;
 inline v2d lo(v2d a, v2d b) { return _mm_unpacklo_pd(a, b); }
@@ -1054,37 +1055,50 @@ inline v2d hi(v2d a, v2d b) { return _mm_unpackhi_pd(a, b); }
 inline v2d ld(const double *p) { return _mm_loadu_pd(p); }
 inline v2d bc(double a) { return _mm_set1_pd(a); }
 
-// brsq, bdx, bdy of n pairs (clamped at rsq_min, as the generic loop)
-void distances_2d(int n, const int *bj, const double *pk, double xi, double yi, double rsq_min,
-                  double *brsq, double *bdx, double *bdy)
+// brsq, bdx, bdy (bdz) of n pairs, clamped at rsq_min as the generic loop
+template <int DIM>
+void distances_x2(int n, const int *bj, const double *pk, const double *xi, double rsq_min,
+                  double *brsq, double *bdx, double *bdy, double *bdz)
 {
-  const v2d xi2 = bc(xi), yi2 = bc(yi), rmin = bc(rsq_min);
+  constexpr int PI = (DIM == 2) ? 8 : 16;
+  const v2d xi2 = bc(xi[0]), yi2 = bc(xi[1]), zi2 = bc(DIM == 3 ? xi[2] : 0.0), rmin = bc(rsq_min);
   for (int k = 0; k < n; k += 2) {
     const int j0 = bj[k], j1 = (k + 1 < n) ? bj[k + 1] : j0;
-    const v2d a0 = ld(pk + 8 * (size_t) j0), a1 = ld(pk + 8 * (size_t) j1);
+    const double *q0 = pk + PI * (size_t) j0, *q1 = pk + PI * (size_t) j1;
+    const v2d a0 = ld(q0), a1 = ld(q1);
     const v2d dx = xi2 - lo(a0, a1), dy = yi2 - hi(a0, a1);
-    _mm_storeu_pd(brsq + k, _mm_max_pd(dx * dx + dy * dy, rmin));
+    v2d rsq = dx * dx + dy * dy;
+    if (DIM == 3) {
+      const v2d dz = zi2 - lo(ld(q0 + 2), ld(q1 + 2));
+      rsq = rsq + dz * dz;
+      _mm_storeu_pd(bdz + k, dz);
+    }
+    _mm_storeu_pd(brsq + k, _mm_max_pd(rsq, rmin));
     _mm_storeu_pd(bdx + k, dx);
     _mm_storeu_pd(bdy + k, dy);
   }
 }
 
-struct PairI2D {    // what the pairs of one i share
-  double vxi, vyi, crhoi, pr2i, Vi, mi, mu2Vi;
+struct PairI {    // what the pairs of one i share
+  double vi[3], crhoi, pr2i, Vi, mi, mu2Vi;
   double ki, kdn, eta2;
 };
 
-template <int KERNEL>
-void pairs_2d(int n, const int *bj, const double *pk, const double *brsq, const double *bdx,
-              const double *bdy, const PairI2D &c, double *bfx, double *bfy, double *bdr, double *bdi)
+template <int DIM, int KERNEL>
+void pairs_x2(int n, const int *bj, const double *pk, const double *brsq, const double *bdx,
+              const double *bdy, const double *bdz, const PairI &c, double *bfx, double *bfy,
+              double *bfz, double *bdr, double *bdi)
 {
-  const v2d vxi = bc(c.vxi), vyi = bc(c.vyi), crhoi = bc(c.crhoi), pr2i = bc(c.pr2i);
+  constexpr int PI = (DIM == 2) ? 8 : 16;
+  constexpr int P2 = 2 * DIM;    // p/rho^2 m/rho, then c_rho m
+  const v2d vxi = bc(c.vi[0]), vyi = bc(c.vi[1]), vzi = bc(c.vi[2]);
+  const v2d crhoi = bc(c.crhoi), pr2i = bc(c.pr2i);
   const v2d Vi = bc(c.Vi), mi = bc(c.mi), mu2Vi = bc(c.mu2Vi);
   const v2d ki = bc(c.ki), eta2 = bc(c.eta2), zero = _mm_setzero_pd();
   const v2d kdn2 = bc(2.0 * c.kdn), kdn05 = bc(0.5 * c.kdn), kw = bc(-c.kdn * c.ki);
   for (int k = 0; k < n; k += 2) {
     const int j0 = bj[k], j1 = (k + 1 < n) ? bj[k + 1] : j0;
-    const double *q0 = pk + 8 * (size_t) j0, *q1 = pk + 8 * (size_t) j1;
+    const double *q0 = pk + PI * (size_t) j0, *q1 = pk + PI * (size_t) j1;
     const v2d rsq = ld(brsq + k), dx = ld(bdx + k), dy = ld(bdy + k);
     const v2d r = _mm_sqrt_pd(rsq);
     const v2d q = r * ki;
@@ -1104,15 +1118,30 @@ void pairs_2d(int n, const int *bj, const double *pk, const double *brsq, const 
       F = kw * t * t;
       FG = F * rsq / e2;
     }
-    const v2d v0 = ld(q0 + 2), v1 = ld(q1 + 2);
-    const v2d dvx = vxi - lo(v0, v1), dvy = vyi - hi(v0, v1);
-    const v2d w0 = ld(q0 + 4), w1 = ld(q1 + 4);
+    v2d dvx, dvy, dvz = zero;
+    if (DIM == 2) {
+      const v2d v0 = ld(q0 + 2), v1 = ld(q1 + 2);
+      dvx = vxi - lo(v0, v1);
+      dvy = vyi - hi(v0, v1);
+    } else {
+      const v2d b0 = ld(q0 + 2), b1 = ld(q1 + 2), c0 = ld(q0 + 4), c1 = ld(q1 + 4);
+      dvx = vxi - hi(b0, b1);
+      dvy = vyi - lo(c0, c1);
+      dvz = vzi - hi(c0, c1);
+    }
+    const v2d w0 = ld(q0 + P2), w1 = ld(q1 + P2);
     const v2d p2j = lo(w0, w1), Vj = hi(w0, w1);
-    const v2d s0 = ld(q0 + 6), s1 = ld(q1 + 6);
+    const v2d s0 = ld(q0 + P2 + 2), s1 = ld(q1 + P2 + 2);
     const v2d crj = lo(s0, s1), mj = hi(s0, s1);
     const v2d fpn = (mi * mj) * (pr2i + p2j) * F;
     const v2d fvisc = (mu2Vi * Vj) * FG;
-    const v2d Fxv = F * (dx * dvx + dy * dvy);
+    v2d xv = dx * dvx + dy * dvy;
+    if (DIM == 3) {
+      const v2d dz = ld(bdz + k);
+      xv = xv + dz * dvz;
+      _mm_storeu_pd(bfz + k, dvz * fvisc - dz * fpn);
+    }
+    const v2d Fxv = F * xv;
     const v2d psi = (crj - crhoi) * F;
     _mm_storeu_pd(bdi + k, mj * Fxv - psi * Vj);
     _mm_storeu_pd(bfx + k, dvx * fvisc - dx * fpn);
@@ -1121,46 +1150,64 @@ void pairs_2d(int n, const int *bj, const double *pk, const double *brsq, const 
   }
 }
 
-/* j's shares of the 2D pairs of one i (rows of 4: fx fy drho de of packout), and i's sums;
-   j >= jend (a ghost without newton) gets nothing.  (fx, fy) of a pair is one vector. */
-void scatter_2d(int n, const int *bj, double *po, const double *bfx, const double *bfy,
-                const double *bdr, const double *bdi, int jend, double &fxi, double &fyi, double &drhoi)
+/* j's shares of the pairs of one i (packout rows: fx fy [fz] drho de), and i's sums; j >= jend
+   (a ghost without newton) gets nothing.  (fx, fy) of a pair is one vector, and in 3D so is
+   (-fz, drho). */
+template <int DIM>
+void scatter_x2(int n, const int *bj, double *po, const double *bfx, const double *bfy,
+                const double *bfz, const double *bdr, const double *bdi, int jend, double *fi,
+                double &drhoi)
 {
-  v2d sf = _mm_setzero_pd(), sd = _mm_setzero_pd();
+  constexpr int PO = (DIM == 2) ? 4 : 8;
+  const v2d sign = _mm_set_pd(1.0, -1.0);    // (-fz, +drho)
+  v2d sf = _mm_setzero_pd(), sz = _mm_setzero_pd(), sd = _mm_setzero_pd();
   int k = 0;
   for (; k + 1 < n; k += 2) {
     const v2d fx2 = ld(bfx + k), fy2 = ld(bfy + k);
     const v2d a = lo(fx2, fy2), b = hi(fx2, fy2);    // (fx, fy) of pairs k and k + 1
     sf = sf + (a + b);
     sd = sd + ld(bdi + k);
+    v2d za = _mm_setzero_pd(), zb = za;
+    if (DIM == 3) {
+      const v2d fz2 = ld(bfz + k), dr2 = ld(bdr + k);
+      za = lo(fz2, dr2) * sign;
+      zb = hi(fz2, dr2) * sign;
+      sz = sz + fz2;
+    }
     const int j0 = bj[k], j1 = bj[k + 1];
     if (j0 < jend) {
-      double *o = po + 4 * (size_t) j0;
+      double *o = po + PO * (size_t) j0;
       _mm_storeu_pd(o, ld(o) - a);
-      o[2] += bdr[k];
+      if (DIM == 3) _mm_storeu_pd(o + 2, ld(o + 2) + za);
+      else o[2] += bdr[k];
     }
     if (j1 < jend) {
-      double *o = po + 4 * (size_t) j1;
+      double *o = po + PO * (size_t) j1;
       _mm_storeu_pd(o, ld(o) - b);
-      o[2] += bdr[k + 1];
+      if (DIM == 3) _mm_storeu_pd(o + 2, ld(o + 2) + zb);
+      else o[2] += bdr[k + 1];
     }
   }
-  double fx = _mm_cvtsd_f64(sf), fy = _mm_cvtsd_f64(_mm_unpackhi_pd(sf, sf));
-  double dr = _mm_cvtsd_f64(sd) + _mm_cvtsd_f64(_mm_unpackhi_pd(sd, sd));
+  auto h0 = [](v2d v) { return _mm_cvtsd_f64(v); };
+  auto h1 = [](v2d v) { return _mm_cvtsd_f64(_mm_unpackhi_pd(v, v)); };
+  double fx = h0(sf), fy = h1(sf), fz = h0(sz) + h1(sz), dr = h0(sd) + h1(sd);
   if (k < n) {
     fx += bfx[k];
     fy += bfy[k];
+    if (DIM == 3) fz += bfz[k];
     dr += bdi[k];
     const int j = bj[k];
     if (j < jend) {
-      double *o = po + 4 * (size_t) j;
+      double *o = po + PO * (size_t) j;
       o[0] -= bfx[k];
       o[1] -= bfy[k];
-      o[2] += bdr[k];
+      if (DIM == 3) o[2] -= bfz[k];
+      o[DIM] += bdr[k];
     }
   }
-  fxi += fx;
-  fyi += fy;
+  fi[0] += fx;
+  fi[1] += fy;
+  if (DIM == 3) fi[2] += fz;
   drhoi += dr;
 }
 }    // namespace
@@ -1315,13 +1362,14 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
     // long sqrt and division chain starts at once from a contiguous load, not after the
     // gathers: 0.54 against 0.63 s on the bench scene)
 #if defined(__SSE2__)
-    constexpr bool X2 = (DIM == 2) && !HEAT && !EVFLAG;    // the two-lane 2D loops above
+    constexpr bool X2 = !HEAT && !EVFLAG;    // the two-lane loops above
 #else
     constexpr bool X2 = false;
 #endif
     if (X2 && use_sub) {
 #if defined(__SSE2__)
-      distances_2d(n, bj, pk, xi, yi, rsq_min, brsq, bdx, bdy);
+      const double xyz[3] = {xi, yi, zi};
+      distances_x2<DIM>(n, bj, pk, xyz, rsq_min, brsq, bdx, bdy, bdz);
 #endif
     } else if (use_sub) {
 #pragma omp simd
@@ -1345,9 +1393,10 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
         brsq[n] = brsq[n - 1];
         bdx[n] = bdx[n - 1];
         bdy[n] = bdy[n - 1];
+        if (DIM == 3) bdz[n] = bdz[n - 1];
       }
-      const PairI2D c = {vxi, vyi, crhoi, pr2i, Vi, mi, mu2Vi, ki, kdn_, eta2_};
-      pairs_2d<KERNEL>(n, bj, pk, brsq, bdx, bdy, c, bfx, bfy, bdr, bdi);
+      const PairI c = {{vxi, vyi, vzi}, crhoi, pr2i, Vi, mi, mu2Vi, ki, kdn_, eta2_};
+      pairs_x2<DIM, KERNEL>(n, bj, pk, brsq, bdx, bdy, bdz, c, bfx, bfy, bfz, bdr, bdi);
     }
 #endif
 #pragma omp simd reduction(+ : dei)
@@ -1409,7 +1458,13 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
 
     // pass 3: j's shares
 #if defined(__SSE2__)
-    if (X2) scatter_2d(n, bj, po, bfx, bfy, bdr, bdi, newton_pair ? nall : nlocal, fxi, fyi, drhoi);
+    if (X2) {
+      double fi[3] = {0.0, 0.0, 0.0};
+      scatter_x2<DIM>(n, bj, po, bfx, bfy, bfz, bdr, bdi, newton_pair ? nall : nlocal, fi, drhoi);
+      fxi = fi[0];
+      fyi = fi[1];
+      fzi = fi[2];
+    }
 #endif
     for (int k = 0; k < (X2 ? 0 : n); k++) {
       const int j = bj[k];
