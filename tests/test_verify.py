@@ -38,15 +38,18 @@ def test_other_lattices_have_unit_volume_and_match_the_square_one():
     """The hex / fcc / bcc lattices of the bound's lattice check hold one particle per unit
     volume: the cubic spline at h = 2 dx sums to 1 within 5e-4 on each (a side off by the
     hexagonal factor would be 15% out); and their square and sc entries are the square-lattice
-    values of the LAMMPS check (1.05e-2 in 2D, 6.5e-3 in 3D for the cubic spline)."""
+    values of the LAMMPS check (cubic spline: |M - I| 1.05e-2 in 2D, 6.5e-3 in 3D; |sum V W - 1|
+    5.3e-5 and 2.7e-3)."""
     for kind in ("square", "hex", "sc", "fcc", "bcc"):
         dim = 2 if kind in ("square", "hex") else 3
         w, _ = problems.kernel_reference("cubic", dim, 2.0, problems.lattice_offsets(kind, 4.0 + 1e-9))
         assert w == pytest.approx(1.0, abs=5e-4), kind
     rows = {r.name: r for r in problems.kernel_other_lattices()}
-    assert len(rows) == 2 * len(problems.KERNELS)
+    assert len(rows) == 4 * len(problems.KERNELS)
     assert "square 1.05e-02" in rows["kernel_gradient_moment_best_lattice_2d_cubic"].detail
     assert "sc 6.52e-03" in rows["kernel_gradient_moment_best_lattice_3d_cubic"].detail
+    assert "square 5.32e-05" in rows["kernel_integral_best_lattice_2d_cubic"].detail
+    assert "sc 2.74e-03" in rows["kernel_integral_best_lattice_3d_cubic"].detail
 
 
 def test_elliptical_drop_coarse(tmp_path):

@@ -216,23 +216,25 @@ OTHER_LATTICES = {2: ("square", "hex"), 3: ("sc", "fcc", "bcc")}
 
 
 def kernel_other_lattices() -> list[Result]:
-    """The issue's 1e-3 bound on |M - I| at h = 1.3 dx on the other simple lattices of unit
-    volume per particle (exact sums, kernel_reference: the one LAMMPS matches to 1e-12).  The
-    error is the best lattice's; the detail lists each."""
+    """The issue's 1e-3 bounds at h = 1.3 dx, on |sum V W - 1| and on |M - I|, on the best of
+    the simple lattices of unit volume per particle (exact sums, kernel_reference: the one
+    LAMMPS matches to 1e-12).  The error is the best lattice's; the detail lists each."""
     out = []
     h = KERNEL_H_OVER_DX
     for dim, kinds in OTHER_LATTICES.items():
         for kernel in KERNELS:
-            errs = {}
+            ierr, merr = {}, {}
             for kind in kinds:
                 rel = lattice_offsets(kind, 2 * h + 1e-9)
-                _, M = kernel_reference(kernel, dim, h, rel)
-                errs[kind] = float(np.max(np.abs(M - np.eye(dim))))
-            best = min(errs, key=errs.get)
-            detail = (f"min over lattices of max |M - I|, h = {h} dx, unit volume per particle: "
-                      + ", ".join(f"{k} {v:.2e}" for k, v in errs.items()))
-            out.append(_result(f"kernel_gradient_moment_best_lattice_{dim}d_{kernel}", h, errs[best],
-                               KERNEL_TOL, 0.0, detail))
+                w, M = kernel_reference(kernel, dim, h, rel)
+                ierr[kind] = abs(float(w) - 1.0)
+                merr[kind] = float(np.max(np.abs(M - np.eye(dim))))
+            for what, errs, label in (("integral", ierr, "|sum V W - 1|"), ("gradient_moment", merr, "max |M - I|")):
+                best = min(errs, key=errs.get)
+                detail = (f"min over lattices of {label}, h = {h} dx, unit volume per particle: "
+                          + ", ".join(f"{k} {v:.2e}" for k, v in errs.items()))
+                out.append(_result(f"kernel_{what}_best_lattice_{dim}d_{kernel}", h, errs[best],
+                                   KERNEL_TOL, 0.0, detail))
     return out
 
 
