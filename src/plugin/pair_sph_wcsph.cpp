@@ -1274,13 +1274,16 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
     const int i = ilist[ii];
     const int itype = type[i];
     const int ibnd = isbnd[itype];
+    const int *wj = use_sub ? sub_j + subw_off[ii] : split_j + split_off[2 * ii + 1];
+    const int nw = use_sub ? subw_off[ii + 1] - subw_off[ii] : split_off[2 * ii + 2] - split_off[2 * ii + 1];
+    // a boundary particle with no fluid pair (most of a substrate): nothing to do, and nothing
+    // to add to its force (3D case 5 scene, 600 steps: pair time 1.35 -> 1.29 s)
+    if (ibnd && nw == 0) continue;
     const double xi = xa[3 * i], yi = xa[3 * i + 1], zi = (DIM == 3) ? xa[3 * i + 2] : 0.0;
     const double mi = mass[itype];
     const double Ti = HEAT ? temp_[i] : 0.0;
     const int *fj = split_j + split_off[2 * ii];
     const int nff = split_off[2 * ii + 1] - split_off[2 * ii];
-    const int *wj = use_sub ? sub_j + subw_off[ii] : split_j + split_off[2 * ii + 1];
-    const int nw = use_sub ? subw_off[ii + 1] - subw_off[ii] : split_off[2 * ii + 2] - split_off[2 * ii + 1];
     double acc[4] = {0.0, 0.0, 0.0, 0.0};    // from general_pair (pairs with a boundary)
 
     // pairs with a boundary or frozen particle: the general code (positions from the atom
