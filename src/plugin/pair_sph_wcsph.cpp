@@ -124,6 +124,9 @@ PairSPHWCSPH::PairSPHWCSPH(LAMMPS *lmp) : Pair(lmp)
   sub_off = sub_j = subw_off = nullptr;
   use_sub = 0;
   sub_x = nullptr;
+  subw_F = nullptr;
+  nsubw_F = 0;
+  wallF_valid = 0;
   sub_valid = 0;
   nsub_builds = 0;
   nsph_run = nfl_run = nsph_max = 0;
@@ -160,6 +163,7 @@ PairSPHWCSPH::~PairSPHWCSPH()
   memory->destroy(subw_off);
   memory->destroy(sub_j);
   memory->destroy(sub_x);
+  memory->destroy(subw_F);
   memory->destroy(sph_run);
   memory->destroy(fl_run);
   memory->destroy(isbnd);
@@ -463,27 +467,41 @@ void PairSPHWCSPH::compute_wall_velocity()
   for (int i = 0; i < nall; i++)
     if (isbnd[type[i]])
       for (int k = 0; k < 4; k++) wallv[i][k] = 0.0;
+  // with the sub-list, each fluid-boundary pair's F is kept for the force loop (it would
+  // compute the same square root and kernel again)
+  double *keepF = nullptr;
+  if (use_sub) {
+    if (subw_off[inum] > nsubw_F) {
+      nsubw_F = subw_off[inum] + subw_off[inum] / 4 + 64;
+      memory->destroy(subw_F);
+      memory->create(subw_F, nsubw_F, "pair:subw_F");
+    }
+    keepF = subw_F;
+  }
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     const int itype = type[i];
     const int bi = isbnd[itype];
-    const int *wj = use_sub ? sub_j + subw_off[ii] : split_j + split_off[2 * ii + 1];
-    const int nw = use_sub ? subw_off[ii + 1] - subw_off[ii] : split_off[2 * ii + 2] - split_off[2 * ii + 1];
+    const int m0 = use_sub ? subw_off[ii] : 0;
+    const int *wj = use_sub ? sub_j + m0 : split_j + split_off[2 * ii + 1];
+    const int nw = use_sub ? subw_off[ii + 1] - m0 : split_off[2 * ii + 2] - split_off[2 * ii + 1];
     for (int jj = 0; jj < nw; jj++) {
       const int j = wj[jj];
       const int jtype = type[j];
       if ((bi != 0) == (isbnd[jtype] != 0)) continue;    // boundary-boundary
       const int b = bi ? i : j, f = bi ? j : i;
-      if (!(bi || newton_pair || j < nlocal)) continue;
       const double dx = x[3 * i] - x[3 * j], dy = x[3 * i + 1] - x[3 * j + 1], dz = x[3 * i + 2] - x[3 * j + 2];
       const double rsq = dx * dx + dy * dy + dz * dz;
       if (rsq >= cutsq[itype][jtype]) continue;
       double w, F;
       kernel_wF(sqrt(rsq), itype, jtype, w, F);
+      if (keepF) keepF[m0 + jj] = F;
+      if (!(bi || newton_pair || j < nlocal)) continue;    // a ghost boundary's sum is not ours
       for (int k = 0; k < 3; k++) wallv[b][k] += v[f][k] * w;
       wallv[b][3] += w;
     }
   }
+  wallF_valid = keepF != nullptr;
   commflag = COMM_WALLV;
   if (newton_pair) comm->reverse_comm(this, 4);
   for (int ii = 0; ii < list->inum; ii++) {
@@ -568,7 +586,7 @@ double PairSPHWCSPH::memory_usage()
   return Pair::memory_usage() + (double) nmax * 20 * sizeof(double) +
       (double) npairbuf * (sizeof(int) + PB_N * sizeof(double)) +
       (double) (npackin + npackout) * sizeof(double) + (double) (2 * nsplit_i + nsplit_j) * sizeof(int) +
-      (double) (2 * nsub_i + nsub_j + 2 * nsph_max) * sizeof(int) + (double) nsub_x * sizeof(double);
+      (double) (2 * nsub_i + nsub_j + 2 * nsph_max) * sizeof(int) + (double) (nsub_x + nsubw_F) * sizeof(double);
 }
 
 /* the local and ghost atoms of this style's types (rho0 set by init_one), after each
@@ -636,6 +654,7 @@ void PairSPHWCSPH::compute(int eflag, int vflag)
   use_sub = fast && subskin > 0.0;
   if (use_sub) sub_update();
   if (density == DENSITY_SUMMATION) compute_summation_density();
+  wallF_valid = 0;
   if (nboundary) compute_wall_velocity();
   if (visc == VISC_TENSOR) compute_strain_rate();
   {    // once per atom (ghosts' rho and esph are current: forward-communicated by the atom style):
@@ -1299,7 +1318,7 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
       if ((bi == WALL && bj2 == FLUID) || (bi == FLUID && bj2 == WALL)) {
         // fluid-wall, the no-slip substrate of the cases: only the viscous drag towards the
         // wall's extrapolated velocity (and heat), inline; as general_pair computes it
-        const double F = kernel_F(sqrt(rsq), itype, jtype);
+        const double F = wallF_valid ? subw_F[subw_off[ii] + jj] : kernel_F(sqrt(rsq), itype, jtype);
         const double *vi_ = bi ? wallv[i] : vest_[i];
         const double *vj_ = bj2 ? wallv[j] : vest_[j];
         const double dvx = vi_[0] - vj_[0], dvy = vi_[1] - vj_[1];

@@ -148,6 +148,9 @@ class PairSPHWCSPH : public Pair {
   int *sub_off, *sub_j;   // CSR: the fluid-fluid pairs, then (from subw_off) those with a boundary
   int *subw_off;
   double *sub_x;          // positions at the sub-lists' build, 3 per atom
+  double *subw_F;         // (dW/dr)/r of each boundary sub-list pair, from the wall-velocity pass
+  bigint nsubw_F;
+  int wallF_valid;        // subw_F holds this step's values
   int use_sub;            // this step's fused loop runs on the sub-lists
   int sub_valid;          // 0: redo the sub-list at the next step (a split, a new run)
   bigint nsub_builds;     // sub-list builds in this run (printed by finish(), read by a test)
