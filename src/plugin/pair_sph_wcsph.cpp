@@ -129,8 +129,9 @@ PairSPHWCSPH::PairSPHWCSPH(LAMMPS *lmp) : Pair(lmp)
   wallF_valid = 0;
   sub_valid = 0;
   nsub_builds = 0;
-  nsph_run = nfl_run = nsph_max = 0;
+  nsph_run = nfl_run = nbd_run = nsph_max = 0;
   fl_run = nullptr;
+  bd_run = nullptr;
   pack_ncalls = -1;
   split_maxff = 0;
   sph_run = nullptr;
@@ -166,6 +167,7 @@ PairSPHWCSPH::~PairSPHWCSPH()
   memory->destroy(subw_F);
   memory->destroy(sph_run);
   memory->destroy(fl_run);
+  memory->destroy(bd_run);
   memory->destroy(isbnd);
   if (allocated) {
     memory->destroy(setflag);
@@ -464,9 +466,10 @@ void PairSPHWCSPH::compute_wall_velocity()
   const int inum = list->inum;
   const int *ilist = list->ilist;
   split_refresh();
-  for (int i = 0; i < nall; i++)
-    if (isbnd[type[i]])
-      for (int k = 0; k < 4; k++) wallv[i][k] = 0.0;
+  sph_atoms();
+  each_boundary([&](int i) {
+    for (int k = 0; k < 4; k++) wallv[i][k] = 0.0;
+  });
   // with the sub-list, each fluid-boundary pair's F is kept for the force loop (it would
   // compute the same square root and kernel again)
   double *keepF = nullptr;
@@ -479,12 +482,13 @@ void PairSPHWCSPH::compute_wall_velocity()
     keepF = subw_F;
   }
   for (int ii = 0; ii < inum; ii++) {
+    const int m0 = use_sub ? subw_off[ii] : split_off[2 * ii + 1];
+    const int nw = use_sub ? subw_off[ii + 1] - m0 : split_off[2 * ii + 2] - m0;
+    if (nw == 0) continue;    // most of a substrate, and the fluid away from it
     const int i = ilist[ii];
     const int itype = type[i];
     const int bi = isbnd[itype];
-    const int m0 = use_sub ? subw_off[ii] : 0;
-    const int *wj = use_sub ? sub_j + m0 : split_j + split_off[2 * ii + 1];
-    const int nw = use_sub ? subw_off[ii + 1] - m0 : split_off[2 * ii + 2] - split_off[2 * ii + 1];
+    const int *wj = use_sub ? sub_j + m0 : split_j + m0;
     for (int jj = 0; jj < nw; jj++) {
       const int j = wj[jj];
       const int jtype = type[j];
@@ -504,12 +508,11 @@ void PairSPHWCSPH::compute_wall_velocity()
   wallF_valid = keepF != nullptr;
   commflag = COMM_WALLV;
   if (newton_pair) comm->reverse_comm(this, 4);
-  for (int ii = 0; ii < list->inum; ii++) {
-    const int i = list->ilist[ii];
-    if (!isbnd[type[i]]) continue;
+  each_boundary([&](int i) {    // the local ones (the ghosts get theirs below)
+    if (i >= nlocal) return;
     const double ws = wallv[i][3];
     for (int k = 0; k < 3; k++) wallv[i][k] = 2.0 * v[i][k] - (ws > 0.0 ? wallv[i][k] / ws : 0.0);
-  }
+  });
   comm->forward_comm(this, 4);
 }
 
@@ -602,6 +605,7 @@ void PairSPHWCSPH::sph_atoms()
     memory->destroy(fl_run);
     memory->create(sph_run, nsph_max, "pair:sph_run");
     memory->create(fl_run, nsph_max, "pair:fl_run");
+    memory->create(bd_run, nsph_max, "pair:bd_run");
   }
   // runs [start, end) of consecutive atoms (sorted spatially, the liquid's are mostly
   // consecutive), so the per-atom passes are plain loops: all of this style's atoms, and its
@@ -621,6 +625,7 @@ void PairSPHWCSPH::sph_atoms()
   };
   nsph_run = runs(sph_run, [&](int t) { return rho0[t] > 0.0; });
   nfl_run = runs(fl_run, [&](int t) { return rho0[t] > 0.0 && !isbnd[t]; });
+  nbd_run = runs(bd_run, [&](int t) { return rho0[t] > 0.0 && isbnd[t]; });
   sph_ncalls = neighbor->ncalls;
   sph_nlocal = nlocal;
   sph_nall = nall;

@@ -157,9 +157,10 @@ class PairSPHWCSPH : public Pair {
   void sub_update();      // rebuild the sub-lists if stale or a particle moved subskin/2
   void sub_build();
   // the local and ghost atoms of this style's types, redone after each neighbour build
-  int nsph_run, nfl_run, nsph_max;
+  int nsph_run, nfl_run, nbd_run, nsph_max;
   int *sph_run;           // runs [start, end) of consecutive such atoms
   int *fl_run;            // the same for its fluid atoms (not boundary, not frozen)
+  int *bd_run;            // and for its boundary and frozen atoms
   template <class F> static void each_in_runs(const int *run, int nrun, F &&f)
   {
     for (int r = 0; r < nrun; r++)
@@ -167,6 +168,7 @@ class PairSPHWCSPH : public Pair {
   }
   template <class F> void each_fluid(F &&f) const { each_in_runs(fl_run, nfl_run, f); }
   template <class F> void each_sph(F &&f) const { each_in_runs(sph_run, nsph_run, f); }
+  template <class F> void each_boundary(F &&f) const { each_in_runs(bd_run, nbd_run, f); }
   bigint sph_ncalls;
   int sph_nlocal, sph_nall;
   void sph_atoms();
