@@ -489,21 +489,38 @@ void PairSPHWCSPH::compute_wall_velocity()
     const int itype = type[i];
     const int bi = isbnd[itype];
     const int *wj = use_sub ? sub_j + m0 : split_j + m0;
+    const double xi = x[3 * i], yi = x[3 * i + 1], zi = x[3 * i + 2];
+    const double *cutsqi = cutsq[itype];
+    // a boundary i sums its fluid neighbours in registers, a fluid i adds its velocity to its
+    // boundary neighbours' sums (adding to wallv[i] pair by pair chained every pair through
+    // memory)
+    double s[4] = {0.0, 0.0, 0.0, 0.0};
+    const double vi0 = v[i][0], vi1 = v[i][1], vi2 = v[i][2];
     for (int jj = 0; jj < nw; jj++) {
       const int j = wj[jj];
       const int jtype = type[j];
       if ((bi != 0) == (isbnd[jtype] != 0)) continue;    // boundary-boundary
-      const int b = bi ? i : j, f = bi ? j : i;
-      const double dx = x[3 * i] - x[3 * j], dy = x[3 * i + 1] - x[3 * j + 1], dz = x[3 * i + 2] - x[3 * j + 2];
+      const double dx = xi - x[3 * j], dy = yi - x[3 * j + 1], dz = zi - x[3 * j + 2];
       const double rsq = dx * dx + dy * dy + dz * dz;
-      if (rsq >= cutsq[itype][jtype]) continue;
+      if (rsq >= cutsqi[jtype]) continue;
       double w, F;
       kernel_wF(sqrt(rsq), itype, jtype, w, F);
       if (keepF) keepF[m0 + jj] = F;
-      if (!(bi || newton_pair || j < nlocal)) continue;    // a ghost boundary's sum is not ours
-      for (int k = 0; k < 3; k++) wallv[b][k] += v[f][k] * w;
-      wallv[b][3] += w;
+      if (bi) {
+        s[0] += v[j][0] * w;
+        s[1] += v[j][1] * w;
+        s[2] += v[j][2] * w;
+        s[3] += w;
+      } else if (newton_pair || j < nlocal) {    // (a ghost boundary's sum is not ours)
+        double *wb = wallv[j];
+        wb[0] += vi0 * w;
+        wb[1] += vi1 * w;
+        wb[2] += vi2 * w;
+        wb[3] += w;
+      }
     }
+    if (bi)
+      for (int k = 0; k < 4; k++) wallv[i][k] += s[k];
   }
   wallF_valid = keepF != nullptr;
   commflag = COMM_WALLV;
