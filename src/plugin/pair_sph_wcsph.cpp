@@ -461,7 +461,6 @@ void PairSPHWCSPH::compute_wall_velocity()
   const double *x = atom->x[0];
   const int *type = atom->type;
   const int nlocal = atom->nlocal;
-  const int nall = nlocal + atom->nghost;
   const int newton_pair = force->newton_pair;
   const int inum = list->inum;
   const int *ilist = list->ilist;
