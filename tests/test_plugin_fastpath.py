@@ -74,7 +74,28 @@ def _wall_coeff(wall_mu) -> str:
     return "\n".join(f"pair_coeff {t} 3 {RHO} {C} {wall_mu} {h!r} {K}" for t in (1, 2))
 
 
-def _write(tmp, dim, rows, box, fastpath, kernel="cubic", extra="", verlet=False, wall_mu=None, heat=True):
+#: the wall repulsion of the wall tests (paper eq. 13): D = (c/2)^2 as the cases' default, and
+#: a range of 1.2 spacings, so that the fluid's first row is inside it from the start
+WALL_D, WALL_R0 = (0.5 * C) ** 2, 1.2 * DX
+
+
+def _pair_lines(dim, kernel, fastpath, extra, coeff, wall, wall_args=None) -> str:
+    """sph/wcsph alone; or with eq. 13 as LAMMPS mie/cut under hybrid/overlay (wall="mie"); or
+    with eq. 13 as sph/wcsph's own wall keyword (wall="fold")"""
+    settings = f"{kernel} delta 0.1 boundary 3 fastpath {fastpath} {extra}"
+    if wall is None:
+        return f"pair_style sph/wcsph {settings}\npair_coeff * * {coeff}"
+    if wall == "fold":
+        return (f"pair_style sph/wcsph {settings}\npair_coeff * * {coeff}\n"
+                + "\n".join(f"pair_coeff {t} 3 {coeff} wall {wall_args or f'{WALL_D!r} {WALL_R0!r}'}" for t in (1, 2)))
+    m = RHO * DX ** dim
+    eps, sigma = m * WALL_D / 6.0, WALL_R0 * 3.0 ** (-1.0 / 8.0)    # as physics.mie_from_paper
+    return (f"pair_style hybrid/overlay sph/wcsph {settings} mie/cut {WALL_R0!r}\npair_coeff * * sph/wcsph {coeff}\n"
+            + "\n".join(f"pair_coeff {t} 3 mie/cut {eps!r} {sigma!r} 12 4 {WALL_R0!r}" for t in (1, 2)))
+
+
+def _write(tmp, dim, rows, box, fastpath, kernel="cubic", extra="", verlet=False, wall_mu=None, heat=True,
+           wall=None, wall_args=None):
     m = RHO * DX ** dim
     lines = ["fastpath scene", "", f"{len(rows)} atoms", "3 atom types", ""]
     lines += [f"{lo!r} {hi!r} {a}lo {a}hi" for (lo, hi), a in zip(box, "xyz")]
@@ -93,8 +114,7 @@ boundary p f p
 atom_modify map array sort 50 {h!r}
 read_data scene.data
 plugin load {plugin.build()}
-pair_style sph/wcsph {kernel} delta 0.1 boundary 3 fastpath {fastpath} {extra}
-pair_coeff * * {coeff}
+{_pair_lines(dim, kernel, fastpath, extra, coeff, wall, wall_args)}
 {_wall_coeff(wall_mu)}
 neighbor {0.2 * DX!r} bin
 neigh_modify every 1 delay 0 check yes
@@ -174,3 +194,35 @@ def test_fused_loop_takes_the_wall_pairs_own_constants(tmp_path, dim):
     assert np.max(np.abs(sa[:, 4:7] - sb[:, 4:7])) < 1e-10 * 0.2
     # the wall's viscosity acts: velocities near the wall differ by far more than round-off
     assert np.max(np.abs(sa[:, 4:7] - sc[:, 4:7])) > 1e-4 * 0.2
+
+
+@pytest.mark.parametrize("fastpath", ["yes", "no"])
+@pytest.mark.parametrize("dim", [2, 3])
+def test_wall_keyword_is_mie_cut(tmp_path, dim, fastpath):
+    """sph/wcsph's own wall repulsion (pair_coeff ... wall D r0, eq. 13) against eq. 13 as LAMMPS
+    mie/cut (12, 4) under hybrid/overlay, the form the stock decks use: the same forces, so the
+    same trajectories to round-off, in the fused and in the general loop; and without either
+    the particles move otherwise (the repulsion acts here)."""
+    rows, box = _scene(dim, np.random.default_rng(11))
+    out = {}
+    for wall in ("mie", "fold", None):
+        d = tmp_path / str(wall)
+        d.mkdir()
+        out[wall] = _write(d, dim, rows, box, fastpath, heat=False, wall=wall)
+    (sa, _, pa), (sb, _, pb), (sc, _, _) = out["mie"], out["fold"], out[None]
+    # round-off over 300 steps, as in the fused-against-general test above
+    assert np.max(np.abs(sa[:, 1:4] - sb[:, 1:4])) < 1e-10 * DX
+    assert np.max(np.abs(sa[:, 4:7] - sb[:, 4:7])) < 1e-10 * 0.2
+    assert np.allclose(pa, pb, rtol=1e-10, atol=1e-10 * np.max(np.abs(pb)))    # the virial too
+    assert np.max(np.abs(sa[:, 4:7] - sc[:, 4:7])) > 1e-3 * 0.2
+
+
+def test_wall_keyword_refuses_bad_input(tmp_path):
+    """D and r0 must be positive; the error names them before the run starts"""
+    rows, box = _scene(2, np.random.default_rng(11))
+    for k, bad in enumerate(("-1 1e-4", "1.0 0")):
+        d = tmp_path / str(k)
+        d.mkdir()
+        with pytest.raises(subprocess.CalledProcessError):
+            _write(d, 2, rows, box, "yes", heat=False, wall="fold", wall_args=bad)
+        assert "wall: expected D > 0 and r0 > 0" in (d / "log.scene").read_text()

@@ -82,9 +82,18 @@ def test_free_slip_deck_has_no_boundary_drag(case_path, tmp_path):
     deck, _, _ = render(case_path, tmp_path, "case1", "wall.slip=free")
     pair = [l for l in commands(deck) if l.startswith("pair_style")]
     assert len(pair) == 1 and "hybrid/overlay" not in pair[0] and " boundary " not in pair[0]
+    assert any(l.startswith("pair_coeff") and " mie/cut " in l for l in commands(deck))
     deck_ns, _, _ = render(case_path, tmp_path / "ns", "case1", "wall.slip=no-slip")
-    pair_ns = [l for l in commands(deck_ns) if l.startswith("pair_style")]
-    assert "hybrid/overlay" in pair_ns[0] and " boundary 3 " in pair_ns[0]
+    cmds = commands(deck_ns)
+    pair_ns = [l for l in cmds if l.startswith("pair_style")]
+    # no-slip: the wall is a boundary of sph/wcsph, which also computes its eq. 13 repulsion
+    # (pair_coeff ... wall D r0): one pair style, no hybrid, no mie/cut
+    assert len(pair_ns) == 1 and "hybrid" not in pair_ns[0] and pair_ns[0].endswith(" boundary 3")
+    coeffs = [l.split() for l in cmds if l.startswith("pair_coeff")]
+    assert not any("mie/cut" in c for c in coeffs)
+    walls = {(c[1], c[2]) for c in coeffs if "wall" in c}
+    assert walls == {("1", "3"), ("2", "3")}
+    assert ["pair_coeff", "3", "3", "none"] in coeffs
 
 
 def test_resolved_case_records_numbers_and_limits(case_path, tmp_path):
@@ -120,7 +129,8 @@ def test_case3_enthalpy_deck_conducts(case_path, tmp_path):
     cmds = "\n".join(commands(deck))
     assert "sph/capture enthalpy 505.1 59200" in cmds and "fix             conduct frozen sph/stationary" in cmds
     assert "latent 59200" in cmds  # the pair style's enthalpy model
-    assert re.search(r"pair_coeff\s+1 1 sph/wcsph .* 30(\.0)?$", cmds, re.M)  # k_liquid as 7th argument
+    # k_liquid as 7th argument (one pair style: a conducting wall is no-slip, and sph/wcsph's)
+    assert re.search(r"pair_coeff\s+1 1 [0-9].* 30(\.0)?$", cmds, re.M)
 
 
 def test_case4_deck_inserts_droplets_in_stages(case_path, tmp_path):

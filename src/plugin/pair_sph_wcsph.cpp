@@ -105,6 +105,7 @@ PairSPHWCSPH::PairSPHWCSPH(LAMMPS *lmp) : Pair(lmp)
   invrho = nullptr;
   kinv = kdn = kw = nullptr;
   mu2 = eta2 = dcoef = kcond = nullptr;
+  wallD = wallr0sq = nullptr;
   temp = nullptr;
   fastpath = 1;
   npairbuf = 0;
@@ -182,6 +183,8 @@ PairSPHWCSPH::~PairSPHWCSPH()
     memory->destroy(eta2);
     memory->destroy(dcoef);
     memory->destroy(kcond);
+    memory->destroy(wallD);
+    memory->destroy(wallr0sq);
     memory->destroy(rho0);
     memory->destroy(soundspeed);
     memory->destroy(conductivity);
@@ -252,6 +255,18 @@ double PairSPHWCSPH::temperature(double e, double c) const
 
 /* (dW/dr)/r for the main loop, with per-pair constants from init_one (no divisions but 1/r
    in the cubic spline's outer shell); equal to kernel_dwdr(r, h) / r */
+
+/* eq. 13: f = D [(r0/r)^12 - (r0/r)^4] x_ij / r^2 per unit mass of the pair's fluid particle,
+   for r < r0 (the force is 0 at r0); returns it times that mass, over |x_ij| factors: the
+   force on i is this times x_ij */
+
+inline double PairSPHWCSPH::wall_fpair(double rsq, int itype, int jtype) const
+{
+  if (!(rsq < wallr0sq[itype][jtype])) return 0.0;
+  const double s2 = wallr0sq[itype][jtype] / rsq, s4 = s2 * s2;
+  const double mf = atom->mass[isbnd[itype] ? jtype : itype];
+  return mf * wallD[itype][jtype] * (s4 * s4 * s4 - s4) / rsq;
+}
 
 inline double PairSPHWCSPH::kernel_F(double r, int itype, int jtype) const
 {
@@ -768,6 +783,7 @@ double PairSPHWCSPH::general_pair(int i, int j, int itype, int jtype, double dx,
     const double piij = -alpha * cij * muij / (0.5 * (rhoi + rhoj));
     fpair -= mi * mj * piij * F;
   }
+  if (wall_pair) fpair += wall_fpair(rsq, itype, jtype);    // eq. 13, if this pair has it
   double fx = dx * fpair, fy = dy * fpair, fz = dz * fpair;
   if (visc == VISC_MORRIS) {
     // laminar viscosity (Morris): force along v_ij
@@ -1346,7 +1362,9 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
         const double dvz = (DIM == 3) ? vi_[2] - vj_[2] : 0.0;
         const double mj = mass[jtype], ir = invrho[i] * invrho[j];
         const double fvisc = mi * mj * mu2[itype][jtype] * ir * F * rsq / (rsq + eta2[itype][jtype]);
-        const double fx = dvx * fvisc, fy = dvy * fvisc, fz = (DIM == 3) ? dvz * fvisc : 0.0;
+        const double frep = wall_fpair(rsq, itype, jtype);    // eq. 13's repulsion, if any
+        const double fx = dvx * fvisc + dx * frep, fy = dvy * fvisc + dy * frep;
+        const double fz = (DIM == 3) ? dvz * fvisc + dz * frep : 0.0;
         acc[0] += fx;
         acc[1] += fy;
         acc[2] += fz;
@@ -1361,7 +1379,7 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPH::eval_fas
           desph[i] += mj * qh;
           if (jown) desph[j] -= mi * qh;
         }
-        if (EVFLAG) ev_tally(i, j, nlocal, newton_pair, 0.0, 0.0, 0.0, dx, dy, dz);
+        if (EVFLAG) ev_tally(i, j, nlocal, newton_pair, 0.0, 0.0, frep, dx, dy, dz);
         continue;
       }
       const double fp = general_pair(i, j, itype, jtype, dx, dy, dz, rsq, acc);
@@ -1632,12 +1650,34 @@ void PairSPHWCSPH::settings(int narg, char **arg)
 
 void PairSPHWCSPH::coeff(int narg, char **arg)
 {
-  if (narg != 6 && narg != 7)
-    error->all(FLERR, "Incorrect args for pair_coeff sph/wcsph: expected I J rho0 c mu h [k]");
+  if (narg < 3) error->all(FLERR, "Incorrect args for pair_coeff sph/wcsph: expected I J rho0 c mu h [k] [wall D r0] or I J none");
   if (!allocated) allocate();
   int ilo, ihi, jlo, jhi;
   utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
   utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
+  if (strcmp(arg[2], "none") == 0) {    // a type pair with no interaction (e.g. substrate-substrate)
+    if (narg != 3) error->all(FLERR, "pair_coeff sph/wcsph I J none takes no more arguments");
+    int count = 0;
+    for (int i = ilo; i <= ihi; i++)
+      for (int j = MAX(jlo, i); j <= jhi; j++) {
+        viscosity[i][j] = hsmooth[i][j] = cut[i][j] = 0.0;
+        wallD[i][j] = wallr0sq[i][j] = 0.0;
+        setflag[i][j] = 1;
+        count++;
+      }
+    if (count == 0) error->all(FLERR, "Incorrect args for pair coefficients");
+    return;
+  }
+  // the optional wall repulsion (paper eq. 13) at the end: wall D r0
+  double wD = 0.0, wr0 = 0.0;
+  if (narg >= 9 && strcmp(arg[narg - 3], "wall") == 0) {
+    wD = utils::numeric(FLERR, arg[narg - 2], false, lmp);
+    wr0 = utils::numeric(FLERR, arg[narg - 1], false, lmp);
+    if (wD <= 0.0 || wr0 <= 0.0) error->all(FLERR, "pair_coeff sph/wcsph wall: expected D > 0 and r0 > 0, got {} {}", wD, wr0);
+    narg -= 3;
+  }
+  if (narg != 6 && narg != 7)
+    error->all(FLERR, "Incorrect args for pair_coeff sph/wcsph: expected I J rho0 c mu h [k] [wall D r0] or I J none");
   const double rho0_one = utils::numeric(FLERR, arg[2], false, lmp);
   const double c_one = utils::numeric(FLERR, arg[3], false, lmp);
   const double mu_one = utils::numeric(FLERR, arg[4], false, lmp);
@@ -1657,6 +1697,8 @@ void PairSPHWCSPH::coeff(int narg, char **arg)
       viscosity[i][j] = mu_one;
       hsmooth[i][j] = h_one;
       cut[i][j] = 2.0 * h_one;
+      wallD[i][j] = wD;
+      wallr0sq[i][j] = wr0 * wr0;
       setflag[i][j] = 1;
       count++;
     }
@@ -1678,6 +1720,19 @@ void PairSPHWCSPH::init_style()
 double PairSPHWCSPH::init_one(int i, int j)
 {
   if (setflag[i][j] == 0) error->all(FLERR, "All pair sph/wcsph coeffs are not set ({} {})", i, j);
+  if (hsmooth[i][j] == 0.0) {    // pair_coeff I J none
+    cut[j][i] = hsmooth[j][i] = viscosity[j][i] = 0.0;
+    kinv[i][j] = kinv[j][i] = kdn[i][j] = kdn[j][i] = kw[i][j] = kw[j][i] = 0.0;
+    mu2[i][j] = mu2[j][i] = eta2[i][j] = eta2[j][i] = 0.0;
+    dcoef[i][j] = dcoef[j][i] = kcond[i][j] = kcond[j][i] = 0.0;
+    wallD[j][i] = wallr0sq[j][i] = 0.0;
+    return 0.0;
+  }
+  if (wallD[i][j] > 0.0 && (isbnd[i] != 0) == (isbnd[j] != 0))
+    error->all(FLERR, "pair_coeff sph/wcsph {} {} wall: the repulsion acts between a fluid type and a boundary type "
+               "(pair_style ... boundary T)", i, j);
+  wallD[j][i] = wallD[i][j];
+  wallr0sq[j][i] = wallr0sq[i][j];
   // a boundary or frozen type named only as J (pair_coeff fluid solid ...) has the fluid's rho0 and c,
   // so a frozen particle's pressure is that of the liquid it was
   if (rho0[j] <= 0.0 && rho0[i] > 0.0) {
@@ -1712,7 +1767,8 @@ double PairSPHWCSPH::init_one(int i, int j)
   dcoef[i][j] = dcoef[j][i] = 2.0 * delta * h * 0.5 * (soundspeed[i] + soundspeed[j]);
   const double ki = conductivity[i], kj = conductivity[j];
   kcond[i][j] = kcond[j][i] = (ki > 0.0 && kj > 0.0) ? 4.0 * ki * kj / (ki + kj) : 0.0;
-  return cut[i][j];
+  // the kernels are 0 beyond the support, so a longer wall range only adds the repulsion
+  return std::max(cut[i][j], sqrt(wallr0sq[i][j]));
 }
 
 void *PairSPHWCSPH::extract(const char *str, int &dim)
@@ -1744,6 +1800,10 @@ void PairSPHWCSPH::allocate()
   memory->create(eta2, n, n, "pair:eta2");
   memory->create(dcoef, n, n, "pair:dcoef");
   memory->create(kcond, n, n, "pair:kcond");
+  memory->create(wallD, n, n, "pair:wallD");
+  memory->create(wallr0sq, n, n, "pair:wallr0sq");
+  for (int i = 0; i < n; i++)
+    for (int j = 0; j < n; j++) wallD[i][j] = wallr0sq[i][j] = 0.0;
   memory->create(rho0, n, "pair:rho0");
   memory->create(conductivity, n, "pair:conductivity");
   memory->create(soundspeed, n, "pair:soundspeed");

@@ -115,6 +115,8 @@ class PairSPHWCSPH : public Pair {
   double **mu2, **eta2;   // per type pair: 2 mu and the Morris regulariser 0.01 h^2
   double **dcoef;         // per type pair: 2 delta h (c_i + c_j) / 2 of the delta-SPH term
   double **kcond;         // per type pair: 4 k_i k_j / (k_i + k_j), 0 unless both conduct
+  double **wallD;         // per type pair: the wall repulsion's D (paper eq. 13, m^2/s^2), 0: none
+  double **wallr0sq;      // and its range r0, squared
   double *temp;           // per atom: temperature of this step (with heat conduction)
   int fastpath;           // 1: the fused, compile-time specialised loop where it applies
   // per-i pair buffers of the fused loop: j (pass 1, without a sub-list), then PB_N doubles per pair
@@ -182,7 +184,9 @@ class PairSPHWCSPH : public Pair {
   void eval_general();
   template <int EVFLAG> void eval_fast_dispatch();
   template <int KERNEL, int DIM, int HEAT, int EVFLAG> void eval_fast();
-  double kernel_F(double r, int itype, int jtype) const;   // (dW/dr) / r, from the cached constants
+  double kernel_F(double r, int itype, int jtype) const;
+  // eq. 13's force along x_ij on the pair's fluid particle, over r^2 (0 beyond r0 or without it)
+  double wall_fpair(double rsq, int itype, int jtype) const;   // (dW/dr) / r, from the cached constants
   double temperature(double e, double cv) const;
   void grow_work();
   void compute_summation_density();

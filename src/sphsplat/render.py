@@ -100,13 +100,22 @@ def interaction_table(case: dict, derived: dict, types: dict[str, int], thermal:
     def sph_args(a: int) -> str:  # per-type rho0, c, k are taken from the first type of a pair
         return args + (f" {k[a]!r}" if heat else "")
 
+    # with the plugin and a no-slip wall every pair is sph/wcsph's, and the wall's eq. 13
+    # repulsion is its own (pair_coeff ... wall D r0): one pair style, no hybrid, whose
+    # mie/cut loop ran over every fluid-wall pair of the neighbour list (5% of a no-slip
+    # case 1 run); a free-slip wall is not an SPH boundary, so mie/cut stays under hybrid
+    fold = bool(walls) and noslip and style == "sph/wcsph"
+    w = derived["wall"]
     coeffs = []
     for a, b in itertools.combinations_with_replacement(sorted(fluid + walls), 2):
         if a in fluid and b in fluid:
             coeffs.append((a, b, style, sph_args(a)))
         elif (a in fluid) != (b in fluid):
-            if a not in frozen and b not in frozen:  # solid holds the liquid off by pressure instead
-                w = derived["wall"]
+            repels = a not in frozen and b not in frozen  # solid holds the liquid off by pressure instead
+            if fold:
+                coeffs.append((a, b, style, sph_args(a) + (f" wall {w['D_m2_s2']!r} {w['r0_m']!r}" if repels else "")))
+                continue
+            if repels:
                 coeffs.append((a, b, "mie/cut", f"{w['mie_epsilon_J']!r} {w['mie_sigma_m']!r} 12 4 {w['r0_m']!r}"))
             if noslip or a in frozen or b in frozen:
                 coeffs.append((a, b, style, sph_args(a)))
@@ -116,8 +125,11 @@ def interaction_table(case: dict, derived: dict, types: dict[str, int], thermal:
             if conducts:
                 coeffs.append((a, b, style, sph_args(a)))
             else:
-                coeffs.append((a, b, "none", ""))
-    if walls:
+                coeffs.append((a, b, style if fold else "none", "none" if fold else ""))
+    if fold:
+        line = f"{style}{' ' + settings if settings else ''}"
+        lines = [f"{a} {b} {c}" for a, b, _, c in coeffs]
+    elif walls:
         kind = "hybrid/overlay" if noslip else "hybrid"
         line = f"{kind} {style}{' ' + settings if settings else ''} mie/cut {derived['wall']['r0_m']!r}"
         lines = [" ".join(str(v) for v in c if v != "") for c in coeffs]
@@ -125,7 +137,7 @@ def interaction_table(case: dict, derived: dict, types: dict[str, int], thermal:
         line = f"{style}{' ' + settings if settings else ''}"
         lines = [f"{a} {b} {c}" for a, b, _, c in coeffs]
     return {"pair_style": line, "pair_coeffs": lines, "noslip": noslip,
-            "sph_pair_style": style}
+            "sph_pair_style": style, "wall_in_sph": fold}
 
 
 #: Dynamic load balancing of the droplet scenes (fix balance, shift style): checked every
