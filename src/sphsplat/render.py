@@ -126,10 +126,7 @@ def interaction_table(case: dict, derived: dict, types: dict[str, int], thermal:
                 coeffs.append((a, b, style, sph_args(a)))
             else:
                 coeffs.append((a, b, style if fold else "none", "none" if fold else ""))
-    if fold:
-        line = f"{style}{' ' + settings if settings else ''}"
-        lines = [f"{a} {b} {c}" for a, b, _, c in coeffs]
-    elif walls:
+    if walls and not fold:
         kind = "hybrid/overlay" if noslip else "hybrid"
         line = f"{kind} {style}{' ' + settings if settings else ''} mie/cut {derived['wall']['r0_m']!r}"
         lines = [" ".join(str(v) for v in c if v != "") for c in coeffs]
