@@ -78,8 +78,9 @@ def interaction_table(case: dict, derived: dict, types: dict[str, int], thermal:
     solidifying scene: solid is substrate to the liquid) repel the fluid with eq. 13; with a
     no-slip or conducting wall they also take part in sph/wcsph as boundary particles.  Wall
     pairs exist only where heat flows through them (solid-solid, solid-substrate, and
-    substrate-substrate when the substrate conducts); the other wall pairs are hybrid's
-    "none", which no sub-style's list holds.  They are not also excluded with neigh_modify:
+    substrate-substrate when the substrate conducts); the other wall pairs are "none"
+    (hybrid's, or sph/wcsph's own in a single-style deck: cutoff 0).  They are not also
+    excluded with neigh_modify:
     that test runs on every candidate pair of every build, and cost more than it saved
     (bench scene: Neigh 0.056 -> 0.034 s without it, 3D case 5 scene 0.138 -> 0.075 s; the
     trajectories are bitwise the same)."""
