@@ -2,8 +2,10 @@ from pathlib import Path
 
 import pytest
 
+from sphsplat.resources import inputs_dir
+
 REPO = Path(__file__).resolve().parents[1]
-INPUTS = REPO / "inputs"
+INPUTS = inputs_dir()
 
 
 @pytest.fixture

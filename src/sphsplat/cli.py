@@ -9,13 +9,11 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import subprocess
 import sys
 from pathlib import Path
 
 from . import config, physics, runner
-
-EXIT_INPUT, EXIT_RUN = 2, 3
+from .workflow import EXIT_INPUT, EXIT_RUN, run_case
 
 
 def _add_case_args(p: argparse.ArgumentParser) -> None:
@@ -33,35 +31,6 @@ def _load(args) -> dict:
         case["name"] = args.name
     physics.derive(case)
     return case
-
-
-def run_case(case: dict, case_file: str, runs_dir: Path, np_: int, post: bool = True) -> tuple[Path, dict]:
-    """Render, run and postprocess one case; returns (run folder, metrics)."""
-    run_dir = runner.new_run_dir(runs_dir, case["name"])
-    runner.point_latest(run_dir)
-    resolved = runner.prepare(case, case_file, run_dir)
-    info = runner.run_lammps(run_dir, np_, runner.run_facts(resolved))
-    metrics = dict(info)
-    if post:
-        metrics = analyze(run_dir, info, np_)
-    return run_dir, metrics
-
-
-def analyze(run_dir: Path, info: dict, np_: int) -> dict:
-    """Postprocess a run folder: in this process, or with several ranks under the venv's mpirun
-    (frames split across them, the same metrics; sphsplat.postproc.parallel)."""
-    if np_ > 1:
-        cmd = [str(runner.venv_bin() / "mpirun"), "-np", str(np_), sys.executable, "-m",
-               "sphsplat.postproc.analyze", str(run_dir)]
-        proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                              env=dict(os.environ, OMP_NUM_THREADS="1"))
-        metrics_file = run_dir / "metrics.json"
-        if proc.returncode == 0 and metrics_file.exists():
-            return json.loads(metrics_file.read_text())
-        print(f"sphsplat: parallel postprocessing failed ({' '.join(cmd)}):\n{proc.stdout[-2000:]}\n"
-              "sphsplat: postprocessing again on one rank", file=sys.stderr)
-    from .postproc.analyze import analyze_run
-    return analyze_run(run_dir, info)
 
 
 def _summary(run_dir: Path, m: dict) -> str:

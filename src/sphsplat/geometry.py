@@ -19,7 +19,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from .config import CaseError
-from .postproc.metrics import measured_Ra
+from .surface import measured_Ra
 
 
 

@@ -46,6 +46,11 @@ def smoothing_length(case: dict) -> float:
 MIE_C_12_4 = (12.0 / 8.0) * (12.0 / 4.0) ** (4.0 / 8.0)
 
 
+def wall_D_auto(c: float) -> float:
+    """Eq. 13's D when the case says ``auto``: (c/2)^2, a quarter of the stiffest speed squared."""
+    return (0.5 * c) ** 2
+
+
 def mie_from_paper(D: float, r0: float, mass: float) -> tuple[float, float]:
     """(epsilon, sigma) of ``mie/cut 12 4`` reproducing eq. 13 for particles of this mass."""
     return mass * D / 6.0, r0 * 3.0 ** (-1.0 / 8.0)
@@ -139,7 +144,7 @@ def derive(case: dict) -> dict:
     # mass that needs D / r0 of the order of c V0 / dx.  D = (c/2)^2 does this for c >= 11 V0
     # (which the impact rule ensures); D = V_max^2 (Monaghan 1994's choice for slow flows) lets
     # particles sink into the wall and the run lose atoms (measured on case 1).
-    D = (0.5 * c) ** 2 if case["wall"]["D_m2_s2"] == "auto" else case["wall"]["D_m2_s2"]
+    D = wall_D_auto(c) if case["wall"]["D_m2_s2"] == "auto" else case["wall"]["D_m2_s2"]
     eps, sigma = mie_from_paper(D, r0, mass)
     r_min = wall_closest_approach(v_max, D, r0)
 
@@ -194,7 +199,16 @@ def derive(case: dict) -> dict:
         "sound_speed_rules_m_s": c_rules,
         "smoothing_length_m": h,
         "kernel_support_m": case["sph"]["kernel_support_over_h"] * h,
+        # Monaghan's artificial viscosity standing in for the physical one (style stock-av): in
+        # 2D it acts as a kinematic viscosity nu = alpha c h_s / 8 (h_s the Lucy support), in 3D
+        # nu = alpha c h_s / 10, so alpha = 8 nu / (c h_s) or 10 nu / (c h_s)
+        "artificial_viscosity_alpha": ((8.0 if case["dimension"] == 2 else 10.0) * nu
+                                       / (c * case["sph"]["kernel_support_over_h"] * h)),
         "particle_mass_kg": mass,
+        # substrate particles carry rho0 times their own volume ds^d (used only by the no-slip
+        # drag; the 12-4 repulsion is scaled with the fluid mass)
+        "substrate_particle_mass_kg": (case["fluid"]["density_kg_m3"]
+                                       * (case["wall"]["particle_spacing_over_spacing"] * dx) ** case["dimension"]),
         "wall": {"D_m2_s2": D, "r0_m": r0, "mie_epsilon_J": eps, "mie_sigma_m": sigma,
                  "closest_approach_m": r_min,
                  "particle_spacing_m": case["wall"]["particle_spacing_over_spacing"] * dx,

@@ -7,18 +7,13 @@ roughness without a rough substrate.
 from __future__ import annotations
 
 import itertools
-import os
 from pathlib import Path
 
 import jinja2
 
 from . import __version__
 
-REPO_ROOT = Path(__file__).resolve().parents[2]
-
-
-def templates_dir() -> Path:
-    return Path(os.environ.get("SPHSPLAT_TEMPLATES", REPO_ROOT / "templates"))
+from .resources import templates_dir
 
 
 def _env() -> jinja2.Environment:
@@ -61,12 +56,9 @@ def sph_pair(case: dict, derived: dict, boundary_types: list[int] | None = None,
                 f"{derived['dynamic_viscosity_Pa_s']!r} {derived['kernel_support_m']!r}")
         return "sph/taitwater/morris", "", args
     if style == "stock-av":
-        # Monaghan's artificial viscosity standing in for the physical one: in 2D it acts as a
-        # kinematic viscosity nu = alpha c h_s / 8 (h_s the Lucy support), so alpha = 8 nu / (c h_s).
-        dim_factor = 8.0 if case["dimension"] == 2 else 10.0
-        alpha = dim_factor * derived["kinematic_viscosity_m2_s"] / (derived["sound_speed_m_s"] * derived["kernel_support_m"])
+        # Monaghan's artificial viscosity standing in for the physical one (physics.derive)
         args = (f"{case['fluid']['density_kg_m3']!r} {derived['sound_speed_m_s']!r} "
-                f"{alpha!r} {derived['kernel_support_m']!r}")
+                f"{derived['artificial_viscosity_alpha']!r} {derived['kernel_support_m']!r}")
         return "sph/taitwater", "", args
     raise ValueError(f"sph.style {style!r} has no deck partial")
 

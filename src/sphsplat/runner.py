@@ -16,7 +16,7 @@ import time
 from datetime import datetime
 from pathlib import Path
 
-from . import geometry, physics, render
+from . import geometry, physics, plugin, render
 
 FILES = {"data": "particles.data", "dump": "dump.lammpstrj", "deck": "deck.lmp", "log": "log.lammps",
          "screen": "lammps.out"}
@@ -70,23 +70,19 @@ def point_latest(run_dir: Path) -> None:
     os.replace(tmp, link)
 
 
-def prepare(case: dict, case_file: str, run_dir: Path) -> dict:
-    """Write particles.data, deck.lmp and case.json into run_dir; return the resolved case."""
+def prepare(case: dict, case_file: str, run_dir: Path, plugin_library: Path | None = None) -> dict:
+    """Write particles.data, deck.lmp and case.json into run_dir; return the resolved case.
+    ``plugin_library``: the plugin the deck loads (default: where ``sphsplat.plugin.build`` puts it)."""
     derived = physics.derive(case)
     scene = geometry.build_scene(case, derived)
     types = geometry.type_map(case)
-    # fluid particles: rho0 dx^d; substrate particles: rho0 times their own volume ds^d (used
-    # only by the no-slip drag; the 12-4 repulsion is scaled with the fluid mass)
     masses = {t: derived["particle_mass_kg"] for t in types.values()}
-    masses[types["substrate"]] = (case["fluid"]["density_kg_m3"]
-                                  * derived["wall"]["particle_spacing_m"] ** case["dimension"])
+    masses[types["substrate"]] = derived["substrate_particle_mass_kg"]
     geometry.write_data(scene, run_dir / FILES["data"], case["fluid"]["density_kg_m3"], masses, len(types))
     stages, droplets = insertion_stages(case, derived, scene, types, masses, run_dir)
-    lib = None
-    if case["sph"]["style"] == "wcsph":
-        from . import plugin
-        lib = plugin.build()
-    ctx = render.context(case, derived, scene.info, types, FILES, case_file, lib, thermal=derived["thermal"],
+    if case["sph"]["style"] == "wcsph" and plugin_library is None:
+        plugin_library = plugin.library()  # where the build step puts it; rendering builds nothing
+    ctx = render.context(case, derived, scene.info, types, FILES, case_file, plugin_library, thermal=derived["thermal"],
                          stages=stages)
     (run_dir / FILES["deck"]).write_text(render.render_deck(ctx))
     resolved = {

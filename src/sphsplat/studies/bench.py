@@ -53,8 +53,9 @@ from datetime import datetime
 from pathlib import Path
 
 from .. import config, physics, runner
-from ..cli import EXIT_INPUT, EXIT_RUN
-from ..render import REPO_ROOT, sph_pair
+from ..render import sph_pair
+from ..resources import shipped_case
+from ..workflow import EXIT_INPUT, EXIT_RUN, plugin_library
 from .common import markdown_table, study_dir, write_json
 
 #: Overrides every variant shares: the stock styles' only wall, and a stock Lucy support of 2h.
@@ -78,7 +79,7 @@ MEMORY_GOAL_RATIO = 1.20
 TIMER_SECTIONS = ("Pair", "Neigh", "Comm", "Output", "Modify", "Other")
 #: The 3D scene: paper case 5 as the workflow runs it (plugin, no-slip wall, its auto dt), at
 #: np = 1 and 2, for the parallel efficiency.  3000 steps: the first 3 ms, impact and spreading.
-SCENE_3D = REPO_ROOT / "inputs" / "case5.yaml"
+SCENE_3D = shipped_case("case5")
 STEPS_3D = 3000
 NP_3D = (1, 2)
 
@@ -456,7 +457,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--runs-dir", default="runs")
     ap.add_argument("--set", dest="overrides", action="append", default=[], metavar="FIELD=VALUE",
                     help="override a case field for every variant (repeatable)")
-    ap.add_argument("--case", default=str(REPO_ROOT / "inputs" / "case1.yaml"))
+    ap.add_argument("--case", default=str(shipped_case("case1")))
     ap.add_argument("--steps-3d", type=int, default=STEPS_3D,
                     help=f"steps of the 3D case 5 scene at np 1 and 2 (default: {STEPS_3D}; 0: skip it)")
     args = ap.parse_args(argv)
@@ -480,7 +481,7 @@ def main(argv: list[str] | None = None) -> int:
         for k in range(1, args.reps + 1):
             d = out / v / f"np{n}" / f"rep{k}"
             d.mkdir(parents=True)
-            fluid[v] = runner.prepare(cases[v][0], args.case, d)["scene"]["droplet_particles"]
+            fluid[v] = runner.prepare(cases[v][0], args.case, d, plugin_library(cases[v][0]))["scene"]["droplet_particles"]
             folders[v, n, k] = d
     folders3d = {}
     if case3d:
@@ -488,7 +489,7 @@ def main(argv: list[str] | None = None) -> int:
             for k in range(1, args.reps + 1):
                 d = out / "case5-3d" / f"np{n}" / f"rep{k}"
                 d.mkdir(parents=True)
-                fluid["case5-3d"] = runner.prepare(case3d[0], str(SCENE_3D), d)["scene"]["droplet_particles"]
+                fluid["case5-3d"] = runner.prepare(case3d[0], str(SCENE_3D), d, plugin_library(case3d[0]))["scene"]["droplet_particles"]
                 folders3d[n, k] = d
     shas = {_sha256(d / runner.FILES["data"]) for d in folders.values()}
     if len(shas) != 1:

@@ -8,18 +8,17 @@ import os
 from pathlib import Path
 
 from .. import config, physics, runner
-from ..cli import run_case
+from ..resources import shipped_case
+from ..workflow import run_case
 
 
 def study_args(description: str, default_case: str, argv: list[str] | None) -> argparse.Namespace:
     """The options every study takes: --np, --runs-dir, --set FIELD=VALUE (repeatable), --case."""
-    from ..render import REPO_ROOT
-
     ap = argparse.ArgumentParser(description=description)
     ap.add_argument("--np", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--runs-dir", default="runs")
     ap.add_argument("--set", dest="overrides", action="append", default=[])
-    ap.add_argument("--case", default=str(REPO_ROOT / "inputs" / default_case))
+    ap.add_argument("--case", default=str(shipped_case(default_case.removesuffix(".yaml"))))
     return ap.parse_args(argv)
 
 

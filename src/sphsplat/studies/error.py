@@ -49,9 +49,9 @@ from pathlib import Path
 import numpy as np
 
 from .. import config, physics
-from ..cli import run_case
-from ..render import REPO_ROOT
+from ..resources import shipped_case
 from ..verify import problems as vp
+from ..workflow import run_case
 from .common import markdown_table, study_dir, write_json
 
 STUDY = "study-error"
@@ -239,7 +239,7 @@ def run_exact(p: ExactProblem, setting: str, level, scratch: Path) -> dict:
 def paper_case(p: PaperProblem, setting: str, spacing_um: float, extra: list[str] | None = None) -> dict:
     """The validated case of one run (with its time step set for the setting)."""
     style, kernel, f = SETTINGS[setting]
-    case_file = str(REPO_ROOT / "inputs" / p.case_file)
+    case_file = str(shipped_case(p.case_file.removesuffix(".yaml")))
     ov = p.overrides + (extra or []) + [f"resolution.spacing_m={spacing_um:g}e-6", f"sph.style={style}",
                                         f"sph.kernel={kernel}"]
     if f != 1.0:
@@ -287,7 +287,7 @@ def run_paper(p: PaperProblem, setting: str, spacing_um: float, scratch: Path, n
     case = paper_case(p, setting, spacing_um)
     derived = physics.derive(case)
     cpu0 = _children_cpu()
-    run_dir, info = run_case(case, str(REPO_ROOT / "inputs" / p.case_file), scratch, np_, post=False)
+    run_dir, info = run_case(case, str(shipped_case(p.case_file.removesuffix(".yaml"))), scratch, np_, post=False)
     cpu = _children_cpu() - cpu0
     ok = info["status"] == "ok"
     value, why = measure(p, run_dir) if ok else (None, info.get("diagnosis", ""))
@@ -712,7 +712,7 @@ def finish(out: Path, rows: list[dict], checks: list[dict], args, total: float, 
 
 def variant_numbers() -> dict:
     """V0, nu, Ja and K of the case 3 variant and of case 3 (for the report)."""
-    case_file = str(REPO_ROOT / "inputs" / "case3.yaml")
+    case_file = str(shipped_case("case3"))
     d3 = physics.derive(config.load(case_file))
     c = config.load(case_file, CASE3_VARIANT)
     dv = physics.derive(c)

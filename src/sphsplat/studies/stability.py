@@ -27,19 +27,21 @@ from __future__ import annotations
 
 import argparse
 import fnmatch
-import io
 import json
 import math
 import os
 import re
+import subprocess
+import sys
 import time
-from contextlib import redirect_stderr, redirect_stdout
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import yaml
 
-from .. import cli, config, physics
+from .. import config, physics
+from ..resources import shipped_case
+from ..workflow import EXIT_INPUT, EXIT_RUN
 from .common import markdown_table, study_dir, write_json
 
 STUDY = "study-stability"
@@ -140,8 +142,6 @@ def thermal_overrides(case3: Path, t_substrate: float, ja: float | None) -> tupl
 
 def cases(case_file: str, user: list[str]) -> list[Case]:
     """The full study's case list, computed from the base (BASE + the user's --set)."""
-    from ..render import REPO_ROOT
-
     base = BASE + user
     c0, d0 = base_case(case_file, base)
     R, dx = c0["droplet"]["radius_m"], c0["resolution"]["spacing_m"]
@@ -186,7 +186,7 @@ def cases(case_file: str, user: list[str]) -> list[Case]:
                     STABLE, spray, note="case 1 scaled by R = 50 um, at 100 m/s; gravity kept"))
 
     # very cold substrate, enthalpy mode
-    case3 = REPO_ROOT / "inputs" / "case3.yaml"
+    case3 = shipped_case("case3")
     for label, ja in (("cold-tin", None), ("cold-ja5", COLD_JA)):
         ov, par = thermal_overrides(case3, COLD_T_SUBSTRATE_K, ja)
         note = ("tin (case 3's properties) on a 77 K substrate" if ja is None else
@@ -279,20 +279,19 @@ def _from_log(run_dir: Path, rho0: float) -> dict:
 
 
 def run_case(spec: Case, case_file: str, base: list[str], root: Path, np_: int, post: bool = True) -> dict:
-    """Run one case through the command line (so the exit code is the user's) and gather its entry."""
+    """Run one case through the command line in its own process (so the exit code is the user's) and gather its entry."""
     case_file = spec.case_file or case_file
     overrides = base + spec.overrides
     argv = ["run", case_file, "--np", str(np_), "--runs-dir", str(root), "--name", spec.name] + _sets(overrides)
     if not post:
         argv.append("--no-post")
-    out, err = io.StringIO(), io.StringIO()
     t0 = time.perf_counter()
     error = None
-    try:
-        with redirect_stdout(out), redirect_stderr(err):
-            rc = cli.main(argv)
-    except Exception as exc:  # a crash of the driver or the postprocessing: report it, go on
-        rc, error = None, f"{type(exc).__name__}: {exc}"
+    proc = subprocess.run([sys.executable, "-m", "sphsplat", *argv], stdout=subprocess.PIPE,
+                          stderr=subprocess.PIPE, text=True)
+    rc, err = proc.returncode, proc.stderr
+    if rc not in (0, EXIT_INPUT, EXIT_RUN):  # a crash of the driver or the postprocessing: report it, go on
+        error = (err.strip().splitlines() or [f"exit code {rc}"])[-1]
     total = time.perf_counter() - t0
     folder = root / spec.name
     run_dir = (folder / "latest").resolve() if (folder / "latest").exists() else None
@@ -312,8 +311,8 @@ def run_case(spec: Case, case_file: str, base: list[str], root: Path, np_: int, 
         "name": spec.name, "group": spec.group, "parameters": spec.parameters, "expected": spec.expected,
         "note": spec.note, "overrides": spec.overrides, "case_file": case_file,
         "exit_code": rc, "started": folder.exists(), "run_dir": str(run_dir) if run_dir else None,
-        "status": m.get("status") if run_dir else ("refused" if rc == cli.EXIT_INPUT else "error"),
-        "diagnosis": m.get("diagnosis") if run_dir else (error or err.getvalue().strip()),
+        "status": m.get("status") if run_dir else ("refused" if rc == EXIT_INPUT else "error"),
+        "diagnosis": m.get("diagnosis") if run_dir else (error or err.strip()),
         "watchdog": m.get("watchdog"), "failed_step": m.get("failed_step"),
         "max_density_variation": m.get("max_density_variation"),
         # the thermo rows come every <= 20 steps, the watchdog checks every 10: a density trip's
@@ -374,13 +373,13 @@ def outcome_of(entry: dict) -> str:
     """What happened: stable, caught, refused, or failed (any other ending: a LAMMPS error, a stop
     without the watchdog naming an atom, a crash of the driver)."""
     rc, status = entry.get("exit_code"), entry.get("status") or ""
-    if rc == cli.EXIT_INPUT and not entry.get("run_dir"):
+    if rc == EXIT_INPUT and not entry.get("run_dir"):
         return REFUSED
     if rc == 0 and status == "ok":
         return STABLE
     w = entry.get("watchdog") or {}
     atom = ATOM_RE.search(entry.get("diagnosis") or "")
-    if (rc == cli.EXIT_RUN and status == f"failed: {w.get('quantity')}" and atom and int(atom.group(1)) > 0
+    if (rc == EXIT_RUN and status == f"failed: {w.get('quantity')}" and atom and int(atom.group(1)) > 0
             and str(w.get("atom")) == atom.group(1)):
         return CAUGHT
     return "failed"
@@ -470,14 +469,12 @@ def report(entries: list[dict], header: str, total_s: float, np_: int) -> str:
 
 
 def parse_args(argv: list[str] | None) -> argparse.Namespace:
-    from ..render import REPO_ROOT
-
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--np", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--runs-dir", default="runs")
     ap.add_argument("--set", dest="overrides", action="append", default=[],
                     help="override a field of every case's base (e.g. resolution.spacing_m=5e-5)")
-    ap.add_argument("--case", default=str(REPO_ROOT / "inputs" / "case1.yaml"))
+    ap.add_argument("--case", default=str(shipped_case("case1")))
     ap.add_argument("--only", nargs="+", default=None, metavar="PATTERN",
                     help="run only the cases whose name matches one of these shell patterns (e.g. 're*' 'dt*')")
     ap.add_argument("--quick", action="store_true",
@@ -491,7 +488,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parse_args(argv)
     if args.np < 1:
         print(f"sphsplat: option --np = {args.np}: expected a positive number of MPI ranks")
-        return cli.EXIT_INPUT
+        return EXIT_INPUT
     try:
         if args.quick:
             specs, base = quick_cases(args.case, args.overrides), QUICK_BASE + args.overrides
@@ -499,7 +496,7 @@ def main(argv: list[str] | None = None) -> int:
             specs, base = cases(args.case, args.overrides), BASE + args.overrides
     except config.CaseError as exc:
         print(f"sphsplat: input error: {exc}")
-        return cli.EXIT_INPUT
+        return EXIT_INPUT
     if args.only:
         specs = [s for s in specs if any(fnmatch.fnmatch(s.name, p) for p in args.only)]
     root = Path(args.runs_dir)

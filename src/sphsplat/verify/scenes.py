@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import config, geometry, plugin, render, runner
+from .. import config, geometry, physics, plugin, render, runner
 
 
 @dataclass
@@ -65,9 +65,9 @@ def derived_for(s: VerifyScene) -> dict:
     """The derived numbers the deck reads, for a scene that fixes its own c, nu, dt."""
     wall_ds = s.spacing
     m = s.rho0 * s.spacing ** s.dimension
-    D = (0.5 * s.sound_speed) ** 2
+    D = physics.wall_D_auto(s.sound_speed)
     r0 = s.wall_r0_over_spacing * s.spacing
-    eps, sigma = (m * D / 6.0, r0 * 3.0 ** (-1.0 / 8.0))
+    eps, sigma = physics.mie_from_paper(D, r0, m)
     return {
         "steps": s.steps, "dt_s": s.dt, "dump_every_steps": s.dump_every,
         "dt_limits_s": {"given": s.dt}, "dt_binding": "given", "dt_source": "verification scene",

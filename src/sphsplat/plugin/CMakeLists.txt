@@ -13,7 +13,7 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 # The fused pair loop is written for SIMD (#pragma omp simd; no OpenMP runtime needed).
 # The plugin is built on the machine that runs it, so it may use that machine's vector
 # units; pass -DSPHSPLAT_NATIVE=OFF for a portable build.
-option(SPHSPLAT_NATIVE "compile for the building machine's CPU (-march=native)" ON)
+option(SPHSPLAT_NATIVE "compile for the building machine's CPU (-march=native)" OFF)
 include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag(-fopenmp-simd HAVE_OPENMP_SIMD)
 if(HAVE_OPENMP_SIMD)

@@ -9,6 +9,7 @@
 #define SPHSPLAT_PAIR_SPH_WCSPH_H
 
 #include "pair.h"
+#include "sph_kernel.h"
 
 namespace LAMMPS_NS {
 
@@ -33,7 +34,7 @@ class PairSPHWCSPH : public Pair {
   // (public so a unit test can call them through the library interface)
   double kernel_w(double r, double h) const;
   double kernel_dwdr(double r, double h) const;
-  enum { CUBIC = 0, LUCY = 1, WENDLAND = 2 };
+  enum { CUBIC = SPHSPLAT::Kernel::CUBIC, LUCY = SPHSPLAT::Kernel::LUCY, WENDLAND = SPHSPLAT::Kernel::WENDLAND };
   int kernel_kind() const { return kernel; }
   // the constants of kernel_wF for a type pair: 1/h (cubic) or 1/2h, the dW/dr and the W prefactors
   void kernel_consts(int itype, int jtype, double &ki, double &kd, double &a) const

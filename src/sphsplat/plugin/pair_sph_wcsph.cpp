@@ -202,44 +202,12 @@ PairSPHWCSPH::~PairSPHWCSPH()
 
 double PairSPHWCSPH::kernel_w(double r, double h) const
 {
-  if (kernel == CUBIC) {
-    const double s = r / h;
-    const double a = (dim == 2) ? 15.0 / (7.0 * MY_PI * h * h) : 3.0 / (2.0 * MY_PI * h * h * h);
-    if (s < 1.0) return a * (2.0 / 3.0 - s * s + 0.5 * s * s * s);
-    if (s < 2.0) return a * (2.0 - s) * (2.0 - s) * (2.0 - s) / 6.0;
-    return 0.0;
-  }
-  const double sup = 2.0 * h;
-  const double u = r / sup;
-  if (u >= 1.0) return 0.0;
-  if (kernel == WENDLAND) {    // Wendland C2: A (1 - u)^4 (1 + 4u), A = 7/(pi s^2) or 21/(2 pi s^3)
-    const double A = (dim == 2) ? 7.0 / (MY_PI * sup * sup) : 21.0 / (2.0 * MY_PI * sup * sup * sup);
-    const double t = 1.0 - u;
-    return A * t * t * t * t * (1.0 + 4.0 * u);
-  }
-  const double b = (dim == 2) ? 5.0 / (MY_PI * sup * sup) : 105.0 / (16.0 * MY_PI * sup * sup * sup);
-  return b * (1.0 + 3.0 * u) * (1.0 - u) * (1.0 - u) * (1.0 - u);
+  return SPHSPLAT::Kernel::w(kernel, r, h, dim);
 }
 
 double PairSPHWCSPH::kernel_dwdr(double r, double h) const
 {
-  if (kernel == CUBIC) {
-    const double s = r / h;
-    const double a = (dim == 2) ? 15.0 / (7.0 * MY_PI * h * h) : 3.0 / (2.0 * MY_PI * h * h * h);
-    if (s < 1.0) return a * (-2.0 * s + 1.5 * s * s) / h;
-    if (s < 2.0) return -a * 0.5 * (2.0 - s) * (2.0 - s) / h;
-    return 0.0;
-  }
-  const double sup = 2.0 * h;
-  const double u = r / sup;
-  if (u >= 1.0) return 0.0;
-  if (kernel == WENDLAND) {    // dW/dr = -(20 A / s) u (1 - u)^3
-    const double A = (dim == 2) ? 7.0 / (MY_PI * sup * sup) : 21.0 / (2.0 * MY_PI * sup * sup * sup);
-    const double t = 1.0 - u;
-    return -20.0 * A * u * t * t * t / sup;
-  }
-  const double b = (dim == 2) ? 5.0 / (MY_PI * sup * sup) : 105.0 / (16.0 * MY_PI * sup * sup * sup);
-  return -12.0 * b * u * (1.0 - u) * (1.0 - u) / sup;
+  return SPHSPLAT::Kernel::dwdr(kernel, r, h, dim);
 }
 
 /* temperature of specific enthalpy e: solid below cv Tm, Tm through the latent heat, liquid above */
