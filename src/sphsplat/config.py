@@ -126,7 +126,8 @@ DEFAULTS: dict[str, Any] = {
     # solidification (paper cases 3, 4, 6); absent or null: none
     "thermal": None,
     # droplets inserted during the run (paper case 4), each like `droplet`:
-    # {center_x_m, release_s, bottom_height_m (its lowest particle above the substrate's top)}
+    # {center_x_m, release_s, bottom_height_m (its lowest particle above the substrate's top, or above
+    # the highest earlier droplet matter beneath it at its release, whichever is higher)}
     "more_droplets": [],
 }
 
@@ -444,6 +445,11 @@ def validate_more_droplets(raw: Any, case: dict) -> list[dict]:
         if abs(e["center_x_m"]) + 1.5 * R > W:
             raise CaseError(f"field '{where}.center_x_m' = {e['center_x_m']!r}: expected within domain.half_width_m "
                             f"less 1.5 radii ({W - 1.5 * R:g} m)")
+        support = (case["sph"]["kernel_support_over_h"] * case["resolution"]["smoothing_length_over_spacing"]
+                   * case["resolution"]["spacing_m"])
+        if e["bottom_height_m"] <= support:
+            raise CaseError(f"field '{where}.bottom_height_m' = {e['bottom_height_m']!r}: expected more than the "
+                            f"kernel support ({support:g} m), so that the droplet meets nothing when it appears")
         if e["bottom_height_m"] + 2 * R + 2 * case["resolution"]["spacing_m"] > case["domain"]["height_m"]:
             raise CaseError(f"field '{where}.bottom_height_m' = {e['bottom_height_m']!r}: the droplet does not fit "
                             f"under domain.height_m ({case['domain']['height_m']!r})")

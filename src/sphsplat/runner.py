@@ -132,7 +132,14 @@ def insertion_stages(case: dict, derived: dict, scene, types: dict, masses: dict
         if not stages or stages[-1]["upto"] != release_step:  # droplets released together share a stage
             stages.append({"upto": release_step, "after": []})
         n_fluid += n
-        stages[-1]["after"].append({"file": name, "group": f"droplet{k}", "nfluid0": n_fluid})
+        # at its release the deck lifts it clear of what is beneath it by then (earlier splats,
+        # liquid or solid): within its radius plus the kernel support of its axis, its lowest
+        # particle is bottom_height_m above the highest, as it was above the substrate
+        reach = case["droplet"]["radius_m"] + derived["kernel_support_m"]
+        stages[-1]["after"].append({"file": name, "group": f"droplet{k}", "nfluid0": n_fluid,
+                                    "x_lo_m": spec["center_x_m"] - reach, "x_hi_m": spec["center_x_m"] + reach,
+                                    "bottom_m": top + spec["bottom_height_m"], "gap_m": spec["bottom_height_m"],
+                                    "ceiling_m": scene.box[1][1] - case["resolution"]["spacing_m"]})
         droplets.append({"id": k, "center_m": drop.info["droplet_center_m"], "release_time_s": release_step * dt,
                          "first_atom_id": n_atoms + 1, "last_atom_id": n_atoms + n})
         n_atoms += n

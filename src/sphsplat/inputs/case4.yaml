@@ -35,9 +35,11 @@ thermal:
   substrate: fixed
 domain:
   half_width_m: 8.0e-3
+  height_m: 5.0e-3         # room for a droplet released 0.8 mm above the earlier splats (up to 1.2 mm thick)
 # The paper: the first three droplets at 0, 120 and 270 ms, the last two together.  Here each is
-# released with its lowest particle 0.8 mm above the substrate (above the earlier splats, about
-# 0.6 mm thick), falling at the impact speed: #2 lands on the right edge of splat 1, #3 on its
+# released with its lowest particle 0.8 mm above the highest matter beneath it (the substrate, or
+# the earlier splats within its radius plus the kernel support of its axis: the deck lifts it at
+# its release), falling at the impact speed: #2 lands on the right edge of splat 1, #3 on its
 # left edge, #4 and #5 together at 420 ms beyond #2 and #3 (the landing times, a few ms after
 # release, are in metrics.json).
 more_droplets:

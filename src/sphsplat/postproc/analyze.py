@@ -230,6 +230,8 @@ def final_frame_metrics(a: FrameAnalysis, case: Case, notes: list[str]) -> dict[
         # droplet particles outside the splat (the largest piece): splashed or detached
         "splashed_particles": m.splashed_particles(a.pieces),
     }
+    # the same over all droplet material of the frame (docs/long-runs.md)
+    out["splashed_fraction"] = out["splashed_particles"] / len(a.pos) if len(a.pos) else 0.0
     nn = m.nearest_neighbour_spacing(a.pos[:, :case.dimension], case.spacing_m)
     out["nearest_neighbour_p5_over_dx"] = nn["p5"]
     out["nearest_neighbour_median_over_dx"] = nn["median"]
