@@ -38,8 +38,9 @@ test: plugin
 study-length: plugin
 	$(VENV)/bin/python -m sphsplat.studies.length --np $(NP)
 
-# The plugin's sph/wcsph against the stock SPH styles on the case 1 scene: atom-steps/s/core,
-# timer breakdown, peak RSS per rank; writes runs/bench/<timestamp>/bench.json and report.md.
+# The plugin's sph/wcsph against the stock SPH styles and LAMMPS RHEO on the case 1 (2D) and case 5
+# (3D) scenes: fluid-steps/s/core, peak RSS per rank, timer breakdown, the spread radius each reaches
+# and its error against the converged reference; runs/bench/<timestamp>/{bench.json,report.md}.
 bench: plugin
 	$(VENV)/bin/python -m sphsplat.studies.bench
 

@@ -11,7 +11,8 @@ from sphsplat.studies import bench
 COARSE = ["resolution.spacing_m=1.0e-4", "domain.half_width_m=4.0e-3"]
 ENTRY_KEYS = {"scene", "style", "np", "atoms", "fluid_atoms", "steps", "dt_s", "atom_steps_per_s_per_core",
               "fluid_atom_steps_per_s_per_core", "peak_rss_mb", "lammps_memory_mb", "timer", "repetitions",
-              "status", "lammps_pair_style", "max_density_variation"}
+              "status", "lammps_pair_style", "max_density_variation", "fluid_steps_per_s_per_core", "spread_radius_m",
+              "wall", "physical_time_s"}
 
 LOG = """LAMMPS (22 Jul 2025 - Update 4)
 Per MPI rank memory allocation (min/avg/max) = 5.43 | 5.491 | 5.52 Mbytes
@@ -59,14 +60,17 @@ def test_parse_log_of_a_run_that_never_looped():
 def test_bench_json_schema_and_consistency(tmp_path, monkeypatch):
     steps = 200
     monkeypatch.chdir(tmp_path)  # a relative --runs-dir, as `make bench` gives
-    assert bench.main(["--steps", str(steps), "--reps", "1", "--np", "1", "--runs-dir", "runs", "--steps-3d", "20"]
-                      + sets(COARSE)) == 0
+    assert bench.main(["--steps", str(steps), "--reps", "1", "--np", "1", "--runs-dir", "runs", "--steps-3d", "20",
+                       "--accuracy-ms", "0.2"] + sets(COARSE)) == 0
     out = tmp_path / "runs" / "bench" / "latest"
     data = json.loads((out / "bench.json").read_text())
     assert (out / "report.md").exists()
     assert data["machine"]["nproc"] >= 1 and data["lammps_version"].startswith("LAMMPS")
+    assert isinstance(data["under_load"], bool) and len(data["load_average_start"]) == 3
+    # the wheel's LAMMPS has the RHEO package: `lmp -h` lists it, and the bench runs it
+    assert data["rheo_available"] == bench.rheo_available() is True
     entries = data["entries"]
-    assert [e["style"] for e in entries] == list(bench.VARIANTS)
+    assert [e["style"] for e in entries] == list(bench.VARIANTS) + [bench.RHEO_VARIANT]
     for e in entries:
         assert ENTRY_KEYS <= set(e), ENTRY_KEYS - set(e)
         assert e["status"] == "ok" and e["np"] == 1 and e["steps"] == steps
@@ -76,44 +80,66 @@ def test_bench_json_schema_and_consistency(tmp_path, monkeypatch):
         assert e["peak_rss_mb"] > e["rss_floor_mb"] > 0
         (rep,) = e["repetitions"]
         assert rep["log_steps"] == steps and rep["log_atoms"] == e["atoms"] and rep["loop_time_s"] > 0
-        # throughput = atoms x steps / loop time / np, with all atoms
+        # the headline: fluid particles x steps / loop time / np; atom-steps count all atoms
+        assert e["fluid_steps_per_s_per_core"] == pytest.approx(e["fluid_atoms"] * steps / rep["loop_time_s"] / e["np"])
         assert e["atom_steps_per_s_per_core"] == pytest.approx(e["atoms"] * steps / rep["loop_time_s"] / e["np"])
-        assert e["fluid_atom_steps_per_s_per_core"] == pytest.approx(
-            e["atom_steps_per_s_per_core"] * e["fluid_atoms"] / e["atoms"])
         assert set(bench.TIMER_SECTIONS) <= set(e["timer"])
         assert all(e["timer"][s]["avg_s"] >= 0 for s in bench.TIMER_SECTIONS)
         assert sum(e["timer"][s]["total_pct"] for s in bench.TIMER_SECTIONS) == pytest.approx(100, abs=1)
         assert (out / rep["run_dir"] / "log.lammps").exists() and (out / rep["run_dir"] / "lammps.out").exists()
     assert not (tmp_path / "lammps.out").exists()  # every file of a run stays in its folder
+    sph, rheo_ = entries[:-1], entries[-1]
     # same particles, time step and steps for every variant; the stock support is the plugin's 2h
-    assert len({(e["atoms"], e["fluid_atoms"], e["dt_s"], e["steps"], e["kernel_support_m"]) for e in entries}) == 1
-    assert {e["lammps_pair_style"] for e in entries} == {"sph/wcsph", "sph/taitwater/morris", "sph/taitwater"}
-    for e in entries:
+    assert len({(e["atoms"], e["fluid_atoms"], e["dt_s"], e["steps"], e["kernel_support_m"]) for e in sph}) == 1
+    assert {e["lammps_pair_style"] for e in sph} == {"sph/wcsph", "sph/taitwater/morris", "sph/taitwater"}
+    # RHEO: the same droplet particles, dt, steps and support (its quintic kernel cut at 2h), its own wall
+    assert (rheo_["fluid_atoms"], rheo_["dt_s"], rheo_["steps"]) == (sph[0]["fluid_atoms"], sph[0]["dt_s"], steps)
+    assert rheo_["kernel_support_m"] == pytest.approx(sph[0]["kernel_support_m"])
+    assert rheo_["lammps_pair_style"] == "rheo" and rheo_["rheo"]["wall_atoms"] == rheo_["atoms"] - rheo_["fluid_atoms"]
+    rdir = out / rheo_["repetitions"][0]["run_dir"]
+    assert "atom_style      rheo" in (rdir / "rheo.lmp").read_text() and (rdir / "rheo.data").exists()
+    for e in sph:
         if e["sph_style"] == "wcsph":
             assert set(e["speedup_vs_stock"]) == set(e["memory_ratio_vs_stock"]) == {"stock-lucy", "stock-av-lucy"}
-            assert all(v > 0 for v in e["speedup_vs_stock"].values())
+            assert set(e["speedup_vs_rheo"]) == {bench.RHEO_VARIANT}
+            assert all(v > 0 for v in (*e["speedup_vs_stock"].values(), *e["speedup_vs_rheo"].values()))
             assert all(v > 0 for v in e["memory_ratio_vs_stock"].values())
             assert isinstance(e["memory_goal_met"], bool)
-    # the 3D case 5 scene at np 1 and 2, with the parallel efficiency per np
+    # 200 steps (0.2 ms) move the droplet by a few um: every code's spread radius is the droplet's
+    # half-width, which checks that RHEO's reduced lengths are scaled back to metres
+    radii = [e["spread_radius_m"] for e in entries]
+    assert max(radii) / min(radii) < 1.02 and 0.8e-3 < radii[0] < 1.1e-3
+    # the 3D case 5 scene: the workflow's run at np 1 and 2 (parallel efficiency), the peers at np 1
     s3 = data["scene_3d"]
-    assert s3["steps"] == 20 and [e["np"] for e in s3["entries"]] == [1, 2]
+    assert [(e["style"], e["np"]) for e in s3["entries"]] == [("wcsph-cubic-noslip", 1), ("wcsph-cubic-noslip", 2),
+                                                            ("wcsph-cubic", 1), ("stock-lucy", 1),
+                                                            (bench.RHEO_VARIANT, 1)]
     for e in s3["entries"]:
-        assert e["status"] == "ok" and e["steps"] == 20 and e["atom_steps_per_s_per_core"] > 0
+        assert e["status"] == "ok" and e["steps"] == 20 and e["fluid_steps_per_s_per_core"] > 0
         assert 4000 < e["fluid_atoms"] < e["atoms"]
+    assert len({e["fluid_atoms"] for e in s3["entries"]}) == 1
     eff = s3["parallel_efficiency"]
     assert eff["1"] == 1.0 and eff["2"] == pytest.approx(
-        s3["entries"][1]["atom_steps_per_s_per_core"] / s3["entries"][0]["atom_steps_per_s_per_core"])
+        s3["entries"][1]["fluid_steps_per_s_per_core"] / s3["entries"][0]["fluid_steps_per_s_per_core"])
+    # error and cost: case 1 to 0.2 ms by each code; with overrides the 4 ms reference does not apply
+    acc = data["accuracy"]
+    assert [e["style"] for e in acc["entries"]] == [bench.DT_FROM, "stock-lucy", bench.RHEO_VARIANT]
+    assert acc["reference_applies"] is False and all(e["error"] is None for e in acc["entries"])
+    for e in acc["entries"]:
+        assert e["status"] == "ok" and e["physical_time_s"] == pytest.approx(2e-4, rel=0.01)
+        assert 0.8e-3 < e["spread_radius_m"] < 1.1e-3
 
 
 @pytest.mark.lammps
 def test_a_watchdog_stop_is_recorded_as_a_failure_not_a_speed(tmp_path):
-    rc = bench.main(["--steps", "200", "--reps", "2", "--runs-dir", str(tmp_path), "--steps-3d", "0"]
+    rc = bench.main(["--steps", "200", "--reps", "2", "--runs-dir", str(tmp_path), "--steps-3d", "0",
+                     "--accuracy-ms", "0"]
                     + sets(COARSE + ["limits.max_density_variation=0.001"]))
     assert rc == EXIT_RUN
     data = json.loads((tmp_path / "bench" / "latest" / "bench.json").read_text())
     for e in data["entries"]:
         assert e["status"] == "failed: density" and "step" in e["diagnosis"]
-        assert e["atom_steps_per_s_per_core"] is None and e["timer"] is None
+        assert e["fluid_steps_per_s_per_core"] is None and e["timer"] is None
         assert len(e["repetitions"]) == 1  # the remaining repetition is skipped
         if e["sph_style"] == "wcsph":
             assert all(v is None for v in e["speedup_vs_stock"].values())

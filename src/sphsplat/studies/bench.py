@@ -1,30 +1,48 @@
-"""Benchmark: the plugin's sph/wcsph against the stock LAMMPS SPH styles on the case 1 scene
-(same particles, steps and time step), in atom-steps per second per core, with the LAMMPS
-timer breakdown and the peak resident memory per rank.
+"""Benchmark: the plugin's sph/wcsph against its peers in the same LAMMPS, the stock SPH styles
+and the RHEO package, on the case 1 scene (2D) and the case 5 scene (3D), in fluid-particle-steps
+per second per core, with the peak memory, the LAMMPS timer breakdown, the spread radius each run
+reaches and, on case 1, the error of that radius against the converged reference.
 
     python -m sphsplat.studies.bench [--np N [N ...]] [--reps 3] [--steps S] [--runs-dir runs]
                                      [--set FIELD=VALUE ...] [--case inputs/case1.yaml]
+                                     [--steps-3d S] [--set-3d FIELD=VALUE ...] [--reps-rheo-3d K]
+                                     [--accuracy-ms T] [--no-rheo]
 
 writes runs/bench/<timestamp>/ (and latest) with bench.json and report.md; each repetition
-runs in its own folder below it (<variant>/np<N>/rep<k>/, deck and log kept).
+runs in its own folder below it ({2d,3d,accuracy}/<variant>/np<N>/rep<k>/, deck and log kept).
 
 How it measures:
 
-- Variants: ``wcsph-cubic`` (the plugin with its defaults: cubic B-spline, h = 1.3 dx, support
-  2h), ``wcsph-lucy`` (the plugin with the Lucy kernel), ``stock-lucy`` (sph/taitwater/morris)
-  and ``stock-av-lucy`` (sph/taitwater, Monaghan viscosity). All run on a free-slip wall, the
-  only wall the stock styles have, so the pair sets are the same; the stock Lucy support is
-  ``sph.kernel_support_over_h`` = 2.0 times the same h, the plugin's 2h, so every variant has
-  the same neighbours.
-- The same dt for all: the plugin's auto dt (``physics.derive``), passed as ``time.dt_s``
-  (with ``time.force_dt`` only for a variant whose own limit is lower), and a fixed number of
-  steps through ``time.end_s = steps dt``. Dumps are written only at the first and last step,
-  so the timing is of the dynamics, not of the dump cadence. No postprocessing.
-- Throughput = atoms x steps / loop time / np, from LAMMPS's "Loop time of ..." line; all atoms
-  (fluid and substrate) count, and the fluid-only figure is reported beside it. The median
-  over the repetitions is the result; the timer breakdown is the median repetition's.
+- Headline: fluid-steps/s/core = droplet (fluid) particles x steps / loop time / np, from
+  LAMMPS's "Loop time of ..." line. Wall particles are not counted (in the 3D scene 15,842 of
+  20,038 atoms are wall): they are the price of a code's boundary, not flow. atom-steps/s/core
+  (all atoms) is reported beside it. The median over the repetitions is the result; the timer
+  breakdown is the median repetition's.
+- 2D variants, on the case 1 scene: ``wcsph-cubic`` (the plugin with its defaults: cubic
+  B-spline, h = 1.3 dx, support 2h), ``wcsph-lucy`` (the plugin with the Lucy kernel),
+  ``stock-lucy`` (sph/taitwater/morris), ``stock-av-lucy`` (sph/taitwater, Monaghan viscosity)
+  and ``rheo-quintic`` (LAMMPS RHEO, sphsplat.studies.rheo). The plugin and the stock styles run
+  on a free-slip wall, the only wall the stock styles have, so their pair sets are the same; the
+  stock Lucy support is ``sph.kernel_support_over_h`` = 2.0 times the same h, RHEO's quintic
+  kernel is cut at the same 2h, so every variant has the same neighbours. RHEO has its own wall
+  (solid RHEO particles) and runs in reduced units (SI loses its particles, see rheo.py).
+- 3D, on the case 5 scene: the case as the workflow runs it (plugin, no-slip wall, fix balance)
+  at np 1 and 2 for the parallel efficiency, and at np 1 the peers on the same droplet: the
+  plugin and the stock style on the free-slip wall, RHEO on its own (``--reps-rheo-3d``
+  repetitions, 1 by default: RHEO takes minutes there).
+- The same dt for all variants of a scene: the plugin's auto dt (``physics.derive``), passed as
+  ``time.dt_s`` (with ``time.force_dt`` only for a variant whose own limit is lower), and a fixed
+  number of steps through ``time.end_s = steps dt``: the same physical time. Dumps are written
+  only at the first and last step, so the timing is of the dynamics. No postprocessing.
+- Error and cost (``--accuracy-ms``, 4 ms by default): each code runs case 1 once to 4 ms on the
+  best wall it has (the plugin: the workflow's no-slip wall; stock: free slip; RHEO: its
+  reconstructed no-slip wall); its spread radius is set against the converged r(4 ms) of
+  ``make study-error`` (REFERENCE_R4MS), beside its fluid-steps/s/core.
+- Spread radius of a run: the largest connected piece of droplet particles in final.lammpstrj,
+  its particles' largest horizontal distance from the impact axis (postproc.metrics).
 - Repetitions run interleaved (every variant's rep 1, then every variant's rep 2, ...), so a
-  slow drift of the machine hits every variant alike.
+  slow drift of the machine hits every variant alike. The load average at the start and the end
+  is recorded; above 0.5 per core the report and the output say the run was under load.
 - Peak RSS per rank: ``ru_maxrss`` of ``RUSAGE_CHILDREN`` inside a small wrapper process per
   repetition, which runs ``mpirun <LAMMPS binary>``. The venv's ``lmp`` is a Python launcher
   that runs the binary as its child; the bench gives the wrapper the environment the launcher
@@ -52,10 +70,13 @@ import time
 from datetime import datetime
 from pathlib import Path
 
+import numpy as np
+
 from .. import config, physics, runner
 from ..render import sph_pair
 from ..resources import shipped_case
 from ..workflow import EXIT_INPUT, EXIT_RUN, plugin_library
+from . import rheo
 from .common import markdown_table, study_dir, write_json
 
 #: Overrides every variant shares: the stock styles' only wall, and a stock Lucy support of 2h.
@@ -82,6 +103,23 @@ TIMER_SECTIONS = ("Pair", "Neigh", "Comm", "Output", "Modify", "Other")
 SCENE_3D = shipped_case("case5")
 STEPS_3D = 3000
 NP_3D = (1, 2)
+
+#: The 3D peers, at np 1 on the same droplet particles (free-slip wall, the stock styles' only one)
+PEERS_3D = ("wcsph-cubic", "stock-lucy")
+#: LAMMPS RHEO (its own package in the same LAMMPS): the same droplet particles (sphsplat.studies.rheo)
+RHEO_VARIANT = "rheo-quintic"
+#: RHEO on the 3D scene runs 40x slower than the plugin (minutes per run): one repetition by default
+REPS_RHEO_3D = 1
+#: a load average above this many times the core count marks the bench as run under load
+LOAD_WARN = 0.5
+#: The error-and-cost runs: case 1 to 4 ms, against its converged spread radius.
+ACCURACY_T_S = 0.004
+#: case 1's spread radius at 4 ms, converged: the finest level (12.5 um) of `make study-error`'s
+#: plugin-cubic/dt1 ladder 100 / 50 / 25 / 12.5 um = 1.786 / 1.761 / 1.751 / 1.742 mm, with Roache's
+#: GCI for an unreliable order (3 |finest - next|) as the uncertainty (README, "Error against run time").
+REFERENCE_R4MS = {"time_s": 0.004, "value_m": 1.742e-3, "uncertainty_m": 0.025e-3,
+                  "source": "make study-error: case 1 r(4 ms) at 100/50/25/12.5 um, plugin cubic, no-slip; "
+                            "the finest level, +- 3 |finest - next| (Roache's GCI)"}
 
 LOOP_RE = re.compile(r"^Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms", re.M)
 CPU_RE = re.compile(r"^(\S+)% CPU use with (\d+) MPI tasks x (\d+) OpenMP threads", re.M)
@@ -141,13 +179,13 @@ def parse_log(text: str) -> dict:
 # one repetition: a wrapper process per run, so RUSAGE_CHILDREN is this run's LAMMPS alone
 # ---------------------------------------------------------------------------------------------
 
-def binary_command(np_: int) -> tuple[list[str], dict]:
+def binary_command(np_: int, deck: str = runner.FILES["deck"]) -> tuple[list[str], dict]:
     """``runner.lammps_command`` with the venv's Python launcher replaced by the LAMMPS binary it
     starts, and the environment the launcher gives that binary (LD_LIBRARY_PATH with the wheel's
     MPI, LAMMPS_PLUGIN_PATH), which importing the launcher module sets up."""
     import lammps.executable as launcher
 
-    cmd = runner.lammps_command(np_)
+    cmd = runner.lammps_command(np_, deck)
     lmp = shutil.which("lmp", path=str(runner.venv_bin()))
     if lmp not in cmd:
         raise RuntimeError(f"no venv lmp launcher in the LAMMPS command {cmd}")
@@ -174,7 +212,7 @@ print(json.dumps({"returncode": rc, "maxrss_kb": resource.getrusage(resource.RUS
 """
 
 
-def flow_facts(run_dir: Path) -> dict:
+def flow_facts(run_dir: Path, rho0: float | None = None) -> dict:
     """Largest density variation and lost particles of a run, from its thermo rows: whether the
     variants were timed on comparable flows (not part of the timing)."""
     from ..postproc.analyze import log_metrics
@@ -183,19 +221,49 @@ def flow_facts(run_dir: Path) -> dict:
     log = run_dir / runner.FILES["log"]
     if not log.exists():
         return {"max_density_variation": None, "lost_particles": None}
-    rho0 = json.loads((run_dir / "case.json").read_text())["rho0_kg_m3"]
+    if rho0 is None:
+        rho0 = json.loads((run_dir / "case.json").read_text())["rho0_kg_m3"]
     m = log_metrics(read_thermo(log), rho0)
     return {"max_density_variation": m["max_density_variation"], "lost_particles": m["lost_particles"]}
+
+
+def final_spread_radius(run_dir: Path, rheo_run: dict | None = None) -> float | None:
+    """The spread radius of the run's final state (final.lammpstrj, m): the largest connected piece
+    of droplet particles (link 1.5 spacings), its particle centres' largest horizontal distance
+    from the impact axis (postproc.metrics, as metrics.json's spread radius).  None without it."""
+    from ..postproc import metrics as pm
+    from ..postproc.dumps import DumpTrajectory
+
+    final = run_dir / "final.lammpstrj"
+    if not final.exists():
+        return None
+    case = json.loads((run_dir / "case.json").read_text())
+    with DumpTrajectory(final, case["dt_s"]) as traj:
+        if not traj.n_frames:
+            return None
+        f = traj.read(-1)
+    if rheo_run:  # reduced units: lengths in dx; RHEO type 1 is the droplet
+        pos, fluid = f.pos * rheo_run["units"]["L"], f.types == 1
+    else:
+        pos, fluid = f.pos, f.types != case["types"]["substrate"]
+    pos = pos[fluid]
+    if not len(pos) or not np.isfinite(pos).all():
+        return None
+    dim = case["dimension"]
+    pieces = pm.find_pieces(pos[:, :dim], pm.LINK_FACTOR * case["spacing_m"])
+    axes = [0] if dim == 2 else [0, 1]
+    return pm.spread_radius(pos[pieces.largest], case["droplet"]["center_m"], axes)
 
 
 def _mb(kb: int | None) -> float | None:
     return None if kb is None else kb / 1024.0
 
 
-def run_repetition(run_dir: Path, np_: int, steps: int) -> dict:
-    """Run one prepared folder through the wrapper; its timing, memory and how it ended."""
+def run_repetition(run_dir: Path, np_: int, steps: int, rheo_run: dict | None = None) -> dict:
+    """Run one prepared folder through the wrapper; its timing, memory, how it ended and the spread
+    radius it reached.  ``rheo_run``: what :func:`.rheo.write_rheo_run` wrote (run rheo.lmp)."""
     run_dir = run_dir.resolve()
-    cmd, env = binary_command(np_)
+    cmd, env = binary_command(np_, rheo.DECK if rheo_run else runner.FILES["deck"])
     t0 = time.perf_counter()
     proc = subprocess.run([sys.executable, "-S", "-c", WRAPPER, str(run_dir), str(run_dir / runner.FILES["screen"]),
                            *cmd], env=env, capture_output=True, text=True)
@@ -210,6 +278,8 @@ def run_repetition(run_dir: Path, np_: int, steps: int) -> dict:
            "peak_rss_mb": _mb(child["maxrss_kb"]), "rss_floor_mb": _mb(child["floor_kb"]),
            **runner.read_ending(run_dir, child["returncode"]),
            **parse_log(log.read_text(errors="replace") if log.exists() else "")}
+    rep["fluid_atoms"] = (rheo_run["fluid_atoms"] if rheo_run else
+                          json.loads((run_dir / "case.json").read_text())["scene"]["droplet_particles"])
     if rep["status"] == "ok" and rep["log_steps"] != steps:
         rep.update(status="failed: steps", diagnosis=f"ran {rep['log_steps']} steps, {steps} were asked for")
     if rep["status"] == "ok" and (rep["loop_time_s"] is None or rep["log_atoms"] is None):
@@ -217,9 +287,11 @@ def run_repetition(run_dir: Path, np_: int, steps: int) -> dict:
     if rep["peak_rss_mb"] is not None and rep["peak_rss_mb"] <= (rep["rss_floor_mb"] or 0):
         print(f"bench: warning: the peak RSS in {run_dir} is not above the wrapper's own "
               f"({rep['rss_floor_mb']:.1f} MB): it may be the wrapper's, not LAMMPS's", file=sys.stderr)
-    rep.update(flow_facts(run_dir))
+    rep.update(flow_facts(run_dir, 1.0 if rheo_run else None))
+    rep["spread_radius_m"] = final_spread_radius(run_dir, rheo_run)
     if rep["status"] == "ok":
         rep["atom_steps_per_s_per_core"] = rep["log_atoms"] * steps / rep["loop_time_s"] / np_
+        rep["fluid_steps_per_s_per_core"] = rep["fluid_atoms"] * steps / rep["loop_time_s"] / np_
     (run_dir / "bench_rep.json").write_text(json.dumps(rep, indent=2))
     return rep
 
@@ -271,8 +343,21 @@ def parallel_efficiency(entries: list[dict]) -> dict | None:
     base = next((e for e in entries if e["np"] == 1 and e["status"] == "ok"), None)
     if base is None:
         return None
-    return {str(e["np"]): (e["atom_steps_per_s_per_core"] / base["atom_steps_per_s_per_core"]
+    return {str(e["np"]): (e["fluid_steps_per_s_per_core"] / base["fluid_steps_per_s_per_core"]
                            if e["status"] == "ok" else None) for e in entries}
+
+
+def load_accuracy(case_file: str, user: list[str], t_s: float) -> dict[str, tuple[dict, dict]]:
+    """The error-and-cost runs of case 1 to t_s: the plugin as the workflow runs it (no-slip, its
+    dt), the stock style on free slip at the same dt, RHEO on the plugin's droplet particles."""
+    end = [f"time.end_s={t_s:.16e}", f"time.output_every_s={t_s:.16e}"]
+    plugin = config.load(case_file, user + end)
+    plugin["name"] = "bench-accuracy-plugin"
+    pd = physics.derive(plugin)
+    dt = pd["dt_s"]
+    steps = int(round(t_s / dt))
+    stock_case, stock_d = load_variant(case_file, "stock-lucy", user, dt, steps)
+    return {DT_FROM: (plugin, pd), "stock-lucy": (stock_case, stock_d), RHEO_VARIANT: (plugin, pd)}
 
 
 def _sha256(path: Path) -> str:
@@ -295,24 +380,35 @@ def machine_info() -> dict:
 # ---------------------------------------------------------------------------------------------
 
 def summarize(variant: str, case: dict, derived: dict, scene: str, fluid: int, np_: int, steps: int,
-              reps: list[dict], reps_asked: int) -> dict:
-    """One bench.json entry: median throughput over the ok repetitions, or the failure."""
+              reps: list[dict], reps_asked: int, rheo_run: dict | None = None) -> dict:
+    """One bench.json entry: median throughput over the ok repetitions, or the failure.
+    The headline is fluid_steps_per_s_per_core (droplet particles x steps / loop time / np)."""
     ok = [r for r in reps if r["status"] == "ok"]
     failed = [r for r in reps if r["status"] != "ok"]
-    style, _, _ = sph_pair(case, derived)
     plugin = case["sph"]["style"] == "wcsph"
+    if rheo_run:
+        style, sph_style, kernel, support = "rheo", "rheo", "quintic", rheo_run["kernel_cut_m"]
+    else:
+        style, _, _ = sph_pair(case, derived)
+        sph_style = case["sph"]["style"]
+        kernel = case["sph"]["kernel"] if plugin else "lucy"  # the stock styles have only Lucy
+        support = 2.0 * derived["smoothing_length_m"] if plugin else derived["kernel_support_m"]
     entry = {
-        "scene": scene, "style": variant, "sph_style": case["sph"]["style"],
-        "kernel": case["sph"]["kernel"] if plugin else "lucy",  # the stock styles have only Lucy
-        "lammps_pair_style": style, "np": np_,
+        "scene": scene, "style": variant, "sph_style": sph_style, "kernel": kernel,
+        "lammps_pair_style": style, "np": np_, "wall": ("RHEO solid particles (no-slip, reconstructed)" if rheo_run
+                                                       else f"{case['wall']['slip']}"),
         "atoms": None, "fluid_atoms": fluid, "steps": steps, "dt_s": derived["dt_s"],
+        "physical_time_s": steps * derived["dt_s"],
         "dt_source": derived["dt_source"], "smoothing_length_m": derived["smoothing_length_m"],
-        "kernel_support_m": 2.0 * derived["smoothing_length_m"] if plugin else derived["kernel_support_m"],
+        "kernel_support_m": support,
         "status": "ok" if not failed and len(ok) == reps_asked else (failed[0]["status"] if failed else "incomplete"),
         "diagnosis": failed[0]["diagnosis"] if failed else "",
+        "fluid_steps_per_s_per_core": None, "fluid_steps_per_s_per_core_min": None,
+        "fluid_steps_per_s_per_core_max": None,
         "atom_steps_per_s_per_core": None, "fluid_atom_steps_per_s_per_core": None,
         "atom_steps_per_s_per_core_min": None, "atom_steps_per_s_per_core_max": None,
         "loop_time_s": None, "timer": None, "cpu_use_pct": None, "neighbor_list_builds": None,
+        "spread_radius_m": None,
         "peak_rss_mb": max((r["peak_rss_mb"] for r in reps if r["peak_rss_mb"]), default=None),
         "max_density_variation": max((r["max_density_variation"] for r in reps
                                       if r["max_density_variation"] is not None), default=None),
@@ -320,32 +416,40 @@ def summarize(variant: str, case: dict, derived: dict, scene: str, fluid: int, n
         "lammps_memory_mb": max((r["lammps_memory_mb"] for r in reps if r["lammps_memory_mb"]), default=None),
         "repetitions": reps,
     }
+    if rheo_run:
+        entry["rheo"] = {k: v for k, v in rheo_run.items()}
     if entry["status"] == "ok":
-        speeds = sorted(r["atom_steps_per_s_per_core"] for r in ok)
-        median_rep = min(ok, key=lambda r: abs(r["atom_steps_per_s_per_core"] - speeds[(len(speeds) - 1) // 2]))
+        speeds = sorted(r["fluid_steps_per_s_per_core"] for r in ok)
+        median_rep = min(ok, key=lambda r: abs(r["fluid_steps_per_s_per_core"] - speeds[(len(speeds) - 1) // 2]))
         med = statistics.median(speeds)
-        entry.update(atoms=median_rep["log_atoms"], atom_steps_per_s_per_core=med,
-                     fluid_atom_steps_per_s_per_core=med * fluid / median_rep["log_atoms"],
-                     atom_steps_per_s_per_core_min=speeds[0], atom_steps_per_s_per_core_max=speeds[-1],
+        atom_speeds = sorted(r["atom_steps_per_s_per_core"] for r in ok)
+        entry.update(atoms=median_rep["log_atoms"], fluid_steps_per_s_per_core=med,
+                     fluid_steps_per_s_per_core_min=speeds[0], fluid_steps_per_s_per_core_max=speeds[-1],
+                     atom_steps_per_s_per_core=statistics.median(atom_speeds),
+                     fluid_atom_steps_per_s_per_core=med,
+                     atom_steps_per_s_per_core_min=atom_speeds[0], atom_steps_per_s_per_core_max=atom_speeds[-1],
                      loop_time_s=median_rep["loop_time_s"], timer=median_rep["timer"],
                      cpu_use_pct=median_rep["cpu_use_pct"], neighbor_list_builds=median_rep["neighbor_list_builds"],
-                     median_rep=median_rep["rep"])
+                     spread_radius_m=median_rep.get("spread_radius_m"), median_rep=median_rep["rep"])
     elif reps and reps[0]["log_atoms"]:
         entry["atoms"] = reps[0]["log_atoms"]
     return entry
 
 
 def compare_to_stock(entries: list[dict]) -> None:
-    """Add speedup_vs_stock and memory_ratio_vs_stock (per stock style, same np) to the plugin
-    entries; None where either side failed (an early stop says nothing of speed or peak memory)."""
+    """Add speedup_vs_stock, speedup_vs_rheo (fluid-steps/s/core, per peer, same np) and
+    memory_ratio_vs_stock to the plugin entries; None where either side failed (an early stop
+    says nothing of speed or peak memory)."""
     def ratio(a: dict, b: dict, key: str) -> float | None:
         return a[key] / b[key] if a["status"] == b["status"] == "ok" and a[key] and b[key] else None
 
     for e in entries:
         if e["sph_style"] != "wcsph":
             continue
-        stock = [s for s in entries if s["sph_style"] != "wcsph" and s["np"] == e["np"]]
-        e["speedup_vs_stock"] = {s["style"]: ratio(e, s, "atom_steps_per_s_per_core") for s in stock}
+        stock = [s for s in entries if s["sph_style"] not in ("wcsph", "rheo") and s["np"] == e["np"]]
+        rheo_ = [s for s in entries if s["sph_style"] == "rheo" and s["np"] == e["np"]]
+        e["speedup_vs_stock"] = {s["style"]: ratio(e, s, "fluid_steps_per_s_per_core") for s in stock}
+        e["speedup_vs_rheo"] = {s["style"]: ratio(e, s, "fluid_steps_per_s_per_core") for s in rheo_}
         e["memory_ratio_vs_stock"] = {s["style"]: ratio(e, s, "peak_rss_mb") for s in stock}
         ratios = [r for r in e["memory_ratio_vs_stock"].values() if r is not None]
         e["memory_goal_met"] = bool(ratios) and max(ratios) <= MEMORY_GOAL_RATIO
@@ -370,71 +474,113 @@ def _data_share_note(entries: list[dict]) -> list[str]:
             "more.", ""]
 
 
+def _fmt_rate(v: float | None) -> str | None:
+    return None if v is None else f"{v:.3g}"
+
+
+def _mm(v: float | None) -> str | None:
+    return None if v is None else f"{v * 1e3:.3f}"
+
+
+def cost_rows(entries: list[dict], base: dict | None) -> list[list]:
+    rows = []
+    for e in entries:
+        rel = (e["fluid_steps_per_s_per_core"] / base["fluid_steps_per_s_per_core"]
+               if base and e["fluid_steps_per_s_per_core"] and base["fluid_steps_per_s_per_core"] else None)
+        rows.append([e["style"], e["lammps_pair_style"], e["wall"], e["np"], _fmt_rate(e["fluid_steps_per_s_per_core"]),
+                     None if e["fluid_steps_per_s_per_core"] is None else
+                     f"{e['fluid_steps_per_s_per_core_min']:.3g}-{e['fluid_steps_per_s_per_core_max']:.3g}",
+                     None if rel is None else f"{rel:.3f}", e["peak_rss_mb"], e["fluid_atoms"], e["atoms"],
+                     _fmt_rate(e["atom_steps_per_s_per_core"]), e["loop_time_s"], _mm(e["spread_radius_m"]),
+                     e["max_density_variation"], e["status"]])
+    return rows
+
+
+COST_HEADER = ["variant", "LAMMPS pair style", "wall", "np", "fluid-steps/s/core (median)", "range over reps",
+               "over the plugin (cubic)", "peak RSS/rank (MB)", "fluid particles", "atoms", "atom-steps/s/core",
+               "loop time (s)", "spread radius at the end (mm)", "max density variation", "status"]
+
+
+def under_load(bench: dict) -> bool:
+    n = bench["machine"]["nproc"] or 1
+    return max(bench["load_average_start"][0], bench["load_average_end"][0]) > LOAD_WARN * n
+
+
 def write_report(path: Path, bench: dict) -> None:
     entries = bench["entries"]
     s = bench["settings"]
-    main_rows = [[e["style"], e["lammps_pair_style"], e["np"], e["atoms"], e["fluid_atoms"], e["steps"],
-                  e["atom_steps_per_s_per_core"],
-                  None if e["atom_steps_per_s_per_core"] is None
-                  else f"{e['atom_steps_per_s_per_core_min']:.3g}-{e['atom_steps_per_s_per_core_max']:.3g}",
-                  e["fluid_atom_steps_per_s_per_core"], e["loop_time_s"], e["peak_rss_mb"], e["lammps_memory_mb"],
-                  e["max_density_variation"], e["status"]] for e in entries]
-    timer_rows = [[e["style"], e["np"]] + [_pct(e, sec) for sec in TIMER_SECTIONS]
+    base = next((e for e in entries if e["style"] == DT_FROM and e["np"] == min(s["np"])), None)
+    timer_rows = [[e["scene"].split()[0], e["style"], e["np"]] + [_pct(e, sec) for sec in TIMER_SECTIONS]
                   + [(e["timer"] or {}).get("Pair", {}).get("avg_s"), e["neighbor_list_builds"], e["cpu_use_pct"]]
-                  for e in entries]
+                  for e in entries + ((bench.get("scene_3d") or {}).get("entries") or [])]
     cmp_rows = []
-    for e in entries:
-        for stock, sp in (e.get("speedup_vs_stock") or {}).items():
-            ratio = e["memory_ratio_vs_stock"][stock]
-            cmp_rows.append([e["style"], stock, e["np"], None if sp is None else f"{sp:.3f}",
-                             None if ratio is None else f"{ratio:.3f}",
-                             None if ratio is None else ("yes" if ratio <= MEMORY_GOAL_RATIO else "no")])
+    for e in entries + ((bench.get("scene_3d") or {}).get("entries") or []):
+        for peer, sp in list((e.get("speedup_vs_stock") or {}).items()) + list((e.get("speedup_vs_rheo") or {}).items()):
+            ratio = (e.get("memory_ratio_vs_stock") or {}).get(peer)
+            cmp_rows.append([e["scene"].split()[0], e["style"], peer, e["np"], None if sp is None else f"{sp:.3f}",
+                             None if ratio is None else f"{ratio:.3f}"])
     m = bench["machine"]
+    load = (f"Load average (1/5/15 min) {'/'.join(f'{x:.2f}' for x in bench['load_average_start'])} at the start, "
+            f"{'/'.join(f'{x:.2f}' for x in bench['load_average_end'])} at the end, on {m['nproc']} cores")
     lines = [
-        "# Benchmark: sph/wcsph (plugin) against the stock SPH styles", "",
-        f"Scene: {bench['scene']} ({s['case_file']}), wall.slip = free, overrides: "
-        f"{', '.join(s['overrides']) or 'none'}. {s['steps']} steps of dt = {s['dt_s']:.4g} s "
-        f"(the plugin's auto dt, {s['dt_binding']}-limited) for every variant; median of {s['reps']} "
-        f"repetition(s), run interleaved. Dumps only at the first and last step; no postprocessing.", "",
-        "Kernel support: the plugin's kernels (cubic, Lucy) reach 2h; the stock Lucy kernel reaches "
-        f"sph.kernel_support_over_h x h = {s['kernel_support_over_h']} h; h = "
-        f"{s['smoothing_length_over_spacing']} dx for all, so all have the same support radius and neighbours.", "",
-        "Throughput = atoms x steps / loop time / np (LAMMPS's 'Loop time' line); `atom-steps/s/core` counts "
-        "all atoms (fluid and the fixed substrate particles, which are in the neighbour lists), the fluid "
-        "column only the droplet's.", "",
-        markdown_table(["variant", "LAMMPS pair style", "np", "atoms", "fluid atoms", "steps",
-                        "atom-steps/s/core (median)", "range over reps", "fluid atom-steps/s/core",
-                        "loop time (s)", "peak RSS/rank (MB)", "LAMMPS mem/rank (MB)", "max density variation",
-                        "status"], main_rows), "",
-        "## Plugin against stock", "",
-        f"Speedup = plugin atom-steps/s/core over the stock style's (> 1: the plugin is faster). Memory ratio = "
-        f"peak RSS per rank, plugin over stock; goal <= {MEMORY_GOAL_RATIO:.2f}.", "",
-        markdown_table(["plugin", "stock", "np", "speedup", "memory ratio", "memory goal met"], cmp_rows), "",
+        "# Benchmark: the plugin's sph/wcsph against the stock SPH styles and LAMMPS RHEO", "",
+        ("**Run under load**: " if under_load(bench) else "") + load + ".", "",
+        "Headline: fluid-steps/s/core = droplet (fluid) particles x steps / loop time / np, from LAMMPS's "
+        "'Loop time' line. Wall particles are not counted: they are work each code spends on its boundary, "
+        "not the flow. atom-steps/s/core (all atoms) is given beside it.", "",
+        f"## 2D: {bench['scene']}", "",
+        f"{s['case_file']}, overrides: {', '.join(s['overrides']) or 'none'}. {s['steps']} steps of dt = "
+        f"{s['dt_s']:.4g} s ({s['steps'] * s['dt_s'] * 1e3:.3g} ms; the plugin's auto dt, {s['dt_binding']}-limited) "
+        f"for every variant, the same droplet particles; median of {s['reps']} repetition(s), run interleaved. "
+        "The plugin and the stock styles run on the free-slip wall (the only one the stock styles have: dense "
+        "Mie wall particles); RHEO on its own wall, solid RHEO particles. Kernel support 2h = "
+        f"{2 * s['smoothing_length_over_spacing']:.3g} dx for all (the stock Lucy support "
+        f"{s['kernel_support_over_h']} h, RHEO's quintic cut at 2h): the same neighbours.", "",
+        markdown_table(COST_HEADER, cost_rows(entries, base)), "",
+    ]
+    if bench.get("rheo_note"):
+        lines += [bench["rheo_note"], ""]
+    s3 = bench.get("scene_3d")
+    if s3:
+        b3 = next((e for e in s3["entries"] if e["style"] == DT_FROM and e["np"] == 1), None)
+        lines += [f"## 3D: {s3['case_file']}", "",
+                  f"{s3['steps']} steps of dt = {s3['dt_s']:.4g} s ({s3['steps'] * s3['dt_s'] * 1e3:.3g} ms, impact "
+                  "and spreading). `wcsph-cubic-noslip` is the case as the workflow runs it (no-slip wall, "
+                  "fix balance) at np 1 and 2; the peers run at np 1 on the same droplet particles, the plugin "
+                  "and the stock style on the free-slip wall, RHEO on its own. Parallel efficiency = "
+                  f"{s3['parallel_efficiency_definition']}: {s3['parallel_efficiency']}.", "",
+                  markdown_table(COST_HEADER, cost_rows(s3["entries"], b3)), ""]
+    acc = bench.get("accuracy")
+    if acc:
+        ref = acc["reference"]
+        rows = [[a["style"], a["wall"], a["np"], a["steps"], _fmt_rate(a["fluid_steps_per_s_per_core"]),
+                 a["loop_time_s"], _mm(a["spread_radius_m"]),
+                 None if a.get("error") is None else f"{100 * a['error']:.2f}%", a["status"]] for a in acc["entries"]]
+        lines += [f"## Error and cost: case 1 to {acc['time_s'] * 1e3:g} ms", "",
+                  f"Each code runs paper case 1 (2D, {acc['spacing_m'] * 1e6:g} um, its dt) to "
+                  f"{acc['time_s'] * 1e3:g} ms once, on the best wall it has (the plugin: the workflow's no-slip "
+                  "wall; the stock styles: free slip; RHEO: its reconstructed no-slip solid particles). Error = "
+                  f"|r - r_ref| / r_ref against the converged spread radius r_ref = {ref['value_m'] * 1e3:.3f} "
+                  f"+- {ref['uncertainty_m'] * 1e3:.3f} mm ({ref['source']}).", "",
+                  markdown_table(["variant", "wall", "np", "steps", "fluid-steps/s/core", "loop time (s)",
+                                  "spread radius (mm)", "error", "status"], rows), ""]
+    lines += [
+        "## Plugin against its peers (fluid-steps/s/core ratio; memory: peak RSS ratio)", "",
+        markdown_table(["scene", "plugin", "peer", "np", "speedup", "memory ratio"], cmp_rows), "",
         "## LAMMPS timer breakdown (median repetition, % of the loop time)", "",
-        markdown_table(["variant", "np"] + [f"{sec} %" for sec in TIMER_SECTIONS]
+        markdown_table(["scene", "variant", "np"] + [f"{sec} %" for sec in TIMER_SECTIONS]
                        + ["Pair avg (s)", "neighbour list builds", "CPU use %"], timer_rows), "",
         "Peak RSS: ru_maxrss of the LAMMPS binary (the largest rank) per repetition, the maximum over the "
         "repetitions; it includes the code and shared libraries (liblammps, MPI), which is most of it. "
-        "LAMMPS mem: LAMMPS's own 'Per MPI rank memory allocation' (max rank; its data structures only).", "",
+        "Spread radius: the largest connected piece of droplet particles in the final state, its particles' "
+        "largest distance from the impact axis (as metrics.json's).", "",
         *_data_share_note(entries),
-        f"Machine: {m['nproc']} cores, {m['cpu_model']}; {bench['lammps_version']}; load average "
-        f"(1/5/15 min) {'/'.join(f'{x:.2f}' for x in bench['load_average_start'])} at the start, "
-        f"{'/'.join(f'{x:.2f}' for x in bench['load_average_end'])} at the end.",
+        f"Machine: {m['nproc']} cores, {m['cpu_model']}; {bench['lammps_version']}.",
     ]
-    s3 = bench.get("scene_3d")
-    if s3:
-        rows3 = [[e["np"], e["atoms"], e["fluid_atoms"], e["steps"], e["atom_steps_per_s_per_core"],
-                  e["loop_time_s"], (s3["parallel_efficiency"] or {}).get(str(e["np"])), e["peak_rss_mb"],
-                  e["status"]] for e in s3["entries"]]
-        lines += ["", "## 3D: paper case 5 scene, parallel efficiency", "",
-                  f"{s3['case_file']} as the workflow runs it (sph/wcsph cubic, no-slip wall, fix balance), "
-                  f"{s3['steps']} steps of dt = {s3['dt_s']:.4g} s from the start (impact and spreading). "
-                  f"Parallel efficiency = {s3['parallel_efficiency_definition']}.", "",
-                  markdown_table(["np", "atoms", "fluid atoms", "steps", "atom-steps/s/core (median)",
-                                  "loop time (s)", "parallel efficiency", "peak RSS/rank (MB)", "status"], rows3)]
-    failed = [e for e in entries + ((s3 or {}).get("entries") or []) if e["status"] != "ok"]
+    failed = [e for e in entries + ((s3 or {}).get("entries") or []) + ((acc or {}).get("entries") or [])
+              if e["status"] != "ok"]
     if failed:
-        lines += ["", "## Failed variants", ""]
+        lines += ["", "## Failed runs", ""]
         lines += [f"- {e['style']} (np {e['np']}): {e['status']}: {e['diagnosis']}" for e in failed]
     path.write_text("\n".join(lines) + "\n")
 
@@ -447,101 +593,173 @@ def _positive_int(text: str) -> int:
     return int(text)
 
 
+def rheo_available() -> bool:
+    """Whether this LAMMPS has the RHEO package (``lmp -h`` lists the installed packages)."""
+    lmp = shutil.which("lmp", path=str(runner.venv_bin())) or "lmp"
+    try:
+        out = subprocess.run([lmp, "-h"], capture_output=True, text=True, timeout=60).stdout
+    except (OSError, subprocess.TimeoutExpired):
+        return False
+    block = out.split("Installed packages:", 1)[-1].split("List of individual style options", 1)[0]
+    return "RHEO" in block.split()
+
+
+class Job:
+    """One variant at one np: its prepared folders (one per repetition) and what it runs."""
+
+    def __init__(self, variant: str, scene: str, case_file: str, case: dict, derived: dict, np_: int, steps: int,
+                 rheo_: bool = False):
+        self.variant, self.scene, self.case_file, self.case, self.derived = variant, scene, case_file, case, derived
+        self.np, self.steps, self.rheo = np_, steps, rheo_
+        self.folders: list[Path] = []
+        self.rheo_runs: list[dict | None] = []
+        self.fluid = None
+        self.reps: list[dict] = []
+
+    def prepare(self, root: Path, reps: int) -> None:
+        for k in range(1, reps + 1):
+            d = root / self.variant / f"np{self.np}" / f"rep{k}"
+            d.mkdir(parents=True)
+            res = runner.prepare(self.case, self.case_file, d, plugin_library(self.case))
+            rr = rheo.write_rheo_run(d, res, self.steps, self.derived["dt_s"],
+                                     {"kernel_support_m": 2.0 * self.derived["smoothing_length_m"]}) if self.rheo else None
+            self.fluid = rr["fluid_atoms"] if rr else res["scene"]["droplet_particles"]
+            self.folders.append(d)
+            self.rheo_runs.append(rr)
+
+    def run(self, k: int, out: Path) -> None:
+        if k >= len(self.folders) or any(r["status"] != "ok" for r in self.reps):
+            return  # a failed variant fails again: skip its remaining repetitions
+        rep = run_repetition(self.folders[k], self.np, self.steps, self.rheo_runs[k])
+        rep.update(rep=k + 1, run_dir=str(self.folders[k].relative_to(out)))
+        self.reps.append(rep)
+        speed = rep.get("fluid_steps_per_s_per_core")
+        print(f"rep {k + 1} {self.scene.split()[0]:6s} {self.variant:20s} np {self.np}: "
+              + (f"{speed:.4g} fluid-steps/s/core, loop {rep['loop_time_s']:.3g} s, peak RSS "
+                 f"{rep['peak_rss_mb']:.1f} MB" if speed else f"{rep['status']} ({rep['diagnosis']})"), flush=True)
+
+    def summary(self) -> dict:
+        return summarize(self.variant, self.case, self.derived, self.scene, self.fluid, self.np, self.steps,
+                         self.reps, len(self.folders), self.rheo_runs[0] if self.rheo else None)
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--np", type=_positive_int, nargs="+", default=[1],
-                    help="MPI rank counts, e.g. --np 1 2 (default: 1)")
+                    help="MPI rank counts of the 2D scene, e.g. --np 1 2 (default: 1)")
     ap.add_argument("--reps", type=_positive_int, default=3, help="repetitions per variant (default: 3)")
     ap.add_argument("--steps", type=_positive_int, default=DEFAULT_STEPS,
                     help=f"steps per run (default: {DEFAULT_STEPS})")
     ap.add_argument("--runs-dir", default="runs")
     ap.add_argument("--set", dest="overrides", action="append", default=[], metavar="FIELD=VALUE",
-                    help="override a case field for every variant (repeatable)")
+                    help="override a case field for every variant of the 2D scene (repeatable)")
     ap.add_argument("--case", default=str(shipped_case("case1")))
     ap.add_argument("--steps-3d", type=int, default=STEPS_3D,
-                    help=f"steps of the 3D case 5 scene at np 1 and 2 (default: {STEPS_3D}; 0: skip it)")
+                    help=f"steps of the 3D case 5 scene (default: {STEPS_3D}; 0: skip it)")
+    ap.add_argument("--set-3d", dest="overrides_3d", action="append", default=[], metavar="FIELD=VALUE",
+                    help="override a case field of the 3D scene (repeatable)")
+    ap.add_argument("--accuracy-ms", type=float, default=ACCURACY_T_S * 1e3,
+                    help=f"physical time of the error-and-cost runs of case 1 (default {ACCURACY_T_S * 1e3:g}, "
+                         "the converged reference's; 0: skip them)")
+    ap.add_argument("--no-rheo", action="store_true", help="leave LAMMPS RHEO out")
+    ap.add_argument("--reps-rheo-3d", type=_positive_int, default=REPS_RHEO_3D,
+                    help=f"repetitions of RHEO on the 3D scene (default {REPS_RHEO_3D}: minutes each)")
     args = ap.parse_args(argv)
+    has_rheo = rheo_available() and not args.no_rheo
+    rheo_note = None if has_rheo else (
+        "LAMMPS RHEO: left out by --no-rheo." if args.no_rheo else
+        "LAMMPS RHEO: this LAMMPS has no RHEO package (`lmp -h` lists none), so RHEO has no row.")
     try:
         dt = shared_dt(args.case, args.overrides)
         cases = {v: load_variant(args.case, v, args.overrides, dt, args.steps) for v in VARIANTS}
-        case3d = load_3d(args.steps_3d, []) if args.steps_3d > 0 else None
+        case3d = load_3d(args.steps_3d, args.overrides_3d) if args.steps_3d > 0 else None
+        peers3d = {}
+        if case3d:
+            dt3 = case3d[1]["dt_s"]
+            peers3d = {v: load_variant(str(SCENE_3D), v, args.overrides_3d, dt3, args.steps_3d) for v in PEERS_3D}
+        acc_cases = load_accuracy(args.case, args.overrides, args.accuracy_ms * 1e-3) if args.accuracy_ms > 0 else None
     except config.CaseError as exc:
         print(f"bench: input error: {exc}", file=sys.stderr)
         return EXIT_INPUT
 
     out = study_dir(Path(args.runs_dir), "bench")
     load_start = os.getloadavg()
-    if load_start[0] > 0.5 * (os.cpu_count() or 1):
+    if load_start[0] > LOAD_WARN * (os.cpu_count() or 1):
         print(f"bench: warning: load average {load_start[0]:.2f} on {os.cpu_count()} cores; "
-              "other jobs will slow the runs", file=sys.stderr)
-    # every folder is prepared before any run, so the timed phase only runs LAMMPS
-    keys = [(v, n) for n in dict.fromkeys(args.np) for v in VARIANTS]
-    fluid, folders = {}, {}
-    for v, n in keys:
-        for k in range(1, args.reps + 1):
-            d = out / v / f"np{n}" / f"rep{k}"
-            d.mkdir(parents=True)
-            fluid[v] = runner.prepare(cases[v][0], args.case, d, plugin_library(cases[v][0]))["scene"]["droplet_particles"]
-            folders[v, n, k] = d
-    folders3d = {}
+              "other jobs will slow the runs (the report says so)", file=sys.stderr)
+    scene = Path(args.case).stem + (f" ({', '.join(args.overrides)})" if args.overrides else "")
+    jobs2d = [Job(v, scene, args.case, *cases[v], n, args.steps) for n in dict.fromkeys(args.np) for v in VARIANTS]
+    if has_rheo:
+        jobs2d += [Job(RHEO_VARIANT, scene, args.case, *cases[DT_FROM], n, args.steps, rheo_=True)
+                   for n in dict.fromkeys(args.np)]
+    jobs3d = []
     if case3d:
-        for n in NP_3D:
-            for k in range(1, args.reps + 1):
-                d = out / "case5-3d" / f"np{n}" / f"rep{k}"
-                d.mkdir(parents=True)
-                fluid["case5-3d"] = runner.prepare(case3d[0], str(SCENE_3D), d, plugin_library(case3d[0]))["scene"]["droplet_particles"]
-                folders3d[n, k] = d
-    shas = {_sha256(d / runner.FILES["data"]) for d in folders.values()}
+        scene3 = f"{SCENE_3D.stem} (3D)"
+        jobs3d = [Job("wcsph-cubic-noslip", scene3, str(SCENE_3D), *case3d, n, args.steps_3d) for n in NP_3D]
+        jobs3d += [Job(v, scene3, str(SCENE_3D), *peers3d[v], 1, args.steps_3d) for v in PEERS_3D]
+        if has_rheo:
+            jobs3d.append(Job(RHEO_VARIANT, scene3, str(SCENE_3D), *peers3d[DT_FROM], 1, args.steps_3d, rheo_=True))
+    # every folder is prepared before any run, so the timed phase only runs LAMMPS
+    for j in jobs2d:
+        j.prepare(out / "2d", args.reps)
+    for j in jobs3d:
+        j.prepare(out / "3d", args.reps_rheo_3d if j.rheo else args.reps)
+    shas = {_sha256(d / runner.FILES["data"]) for j in jobs2d for d in j.folders}
     if len(shas) != 1:
         raise RuntimeError(f"the variants' particles differ ({len(shas)} distinct particles.data files)")
 
-    reps = {key: [] for key in keys}
-    for k in range(1, args.reps + 1):  # interleaved: every variant's rep k before any rep k + 1
-        for v, n in keys:
-            if any(r["status"] != "ok" for r in reps[v, n]):
-                continue  # a failed variant fails again: skip its remaining repetitions
-            rep = run_repetition(folders[v, n, k], n, args.steps)
-            rep.update(rep=k, run_dir=str(folders[v, n, k].relative_to(out)))
-            reps[v, n].append(rep)
-            speed = rep.get("atom_steps_per_s_per_core")
-            print(f"rep {k}/{args.reps} {v:14s} np {n}: " + (f"{speed:.4g} atom-steps/s/core, loop "
-                  f"{rep['loop_time_s']:.3g} s, peak RSS {rep['peak_rss_mb']:.1f} MB" if speed else
-                  f"{rep['status']} ({rep['diagnosis']})"), flush=True)
+    for k in range(args.reps):  # interleaved: every variant's rep k before any rep k + 1
+        for j in jobs2d + jobs3d:
+            j.run(k, out)
 
-    reps3d = {n: [] for n in NP_3D} if case3d else {}
-    for k in range(1, args.reps + 1):
-        for n in reps3d:
-            if any(r["status"] != "ok" for r in reps3d[n]):
-                continue
-            rep = run_repetition(folders3d[n, k], n, args.steps_3d)
-            rep.update(rep=k, run_dir=str(folders3d[n, k].relative_to(out)))
-            reps3d[n].append(rep)
-            speed = rep.get("atom_steps_per_s_per_core")
-            print(f"rep {k}/{args.reps} case5-3d       np {n}: " + (f"{speed:.4g} atom-steps/s/core, loop "
-                  f"{rep['loop_time_s']:.3g} s, peak RSS {rep['peak_rss_mb']:.1f} MB" if speed else
-                  f"{rep['status']} ({rep['diagnosis']})"), flush=True)
-    entries3d = [summarize("wcsph-cubic", *case3d, "case5-3d", fluid["case5-3d"], n, args.steps_3d, reps3d[n],
-                           args.reps) for n in reps3d]
-
-    scene = Path(args.case).stem + (f" ({', '.join(args.overrides)})" if args.overrides else "")
-    entries = [summarize(v, *cases[v], scene, fluid[v], n, args.steps, reps[v, n], args.reps) for v, n in keys]
+    entries = [j.summary() for j in jobs2d]
     compare_to_stock(entries)
-    logs = (out / r["run_dir"] / runner.FILES["log"] for rs in reps.values() for r in rs)
-    first_log = next((log for log in logs if log.exists()), None)
+    entries3d = [j.summary() for j in jobs3d]
+    compare_to_stock([e for e in entries3d if e["style"] != "wcsph-cubic-noslip"])
+    noslip = [e for e in entries3d if e["style"] == "wcsph-cubic-noslip"]
+
+    accuracy = None
+    if acc_cases:
+        acc_jobs = [Job(v, "case1", args.case, c, d, 1, d["steps"], rheo_=(v == RHEO_VARIANT))
+                    for v, (c, d) in acc_cases.items() if v != RHEO_VARIANT or has_rheo]
+        for j in acc_jobs:
+            j.prepare(out / "accuracy", 1)
+            j.run(0, out)
+        ref = REFERENCE_R4MS
+        acc_entries = []
+        for j in acc_jobs:
+            e = j.summary()
+            r = e["spread_radius_m"] if e["status"] == "ok" else None
+            e["error"] = abs(r - ref["value_m"]) / ref["value_m"] if r is not None else None
+            acc_entries.append(e)
+        accuracy = {"time_s": args.accuracy_ms * 1e-3, "spacing_m": acc_cases[DT_FROM][0]["resolution"]["spacing_m"],
+                    "reference": ref, "entries": acc_entries,
+                    "reference_applies": abs(args.accuracy_ms * 1e-3 - ref["time_s"]) < 1e-12 and not args.overrides}
+        if not accuracy["reference_applies"]:
+            for e in acc_entries:
+                e["error"] = None
+
+    first_log = next((d / runner.FILES["log"] for j in jobs2d for d in j.folders
+                      if (d / runner.FILES["log"]).exists()), None)
     case0, d0 = cases[DT_FROM]
     bench = {
         "created": datetime.now().isoformat(timespec="seconds"),
         "scene": scene,
+        "headline": "fluid_steps_per_s_per_core: droplet (fluid) particles x steps / loop time / np",
         "settings": {"case_file": args.case, "overrides": args.overrides, "common_overrides": COMMON,
-                     "variants": VARIANTS, "np": args.np, "reps": args.reps, "steps": args.steps,
+                     "variants": {**VARIANTS, **({RHEO_VARIANT: "LAMMPS RHEO deck (sphsplat.studies.rheo)"}
+                                                if has_rheo else {})},
+                     "np": args.np, "reps": args.reps, "steps": args.steps,
                      "dt_s": dt, "dt_binding": d0["dt_binding"], "dt_from": DT_FROM,
                      "spacing_m": case0["resolution"]["spacing_m"],
                      "smoothing_length_over_spacing": case0["resolution"]["smoothing_length_over_spacing"],
                      "kernel_support_over_h": case0["sph"]["kernel_support_over_h"],
-                     "throughput": "atoms x steps / loop time / np, atoms = all atoms (fluid + substrate)",
+                     "throughput": "fluid particles x steps / loop time / np (headline); atom-steps: all atoms",
                      "peak_rss": "ru_maxrss (RUSAGE_CHILDREN) of a wrapper process per repetition that runs "
                                  "mpirun with the LAMMPS binary; the largest rank, max over repetitions",
                      "memory_goal_ratio": MEMORY_GOAL_RATIO},
+        "rheo_available": has_rheo,
+        "rheo_note": rheo_note,
         "machine": machine_info(),
         "lammps_version": parse_log(first_log.read_text(errors="replace"))["lammps_version"] if first_log else None,
         "load_average_start": list(load_start),
@@ -550,19 +768,32 @@ def main(argv: list[str] | None = None) -> int:
         "entries": entries,
         "scene_3d": ({"case_file": str(SCENE_3D), "steps": args.steps_3d, "dt_s": case3d[1]["dt_s"],
                       "np": list(NP_3D), "entries": entries3d,
-                      "parallel_efficiency": parallel_efficiency(entries3d),
-                      "parallel_efficiency_definition": "atom-steps/s/core at np N over that at np 1"}
+                      "parallel_efficiency": parallel_efficiency(noslip),
+                      "parallel_efficiency_definition": "fluid-steps/s/core at np N over that at np 1 "
+                                                        "(wcsph-cubic-noslip)"}
                      if case3d else None),
+        "accuracy": accuracy,
     }
+    bench["under_load"] = under_load(bench)
     write_json(out / "bench.json", bench)
     write_report(out / "report.md", bench)
-    for e in entries:
-        if e["sph_style"] == "wcsph":
-            print(f"{e['style']} np {e['np']}: speedup vs stock {e['speedup_vs_stock']}, "
-                  f"memory ratio {e['memory_ratio_vs_stock']}")
-    print(f"bench folder: {out}")
+    for e in entries + entries3d:
+        if e["sph_style"] == "wcsph" and e.get("speedup_vs_stock") is not None:
+            print(f"{e['scene'].split()[0]} {e['style']} np {e['np']}: fluid-steps/s/core "
+                  f"{_fmt_rate(e['fluid_steps_per_s_per_core'])}; speedup vs stock {e['speedup_vs_stock']}, "
+                  f"vs RHEO {e['speedup_vs_rheo']}, memory ratio {e['memory_ratio_vs_stock']}")
+    if rheo_note:
+        print(rheo_note)
+    if accuracy:
+        for e in accuracy["entries"]:
+            print(f"case1 to {accuracy['time_s'] * 1e3:g} ms {e['style']}: r = {_mm(e['spread_radius_m'])} mm, "
+                  f"error {e['error']}, {e['status']}")
     if case3d:
         print(f"case5-3d parallel efficiency: {bench['scene_3d']['parallel_efficiency']}")
+    if bench["under_load"]:
+        print(f"bench: run under load (load average {load_start[0]:.2f} at the start, "
+              f"{bench['load_average_end'][0]:.2f} at the end, {os.cpu_count()} cores)")
+    print(f"bench folder: {out}")
     failed = [e for e in entries + entries3d if e["status"] != "ok"]
     for e in failed:
         print(f"bench: {e['style']} np {e['np']}: {e['status']} ({e['diagnosis']})", file=sys.stderr)
