@@ -57,7 +57,9 @@ study-stability: plugin
 
 # Error against wall time (issue 6): the exact problems and paper cases 1 and 3 at 4 resolutions,
 # plugin cubic / Lucy and the stock styles, dt at 1x and 0.5x the limit; writes
-# runs/study-error/<timestamp>/{error_vs_runtime.csv,.json,.png,report.md} (under an hour on 2 cores)
+# runs/study-error/<timestamp>/{error_vs_runtime.csv,.json,.png,report.md} (under an hour on 2 cores).
+# The runs are Dask distributed tasks (local cores; --engine slurm for a cluster); a killed study goes on
+# with `.venv/bin/python -m sphsplat.studies.error --resume runs/study-error/<timestamp>`.
 study-error: plugin
 	$(VENV)/bin/python -m sphsplat.studies.error --np $(NP)
 

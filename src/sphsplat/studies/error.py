@@ -3,11 +3,18 @@ resolutions with each setting (kernel, style, time step), each run's error set a
 wall time.
 
     python -m sphsplat.studies.error [--quick] [--np N] [--runs-dir runs] [--only PROBLEM ...]
+                                     [--engine local|slurm|address] [--workers W] [--resume STUDY_DIR]
 
 writes runs/study-error/<timestamp>/ (and latest) with error_vs_runtime.csv (one row per run),
 error_vs_runtime.json (the rows, observed orders, Richardson extrapolations, cheapest settings),
 error_vs_runtime.png (log-log: error against wall time, one panel per problem) and report.md.
 Every run keeps its own folder under runs/ there.
+
+The runs are independent tasks on Dask distributed (sphsplat.studies.engine): on the local cores
+by default (cores // np worker processes), on a SLURM cluster with ``--engine slurm`` (dask-jobqueue)
+or on a running scheduler with ``--engine address --scheduler tcp://...``. Each task is one
+ordinary run of a rendered deck; its row is saved in the study's tasks/ folder when it ends, and
+``--resume STUDY_DIR`` goes on with a stopped or killed study, skipping the runs it has.
 
 Problems:
 
@@ -53,6 +60,7 @@ from ..resources import shipped_case
 from ..verify import problems as vp
 from ..workflow import run_case
 from .common import markdown_table, study_dir, write_json
+from .engine import EngineConfig, Task, engine, run_tasks
 
 STUDY = "study-error"
 CSV_COLUMNS = ["problem", "setting", "spacing_um", "particles", "steps", "dt_s", "np", "wall_time_s", "error",
@@ -758,6 +766,43 @@ def retime(out: Path, args) -> int:
     return 0
 
 
+def task_exact(name: str, setting: str, level, scratch: str) -> dict:
+    """One run of an exact problem (a task of the engine): its row."""
+    return run_exact({p.name: p for p in EXACT}[name], setting, level, Path(scratch))
+
+
+def task_paper(name: str, setting: str, spacing_um: float, scratch: str, np_: int) -> dict:
+    """One run of a paper case (a task of the engine): its row."""
+    return run_paper({p.name: p for p in PAPER}[name], setting, spacing_um, Path(scratch), np_)
+
+
+def study_tasks(args, scratch: Path) -> tuple[list, list]:
+    """The study's runs as engine tasks, in the CSV's order, and the time-step checks."""
+    tasks, checks = [], []
+    for p in EXACT:
+        if args.only and p.name not in args.only:
+            continue
+        for s, levels in (p.quick_levels if args.quick else p.levels).items():
+            for lev in levels[:args.first_levels]:
+                tasks.append(Task(f"{p.name}/{_slug(s)}/{lev:g}", task_exact, (p.name, s, lev, str(scratch))))
+    for p in PAPER:
+        if args.only and p.name not in args.only:
+            continue
+        for s, spacings in (p.quick_spacings_um if args.quick else p.spacings_um).items():
+            for dx in spacings[:args.first_levels]:
+                tasks.append(Task(f"{p.name}/{_slug(s)}/{dx:g}um", task_paper, (p.name, s, dx, str(scratch), args.np)))
+        if p.dt_check_um and not args.quick:
+            checks.append(Task(f"dtcheck/{p.name}/{p.dt_check_um:g}um", task_paper,
+                               (p.name, "plugin-cubic/dt0.5", p.dt_check_um, str(scratch), args.np)))
+    return tasks, checks
+
+
+def engine_config(args) -> EngineConfig:
+    slurm = {k: v for k, v in (("queue", args.slurm_queue), ("account", args.slurm_account),
+                                ("walltime", args.slurm_walltime), ("memory", args.slurm_memory)) if v}
+    return EngineConfig(kind=args.engine, workers=args.workers, np=args.np, address=args.scheduler, slurm=slurm)
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="coarse levels and fewer settings (about 2 minutes; make test)")
@@ -769,6 +814,20 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--retime", metavar="STUDY_DIR",
                     help=f"run again the runs of a study folder whose cpu_share was below {MIN_CPU_SHARE} (another "
                          "job shared the cores), take their new timing, and rewrite the outputs")
+    ap.add_argument("--first-levels", type=int, default=None, metavar="K",
+                    help="only the K coarsest levels of each setting (a smoke test of the study)")
+    ap.add_argument("--resume", metavar="STUDY_DIR",
+                    help="go on with a stopped or killed study in its folder: the runs it has are not run again")
+    eng = ap.add_argument_group("engine (Dask distributed; see sphsplat.studies.engine)")
+    eng.add_argument("--engine", choices=["local", "slurm", "address"], default="local",
+                     help="local cores (default), a SLURM cluster (dask-jobqueue), or a running scheduler")
+    eng.add_argument("--workers", type=int, default=None,
+                     help="local: worker processes (default: cores // np); slurm: jobs (default 1)")
+    eng.add_argument("--scheduler", help="with --engine address: the scheduler's address (tcp://host:8786)")
+    eng.add_argument("--slurm-queue")
+    eng.add_argument("--slurm-account")
+    eng.add_argument("--slurm-walltime", help="per job, e.g. 02:00:00")
+    eng.add_argument("--slurm-memory", help="per job, e.g. 4GB")
     args = ap.parse_args(argv)
     if args.retime:
         return retime(Path(args.retime), args)
@@ -782,54 +841,60 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     if args.np < 1:
         ap.error(f"--np {args.np}: expected a positive number of MPI ranks")
+    if args.engine == "address" and not args.scheduler:
+        ap.error("--engine address needs --scheduler ADDRESS")
     t0 = time.perf_counter()
-    out = study_dir(Path(args.runs_dir), STUDY)
-    scratch = out / "runs"
-    rows: list[dict] = []
-    checks: list[dict] = []
+    if args.resume:
+        out = Path(args.resume)
+        if not (out / "study.json").exists():
+            ap.error(f"--resume {args.resume}: not a study folder (no study.json)")
+        saved = json.loads((out / "study.json").read_text())
+        args.quick, args.np, args.only = saved["quick"], saved["np"], saved["only"]
+        args.first_levels = saved.get("first_levels")
+        t0 -= saved.get("wall_time_before_s", 0.0)
+    else:
+        out = study_dir(Path(args.runs_dir), STUDY)
+        write_json(out / "study.json", {"quick": args.quick, "np": args.np, "only": args.only,
+                                        "first_levels": args.first_levels})
+    scratch = (out / "runs").resolve()
+    rows_by_key: dict[str, dict] = {}
+    tasks, check_tasks = study_tasks(args, scratch)
+    done = out / "tasks"
 
-    def save():  # as it goes: a stopped study keeps its rows (--reanalyse)
+    def save(rows, checks):  # as it goes: a stopped study keeps its rows (--reanalyse, --resume)
         write_json(out / "rows.json", {"quick": args.quick, "np": args.np, "rows": rows, "checks": checks,
                                        "total_wall_time_s": time.perf_counter() - t0})
 
-    def keep(row):
-        rows.append(row)
-        print(f"{row['problem']:17s} {row['setting']:19s} {row['spacing_um']:9.4g} um  "
-              f"wall {row['wall_time_s']:7.2f} s  "
-              + (f"value {row['value']:.5g}  " if row.get("value") is not None else "")
-              + (f"error {row['error']:.3e}" if row.get("error") is not None else "")
-              + ("" if str(row["status"]) == "ok" else f"  [{row['status']}]"), flush=True)
-        write_csv(rows, out / "error_vs_runtime.csv")
-        save()
+    def ordered():
+        return [rows_by_key[t.key] for t in tasks if t.key in rows_by_key]
 
-    for p in EXACT:
-        if args.only and p.name not in args.only:
-            continue
-        for s, levels in (p.quick_levels if args.quick else p.levels).items():
-            for lev in levels:
-                keep(run_exact(p, s, lev, scratch))
-    for p in PAPER:
-        if args.only and p.name not in args.only:
-            continue
-        for s, spacings in (p.quick_spacings_um if args.quick else p.spacings_um).items():
-            for dx in spacings:
-                keep(run_paper(p, s, dx, scratch, args.np))
-        if p.dt_check_um and not args.quick:
-            c = run_paper(p, "plugin-cubic/dt0.5", p.dt_check_um, scratch, args.np)
-            base = next((r for r in rows if r["problem"] == p.name and r["setting"] == "plugin-cubic/dt1"
-                         and r["spacing_um"] == p.dt_check_um), None)
-            v1 = base["value"] if base else None
-            checks.append({"problem": p.name, "spacing_um": p.dt_check_um, "value_dt1": v1,
-                           "value_dt05": c["value"], "wall_time_s": c["wall_time_s"],
-                           "wall_time_dt1_s": base["wall_time_s"] if base else None, "status": c["status"],
-                           "steps": c["steps"], "dt_s": c["dt_s"], "run_dir": c["run_dir"],
-                           "relative_change": (abs(c["value"] - v1) / abs(v1)
-                                               if v1 and c["value"] is not None else None)})
-            save()
-            print(f"{p.name:17s} dt check at {p.dt_check_um:g} um: {v1} -> {c['value']} "
-                  f"({c['wall_time_s']:.1f} s)", flush=True)
+    with engine(engine_config(args)) as client:
+        for t, row, ran in run_tasks(client, tasks + check_tasks, done):
+            rows_by_key[t.key] = row
+            print(f"{'' if ran else '(kept) '}{row['problem']:17s} {row['setting']:19s} {row['spacing_um']:9.4g} um  "
+                  f"wall {row['wall_time_s']:7.2f} s  "
+                  + (f"value {row['value']:.5g}  " if row.get("value") is not None else "")
+                  + (f"error {row['error']:.3e}" if row.get("error") is not None else "")
+                  + ("" if str(row["status"]) == "ok" else f"  [{row['status']}]"), flush=True)
+            write_csv(ordered(), out / "error_vs_runtime.csv")
+            save(ordered(), [])
+    rows = ordered()
+    checks: list[dict] = []
+    for t in check_tasks:
+        c = rows_by_key[t.key]
+        base = next((r for r in rows if r["problem"] == c["problem"] and r["setting"] == "plugin-cubic/dt1"
+                     and r["spacing_um"] == c["spacing_um"]), None)
+        v1 = base["value"] if base else None
+        checks.append({"problem": c["problem"], "spacing_um": c["spacing_um"], "value_dt1": v1,
+                       "value_dt05": c["value"], "wall_time_s": c["wall_time_s"],
+                       "wall_time_dt1_s": base["wall_time_s"] if base else None, "status": c["status"],
+                       "steps": c["steps"], "dt_s": c["dt_s"], "run_dir": c["run_dir"],
+                       "relative_change": (abs(c["value"] - v1) / abs(v1)
+                                           if v1 and c["value"] is not None else None)})
+        print(f"{c['problem']:17s} dt check at {c['spacing_um']:g} um: {v1} -> {c['value']} "
+              f"({c['wall_time_s']:.1f} s)", flush=True)
     total = time.perf_counter() - t0
-    save()
+    save(rows, checks)
     finish(out, rows, checks, args, total)
     print(f"study folder: {out} ({total / 60:.1f} min)")
     return 0
