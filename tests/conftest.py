@@ -13,3 +13,11 @@ def case_path():
     def get(name: str) -> Path:
         return INPUTS / f"{name}.yaml"
     return get
+
+
+@pytest.fixture(scope="session")
+def verify_reference():
+    """The verification tolerances and their sources (tests/reference/verify.yaml)."""
+    from sphsplat.verify import reference
+
+    return reference.load(REPO / "tests" / "reference" / "verify.yaml")

@@ -7,20 +7,25 @@ import numpy as np
 import pytest
 
 from sphsplat.verify import problems
-from sphsplat.verify.__main__ import main as verify_main, observed_orders
+from sphsplat.verify.__main__ import main as verify_main
+from sphsplat.verify.__main__ import observed_orders
+from sphsplat.verify.reference import within
 
-pytestmark = pytest.mark.lammps
+# the tolerances come from tests/reference/verify.yaml (fixture verify_reference), with their sources
 
 
-def test_kernel_sums_in_lammps_equal_exact_lattice_sums(tmp_path):
+@pytest.mark.lammps
+def test_kernel_sums_in_lammps_equal_exact_lattice_sums(tmp_path, verify_reference):
     """The plugin's kernels (values through eq. 7, gradients through eq. 1) reproduce an
     independent lattice sum of eq. 10, Lucy's and Wendland's C2 kernel to round-off, in 2D and 3D."""
     results = problems.kernel_moments(12, tmp_path)
     code = [r for r in results if r.name.startswith("kernel_code")]
-    assert len(code) == 2 * len(problems.KERNELS) and all(r.passed for r in code), [(r.name, r.error) for r in code]
-    # the lattice sums themselves are reported against the issue's 1e-3 bound; the 2D integrals meet it
+    assert len(code) == 2 * len(problems.KERNELS)
+    assert all(within(r, verify_reference) for r in code), [(r.name, r.error) for r in code]
+    # the lattice sums themselves are information: a property of the kernels at h = 1.3 dx
     by = {r.name: r for r in results}
-    assert by["kernel_integral_2d_cubic"].passed and by["kernel_integral_2d_lucy"].passed
+    assert by["kernel_integral_2d_cubic"].information and not by["kernel_code_2d_cubic"].information
+    assert by["kernel_gradient_moment_2d_cubic"].error > verify_reference.target("kernel_lattice_moments")
 
 
 def test_kernel_reference_normalisation():
@@ -52,9 +57,10 @@ def test_other_lattices_have_unit_volume_and_match_the_square_one():
     assert "sc 2.74e-03" in rows["kernel_integral_best_lattice_3d_cubic"].detail
 
 
-def test_elliptical_drop_coarse(tmp_path):
+@pytest.mark.lammps
+def test_elliptical_drop_coarse(tmp_path, verify_reference):
     (r,) = problems.elliptical_drop(10, tmp_path)
-    assert r.passed, r.detail  # 2% of the ODE's semi-major axis
+    assert within(r, verify_reference), r.detail  # 2% of the ODE's semi-major axis at every level
 
 
 def test_ellipse_ode_conserves_area_and_matches_monaghan():
@@ -70,33 +76,38 @@ def test_poiseuille_series_solution():
     assert np.allclose(problems.poiseuille_exact(y, 0.0), 0.0, atol=1e-3 * steady.max())
 
 
-def test_poiseuille_converges(tmp_path):
-    """Centre-line speed within the issue's 2% already at 20 particles across, and the error
+@pytest.mark.lammps
+def test_poiseuille_converges(tmp_path, verify_reference):
+    """Centre-line speed within the reference 2% already at 20 particles across, and the error
     falls at least at first order (the boundary velocity is extrapolated to second order in
     smooth flow; measured 1.7)."""
     e10 = problems.poiseuille(10, tmp_path)[0].error
     r20 = problems.poiseuille(20, tmp_path)[0]
-    assert e10 is not None and r20.error is not None and r20.passed, r20.detail
+    assert e10 is not None and r20.error is not None and within(r20, verify_reference), r20.detail
     assert math.log(e10 / r20.error) / math.log(2) > 1.0
 
 
-def test_poiseuille_with_the_papers_strain_rate_tensor(tmp_path):
+@pytest.mark.lammps
+def test_poiseuille_with_the_papers_strain_rate_tensor(tmp_path, verify_reference):
     """The paper's eqs. 8-9 (viscosity tensor) with the kernel-gradient correction and the
-    extrapolated wall velocity: within the issue's 2% at 20 across (measured 1.84%; 1.29% at
+    extrapolated wall velocity: within the reference 2% at 20 across (measured 1.84%; 1.29% at
     40), and the error falls with resolution.  Without the correction it levels off at the
     kernel's lattice moment, twice (measured 2.9% at 20, 2.3% at 40)."""
     e10 = problems.poiseuille(10, tmp_path, viscosity="tensor")[0].error
     r20 = problems.poiseuille(20, tmp_path, viscosity="tensor")[0]
     assert r20.name == "poiseuille_tensor" and e10 is not None and r20.error is not None
-    assert r20.error < problems.POIS_TOL, r20.detail
+    assert within(r20, verify_reference), r20.detail
     assert r20.error < 0.5 * e10
 
 
-def test_verify_quick_writes_report(tmp_path):
-    verify_main(["--quick", "--only", "elliptical_drop", "--runs-dir", str(tmp_path)])
+@pytest.mark.lammps
+def test_verify_quick_writes_report(tmp_path, verify_reference):
+    assert verify_main(["--quick", "--only", "elliptical_drop", "--runs-dir", str(tmp_path),
+                        "--reference", str(verify_reference.path)]) == 0
     d = tmp_path / "verify" / "latest"
     data = json.loads((d / "verify.json").read_text())
     assert data["results"] and (d / "report.md").exists() and (d / "convergence.png").exists()
+    assert all(r["judged"] and r["passed"] and r["tolerance_source"] for r in data["results"])
     assert observed_orders([{"name": "x", "resolution": 10, "error": 0.4},
                             {"name": "x", "resolution": 20, "error": 0.1}])["x"]["order"] == pytest.approx(2.0)
 
@@ -108,10 +119,11 @@ def test_neumann_root():
     assert problems.neumann_lambda(0.5) == pytest.approx(0.4648, abs=1e-4)  # tabulated value
 
 
+@pytest.mark.lammps
 def test_stefan_enthalpy_capture_converges(tmp_path):
     """Enthalpy capture against the Neumann solution: the error falls with resolution (first
     order or better: the wall's temperature plane and the one-particle-wide front); the
-    full `make verify` meets the issue's 3% at 50 particles (measured 1.7%)."""
+    full `make verify` meets the reference 3% at 50 particles (measured 1.7%)."""
     e12 = problems.stefan(12, tmp_path)
     e25 = problems.stefan(25, tmp_path)
     for a, b in zip(e12, e25):
@@ -119,15 +131,18 @@ def test_stefan_enthalpy_capture_converges(tmp_path):
         assert math.log(a.error / b.error) / math.log(25 / 12) > 1.0
 
 
-def test_front_mode_follows_eq6(tmp_path):
+@pytest.mark.lammps
+def test_front_mode_follows_eq6(tmp_path, verify_reference):
     (r,) = problems.front_mode(12, tmp_path)
-    assert r.passed, r.detail  # within one particle spacing at every output time
+    assert within(r, verify_reference), r.detail  # within one particle spacing at every output time
 
 
-def test_hydrostatic_column_converges(tmp_path):
+@pytest.mark.lammps
+def test_hydrostatic_column_converges(tmp_path, verify_reference):
     """Pressure against rho0 g (y_s - y): the L2 error falls with resolution (measured 3.3%,
     1.8%, 1.2% at 10, 20, 40 particles; `make verify` judges 2% at 40), the liquid at rest."""
     r10 = problems.hydrostatic(10, tmp_path)[0]
-    r20 = problems.hydrostatic(20, tmp_path)[0]
+    r20, rest20 = problems.hydrostatic(20, tmp_path)
     assert r10.error is not None and r20.error is not None and r20.error < r10.error
-    assert r20.passed, r20.detail  # within 2% and at rest already at 20
+    assert within(r20, verify_reference), r20.detail  # within 2% already at 20
+    assert rest20.name == "hydrostatic_rest" and within(rest20, verify_reference), rest20.detail

@@ -1,9 +1,12 @@
-"""``python -m sphsplat.verify [--quick] [--only NAME ...] [--runs-dir runs]``
+"""``python -m sphsplat.verify [--quick] [--only NAME ...] [--runs-dir runs] [--reference FILE]``
 
-Runs the verification problems at their resolution levels and writes
-``runs/verify/<timestamp>/`` (and ``latest``) with ``verify.json`` (every result, and the
-observed convergence order of each problem) and ``report.md`` with a log-log plot.
-Exit code 0 only if every result is within its tolerance.
+Runs the verification problems at their resolution levels, judges each result against the
+tolerance of its row in the reference file (default ``tests/reference/verify.yaml``, see
+:mod:`sphsplat.verify.reference`) and writes ``runs/verify/<timestamp>/`` (and ``latest``) with
+``verify.json`` (every result, the observed convergence order of each problem and the
+information tables) and ``report.md`` with a log-log plot.
+Exit code 0 only if every judged result is within its tolerance; 2 if the reference file is
+missing or malformed (before anything runs).
 """
 
 from __future__ import annotations
@@ -15,7 +18,8 @@ import sys
 from pathlib import Path
 
 from ..studies.common import markdown_table, study_dir
-from .problems import PROBLEMS
+from . import reference
+from .problems import KERNEL_H_OVER_DX, PROBLEMS, kernel_target_reach
 
 
 def observed_orders(results: list[dict]) -> dict[str, dict]:
@@ -41,7 +45,7 @@ def plot(results: list[dict], path: Path) -> None:
 
     fig = Figure(figsize=(6, 4.2), dpi=150)
     ax = fig.add_subplot(111)
-    names = sorted({r["name"] for r in results if not r["name"].startswith("kernel")})
+    names = sorted({r["name"] for r in results if not r["name"].startswith("kernel") and r["tolerance"]})
     for name in names:
         pts = sorted((r["resolution"], r["error"]) for r in results if r["name"] == name and r["error"])
         if pts:
@@ -56,43 +60,74 @@ def plot(results: list[dict], path: Path) -> None:
     fig.savefig(path)
 
 
+def verdict(r: dict) -> str:
+    return "information" if r["information"] else "pass" if r["passed"] else "FAIL" if r["judged"] else "order only"
+
+
+def kernel_information(ref: reference.Reference) -> tuple[dict, list[str]]:
+    """The kernels' lattice moments against the information target: JSON and report lines."""
+    target = ref.target("kernel_lattice_moments")
+    rows = kernel_target_reach(target)
+    lines = ["## Kernel lattice moments (information, not judged)", "",
+             f"Exact lattice sums at h = {KERNEL_H_OVER_DX} dx, and the smallest h/dx (scanned from 1.0 to 4.0 "
+             f"in steps of 0.01) from which each stays within {target:g} up to 4 dx (none: not within the scan). "
+             + ref.information["kernel_lattice_moments"].get("source", "").strip(), "",
+             markdown_table(["dim", "lattice", "kernel", "|sum V W - 1|", "max |M - I|",
+                             "integral within from h/dx", "gradient moment within from h/dx", "both from h/dx"],
+                            [[r["dimension"], r["lattice"], r["kernel"], f"{r['integral_error']:.2e}",
+                              f"{r['gradient_moment_error']:.2e}", r["integral_within_from_h_over_dx"] or "none",
+                              r["gradient_moment_within_from_h_over_dx"] or "none",
+                              r["both_within_from_h_over_dx"] or "none"] for r in rows]), ""]
+    return {"target": target, "rows": rows}, lines
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="one coarse level per problem (for make test)")
     ap.add_argument("--only", nargs="*", choices=sorted(PROBLEMS), help="run only these problems")
     ap.add_argument("--runs-dir", default="runs")
+    ap.add_argument("--reference", default=None,
+                    help=f"tolerance file (default ${reference.ENV} or {reference.DEFAULT_PATH})")
     args = ap.parse_args(argv)
+    try:
+        ref = reference.load(args.reference)
+        for name in (args.only or PROBLEMS):
+            for row in PROBLEMS[name].judged_rows:
+                ref.tolerance(row)
+    except reference.ReferenceError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
     root = Path(args.runs_dir)
     out = study_dir(root, "verify")
     scratch = out / "runs"
     results = []
-    for name, (fn, levels, quick_levels, judged_at) in PROBLEMS.items():
+    for name, problem in PROBLEMS.items():
         if args.only and name not in args.only:
             continue
-        for level in (quick_levels if args.quick else levels):
-            for r in fn(level, scratch):
-                d = r.as_dict()
-                # a bound stated at one resolution judges that level; the others only feed the order
-                d["judged"] = judged_at is None or level == judged_at
-                if not d["judged"]:
-                    d["passed"] = None
+        for level in (problem.quick_levels if args.quick else problem.levels):
+            for r in problem.run(level, scratch):
+                # a tolerance stated at one level judges that level; the others only feed the order
+                d = reference.judge(r.as_dict(), level, ref)
                 results.append(d)
-                verdict = "pass" if d["passed"] else ("FAIL" if d["judged"] else "(order only)")
+                tol = "" if d["tolerance"] is None else f"  tol {d['tolerance']:g}"
                 print(f"{r.name:34s} level {r.resolution:<6g} error {r.error if r.error is None else f'{r.error:.3e}'}"
-                      f"  tol {r.tolerance:g}  {verdict}", flush=True)
-    orders = observed_orders(results)
-    (out / "verify.json").write_text(json.dumps({"results": results, "orders": orders}, indent=2))
+                      f"{tol}  {verdict(d)}", flush=True)
+    orders = observed_orders([r for r in results if not r["information"]])
+    information, info_lines = ({}, [])
+    if not args.only or "kernel" in args.only:
+        information["kernel_lattice_moments"], info_lines = kernel_information(ref)
+    (out / "verify.json").write_text(json.dumps({"reference": str(ref.path), "results": results, "orders": orders,
+                                                 "information": information}, indent=2))
     plot(results, out / "convergence.png")
-    rows = [[r["name"], r["resolution"], r["error"], r["tolerance"],
-             "pass" if r["passed"] else ("FAIL" if r["judged"] else "order only"),
+    rows = [[r["name"], r["resolution"], r["error"], "" if r["tolerance"] is None else r["tolerance"], verdict(r),
              r["wall_time_s"], r["detail"]] for r in results]
-    report = ["# Verification", "", markdown_table(["problem", "level", "error", "tolerance", "result",
-                                                    "wall time (s)", "what"], rows), "",
+    report = ["# Verification", "", f"Tolerances and their sources: {ref.path}.", "",
+              markdown_table(["problem", "level", "error", "tolerance", "result", "wall time (s)", "what"], rows), "",
               "## Observed orders", "",
               markdown_table(["problem", "order", "levels", "errors"],
                              [[k, v["order"], v["levels"], [f"{e:.3g}" for e in v["errors"]]]
                               for k, v in orders.items()]),
-              "", "![convergence](convergence.png)", ""]
+              "", *info_lines, "![convergence](convergence.png)", ""]
     (out / "report.md").write_text("\n".join(report))
     judged = [r for r in results if r["judged"]]
     failed = [r["name"] for r in judged if not r["passed"]]

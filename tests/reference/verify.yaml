@@ -1,0 +1,109 @@
+# Tolerances of the verification problems (python -m sphsplat.verify, `make verify`), kept out
+# of the code under test (src/sphsplat/verify/problems.py computes errors; this file judges them).
+# Each row name is a Result.name; judged_at is the level a tolerance is stated at (null: every
+# level). Coarser levels are run for the observed convergence order only.
+# tests/test_verify_reference.py checks that every judged row of every registered problem has an
+# entry here with a tolerance and a source.
+
+tolerances:
+  kernel_code_2d_cubic: &kernel_code
+    tolerance: 1.0e-9
+    judged_at: null
+    measure: >
+      max |LAMMPS - exact lattice sum| over interior particles of sum_j V_j W_ij (read from
+      summation density) and of M = sum_j V_j (x_j - x_i) (x) grad_i W_ij (read from continuity
+      with v_c = x_d), square (2D) or simple cubic (3D) lattice, h = 1.3 dx
+    source: >
+      Both sides are exact sums of the same kernel formulas (paper eq. 10; Lucy; Wendland C2,
+      Dehnen & Aly 2012 Table 1) over the same neighbours, so they differ only by round-off:
+      the dump is written with 12 significant digits (format float %.12g) of O(1) values, and
+      the two sums add about 20 (2D) to 70 (3D) terms in different orders. 1e-9 is two
+      to three digits above that round-off (measured 5e-12), and far below the sums' own
+      departures from 1 and I at this h/dx (3e-5 to 3e-2), which a formula error would shift.
+  kernel_code_2d_lucy: *kernel_code
+  kernel_code_2d_wendland: *kernel_code
+  kernel_code_3d_cubic: *kernel_code
+  kernel_code_3d_lucy: *kernel_code
+  kernel_code_3d_wendland: *kernel_code
+
+  poiseuille: &poiseuille
+    tolerance: 0.02
+    judged_at: 40
+    measure: >
+      worst relative error of the centre-line speed at t = 0.0225, 0.045, 0.1125, 0.225 s and
+      at steady state (0.9 s), 40 particles across the channel
+    source: >
+      Exact answer: the series solution of body-force-driven start-up flow between no-slip
+      plates (Morris, Fox & Zhu 1997, J. Comput. Phys. 136, 214, section 4.1), 200 terms.
+      Tolerance: 2% at 40 particles across, the accuracy asked of the no-slip wall
+      treatment; the error falls at first order or better
+      (observed order reported), so the coarse levels are larger and not judged.
+  poiseuille_tensor:
+    <<: *poiseuille
+    measure: >
+      as poiseuille, with the paper's strain-rate tensor viscosity (eqs. 8-9) and the
+      kernel-gradient correction
+
+  elliptical_drop:
+    tolerance: 0.02
+    judged_at: null
+    measure: semi-major axis at t = 7.6 ms, relative error against the ODE, at every level
+    source: >
+      Exact answer: Monaghan (1994, J. Comput. Phys. 110, 399): an inviscid drop in
+      u = -A x, v = A y stays elliptic with A' = A^2 (a^2 - b^2)/(a^2 + b^2), a' = -A a,
+      a b = R^2, integrated by RK4 with 200,000 steps (area kept to 1e-9). Tolerance: 2% of
+      the semi-major axis at every level from 10 particles per radius.
+
+  stefan_St0.1: &stefan
+    tolerance: 0.03
+    judged_at: 50
+    measure: >
+      worst relative error of the solid depth over the last three quarters of the run,
+      50 particles over the final depth
+    source: >
+      Exact answer: the one-phase Neumann solution, front 2 lambda sqrt(alpha t) with
+      lambda exp(lambda^2) erf(lambda) = St / sqrt(pi) (root to 1e-12). Tolerance: 3% at 50
+      particles over the final depth; the enthalpy method smears the front over about one
+      particle (2% of the final depth at 50), and the error falls at first order or better
+      (observed order reported), so the coarse levels are not judged.
+  stefan_St0.5: *stefan
+  stefan_St1: *stefan
+
+  front_mode:
+    tolerance: 1.0
+    judged_at: null
+    measure: max |solid depth - sqrt(2 K t)| in particle spacings over the output times (St = 0.5)
+    source: >
+      The paper's front capture (eq. 6) freezes whole particle layers, so the captured depth
+      is a staircase under the exact sqrt(2 K t) (K = 2 lambda^2 alpha, the Neumann
+      solution's): at every level it must stay within one particle spacing of it.
+
+  hydrostatic:
+    tolerance: 0.02
+    judged_at: 40
+    measure: >
+      L2 norm of p - rho0 g (y_s - y) over the liquid, relative to that of rho0 g (y_s - y),
+      at t = 0.06 s, 40 particles over the column height
+    source: >
+      Exact answer: hydrostatic pressure under a free surface. Tolerance: 2% at 40 particles
+      over the height, as for Poiseuille (the same wall treatment); the error falls with
+      resolution (observed order reported).
+  hydrostatic_rest:
+    tolerance: 1.0e-2
+    judged_at: 40
+    measure: largest liquid speed at t = 0.06 s over sqrt(g H), 40 particles over the column height
+    source: >
+      The exact state is at rest. After the start-up transient (0.06 s: 15 acoustic periods
+      4 H / c and 6 viscous times H^2 / nu) every speed must be below 1% of sqrt(g H), the
+      speed scale of gravity over the column.
+
+information:
+  kernel_lattice_moments:
+    target: 1.0e-3
+    source: >
+      Reported, not judged: |sum_j V_j W_ij - 1| and |M - I| on a lattice, at the cases'
+      h = 1.3 dx and on the best of the simple lattices, beside the h/dx from which each
+      kernel keeps them within the target up to 4 dx. These are exact lattice sums (the code
+      is judged against them by the kernel_code rows); at h = 1.3 dx they are properties of
+      the kernels, which alias with h/dx rather than converge, and no kernel meets 1e-3 on
+      any simple lattice there.
