@@ -1,5 +1,7 @@
 # sphsplat: `make case2` renders and runs paper case 2; `make test` runs the test suite.
 # Both create the virtual environment (.venv) on first use.
+# `make test-fast`: the tests that need no compiler and no LAMMPS; `make lint`: ruff;
+# `make golden`: rewrite the golden decks; `make clean`: build products and caches (never runs/).
 
 PYTHON ?= python3
 VENV   ?= .venv
@@ -8,7 +10,8 @@ STAMP  := $(VENV)/.installed-$(shell cat pyproject.toml | cksum | cut -d' ' -f1)
 SPHSPLAT := $(VENV)/bin/sphsplat
 CASES  := case1 case2 case2_ra100 case3 case4 case5
 
-.PHONY: venv plugin test $(CASES) case6 study-length study-stability study-error bench verify clean-venv
+.PHONY: venv plugin test test-fast lint golden $(CASES) case6 study-length study-solidification \
+        study-stability study-error bench verify clean clean-venv
 
 venv: $(STAMP)
 
@@ -34,6 +37,23 @@ case6: plugin
 test: plugin
 	$(VENV)/bin/python -m pytest -q
 
+# no compiler, no LAMMPS, no MPI: the tests not marked lammps or mpi (pyproject.toml lists the markers)
+test-fast: venv
+	$(VENV)/bin/python -m pytest -q -m "not lammps and not mpi"
+
+# ruff's lint rules (pyproject.toml [tool.ruff]); with LINT_FORMAT=1 also the formatter's check,
+# to become the default once the tree has been formatted with `ruff format` in one step
+LINT_FORMAT ?= 0
+lint: venv
+	$(VENV)/bin/ruff check
+ifeq ($(LINT_FORMAT),1)
+	$(VENV)/bin/ruff format --check
+endif
+
+# rewrite tests/golden/<case>.lmp from every inputs/*.yaml (after an intended deck change; review the diff)
+golden: venv
+	$(VENV)/bin/python tests/golden_decks.py
+
 # Case 1 with each reading of the paper's reference length (h, R, D): spread radius at 30 ms.
 study-length: plugin
 	$(VENV)/bin/python -m sphsplat.studies.length --np $(NP)
@@ -47,22 +67,28 @@ bench: plugin
 study-solidification: plugin
 	$(VENV)/bin/python -m sphsplat.studies.solidification --np $(NP) --set resolution.spacing_m=1.0e-4 --set time.end_s=0.6
 
-# Issue 7's stability matrix: case 1 variants (Re x Fr, thermal spray, a 77 K substrate up to Ja = 5,
+# The stability matrix: case 1 variants (Re x Fr, thermal spray, a 77 K substrate up to Ja = 5,
 # sound speed, user dt at 0.5/1/2/4x the limit, 4x finer, released at rest, two droplets colliding),
 # each against its expectation (stable, caught by the watchdog, refused); runs/study-stability/<timestamp>/
 # {stability.json,report.md}; exit code 1 if a case ends otherwise.  13 minutes on 2 shared cores.
 study-stability: plugin
 	$(VENV)/bin/python -m sphsplat.studies.stability --np $(NP)
 
-# Error against wall time (issue 6): the exact problems and paper cases 1 and 3 at 4 resolutions,
+# Error against wall time: the exact problems and paper cases 1 and 3 at 4 resolutions,
 # plugin cubic / Lucy and the stock styles, dt at 1x and 0.5x the limit; writes
 # runs/study-error/<timestamp>/{error_vs_runtime.csv,.json,.png,report.md} (under an hour on 2 cores)
 study-error: plugin
 	$(VENV)/bin/python -m sphsplat.studies.error --np $(NP)
 
-# verification against exact solutions: runs/verify/<timestamp>/{verify.json,report.md}
+# verification against exact solutions, judged by tests/reference/verify.yaml (tolerances and their
+# sources): runs/verify/<timestamp>/{verify.json,report.md}; exit code 0 only if every judged row passes
 verify: plugin
-	$(VENV)/bin/python -m sphsplat.verify
+	$(VENV)/bin/python -m sphsplat.verify --reference tests/reference/verify.yaml
+
+# build products and caches; the venv stays (clean-venv) and so do the run folders under runs/
+clean:
+	rm -rf build dist src/*.egg-info $(VENV)/share/sphsplat/plugin .pytest_cache .ruff_cache
+	find src tests -name __pycache__ -type d -prune -exec rm -rf {} +
 
 clean-venv:
 	rm -rf $(VENV)

@@ -1,8 +1,6 @@
 """Short real LAMMPS runs through the whole workflow (render, mpirun lmp, postprocess)."""
 
 import json
-import subprocess
-import sys
 
 import pytest
 

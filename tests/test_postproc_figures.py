@@ -34,11 +34,13 @@ def make_frame(dimension, time_s):
             p[0], p[v] = i * S, -S
             if dimension == 3:
                 p[1] = k * S
-            pos.append(p.copy()); types.append(3)
+            pos.append(p.copy())
+            types.append(3)
             if abs(i) <= 8:
                 for j in range(6):
                     p[v] = (1 + j) * S
-                    pos.append(p.copy()); types.append(2 if j == 5 else 1)
+                    pos.append(p.copy())
+                    types.append(2 if j == 5 else 1)
     n = len(pos)
     return Frame(0, time_s, np.arange(1, n + 1), np.array(types), np.array(pos), np.zeros((n, 3)),
                  np.full(n, 6980.0))

@@ -13,7 +13,6 @@ from typing import Any
 
 import numpy as np
 
-
 #: Values accepted for ``thermal.mode``.
 THERMAL_MODES = ("front", "enthalpy")
 
