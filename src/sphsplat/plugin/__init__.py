@@ -43,13 +43,37 @@ def lammps_include_dir() -> Path:
     return inc
 
 
+_MONTHS = ("Jan", "Feb", "Mar", "Apr", "May", "Jun", "Jul", "Aug", "Sep", "Oct", "Nov", "Dec")
+
+
+def lammps_version() -> str:
+    """The installed lammps wheel's release as LAMMPS spells it ("22 Jul 2025" for the wheel
+    2025.7.22.x): the version a plugin declares, which LAMMPS compares with its own on loading."""
+    from importlib.metadata import version
+
+    v = version("lammps")
+    try:
+        year, month, day = (int(x) for x in v.split(".")[:3])
+        return f"{day} {_MONTHS[month - 1]} {year}"
+    except (ValueError, IndexError):
+        raise PluginBuildError(f"the lammps wheel's version {v!r} is not YYYY.M.D[.update]") from None
+
+
 def sources() -> list[Path]:
     return sorted(p for p in SOURCE_DIR.iterdir() if p.is_file() and p.suffix in SOURCE_SUFFIXES)
 
 
+def _version_stamp() -> Path:
+    return build_dir() / "lammps_version.txt"
+
+
 def stale() -> bool:
+    """Missing, older than a source, or built for another LAMMPS release than the installed one."""
     lib = library()
     if not lib.exists():
+        return True
+    stamp = _version_stamp()
+    if not stamp.exists() or stamp.read_text().strip() != lammps_version():
         return True
     built = lib.stat().st_mtime
     return any(p.stat().st_mtime > built for p in sources())
@@ -76,7 +100,7 @@ def build(force: bool = False, quiet: bool = True, native: bool | None = None) -
     steps = [
         [cmake, "-S", str(SOURCE_DIR), "-B", str(bdir), f"-DLAMMPS_INCLUDE_DIR={lammps_include_dir()}",
          f"-DMPI_CXX_COMPILER={mpicxx}", "-DCMAKE_BUILD_TYPE=Release",
-         f"-DSPHSPLAT_NATIVE={'ON' if native else 'OFF'}"],
+         f"-DSPHSPLAT_NATIVE={'ON' if native else 'OFF'}", f"-DSPHSPLAT_LAMMPS_VERSION={lammps_version()}"],
         [cmake, "--build", str(bdir), "-j", str(os.cpu_count() or 1)],
     ]
     for cmd in steps:
@@ -84,5 +108,6 @@ def build(force: bool = False, quiet: bool = True, native: bool | None = None) -
                               text=True)
         if proc.returncode != 0:
             raise PluginBuildError(f"plugin build failed: {' '.join(cmd)}\n{proc.stdout or ''}")
+    _version_stamp().write_text(lammps_version() + "\n")
     lib.touch()
     return lib

@@ -31,7 +31,7 @@ void lammpsplugin_init(void *, void *, void *);
 }
 
 #ifndef SPHSPLAT_LAMMPS_VERSION
-#define SPHSPLAT_LAMMPS_VERSION "22 Jul 2025"
+#error "SPHSPLAT_LAMMPS_VERSION (the LAMMPS release, \"<day> <Mon> <year>\") is set by the build"
 #endif
 
 using namespace LAMMPS_NS;
