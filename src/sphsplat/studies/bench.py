@@ -74,7 +74,7 @@ DT_FROM = "wcsph-cubic"
 #: variation is 2.7% up to step 2500, 4.5% at 3000, and it trips the 10% watchdog at step 3900
 #: (the plugin stays within 2.1% for 12000 steps), so it would record a failure, not a speed.
 DEFAULT_STEPS = 2500
-#: The issue's memory goal: the plugin adds at most 20% to the stock styles' peak RSS.
+#: The memory goal: the plugin adds at most 20% to the stock styles' peak RSS.
 MEMORY_GOAL_RATIO = 1.20
 TIMER_SECTIONS = ("Pair", "Neigh", "Comm", "Output", "Modify", "Other")
 #: The 3D scene: paper case 5 as the workflow runs it (plugin, no-slip wall, its auto dt), at

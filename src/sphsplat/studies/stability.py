@@ -1,4 +1,4 @@
-"""Stability matrix (issue 7): variants of the 2D case 1 scene across Re, Fr, thermal-spray
+"""Stability matrix: variants of the 2D case 1 scene across Re, Fr, thermal-spray
 conditions, a very cold substrate, the sound speed, the time step, the resolution, a droplet
 released at rest and two droplets colliding head-on; each must end as expected.
 
