@@ -4,6 +4,7 @@ No LAMMPS: these check the file against the problem registry, the judging rules,
 kernel-moment information, from exact lattice sums in numpy.
 """
 
+import json
 import math
 
 import numpy as np
@@ -98,3 +99,22 @@ def test_no_simple_lattice_meets_the_target_at_the_cases_h(verify_reference):
         for kernel in problems.KERNELS:
             for kind in kinds:
                 assert max(_errors(kernel, dim, kind, problems.KERNEL_H_OVER_DX)) > target, (dim, kernel, kind)
+
+
+@pytest.mark.parametrize("tolerance, code", [(0.5, 1), (2.0, 0)])
+def test_verify_exit_code_is_the_judged_rows_verdict(tmp_path, monkeypatch, tolerance, code):
+    """A judged row outside its tolerance makes the exit code 1; information rows never count."""
+    import sphsplat.verify.__main__ as vm
+
+    def run(level, runs_root):
+        return [problems._measured("fake", level, 1.0, 0.0, "a judged row"),
+                problems._measured("fake_fact", level, 1e9, 0.0, "a fact", information=True)]
+
+    monkeypatch.setattr(vm, "PROBLEMS", {"fake": problems.Problem(run, (5, 10), (5,), ("fake",))})
+    p = tmp_path / "verify.yaml"
+    p.write_text(f"tolerances:\n  fake: {{tolerance: {tolerance}, judged_at: 10, measure: m, source: s}}\n")
+    assert vm.main(["--only", "fake", "--runs-dir", str(tmp_path / "runs"), "--reference", str(p)]) == code
+    rows = {(r["name"], r["resolution"]): r for r in
+            json.loads((tmp_path / "runs" / "verify" / "latest" / "verify.json").read_text())["results"]}
+    assert rows[("fake", 5)]["judged"] is False and rows[("fake", 10)]["passed"] is (code == 0)
+    assert rows[("fake_fact", 10)]["judged"] is False and rows[("fake_fact", 10)]["tolerance"] is None

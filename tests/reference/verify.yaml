@@ -105,5 +105,5 @@ information:
       h = 1.3 dx and on the best of the simple lattices, beside the h/dx from which each
       kernel keeps them within the target up to 4 dx. These are exact lattice sums (the code
       is judged against them by the kernel_code rows); at h = 1.3 dx they are properties of
-      the kernels, which alias with h/dx rather than converge, and no kernel meets 1e-3 on
-      any simple lattice there.
+      the kernels, which alias with h/dx rather than converge, and no kernel keeps both
+      within 1e-3 on any simple lattice there.

@@ -72,7 +72,7 @@ def kernel_information(ref: reference.Reference) -> tuple[dict, list[str]]:
              f"Exact lattice sums at h = {KERNEL_H_OVER_DX} dx, and the smallest h/dx (scanned from 1.0 to 4.0 "
              f"in steps of 0.01) from which each stays within {target:g} up to 4 dx (none: not within the scan). "
              + ref.information["kernel_lattice_moments"].get("source", "").strip(), "",
-             markdown_table(["dim", "lattice", "kernel", "|sum V W - 1|", "max |M - I|",
+             markdown_table(["dim", "lattice", "kernel", "\\|sum V W - 1\\|", "max \\|M - I\\|",
                              "integral within from h/dx", "gradient moment within from h/dx", "both from h/dx"],
                             [[r["dimension"], r["lattice"], r["kernel"], f"{r['integral_error']:.2e}",
                               f"{r['gradient_moment_error']:.2e}", r["integral_within_from_h_over_dx"] or "none",
@@ -110,7 +110,7 @@ def main(argv: list[str] | None = None) -> int:
                 d = reference.judge(r.as_dict(), level, ref)
                 results.append(d)
                 tol = "" if d["tolerance"] is None else f"  tol {d['tolerance']:g}"
-                print(f"{r.name:34s} level {r.resolution:<6g} error {r.error if r.error is None else f'{r.error:.3e}'}"
+                print(f"{r.name:48s} level {r.resolution:<6g} error {r.error if r.error is None else f'{r.error:.3e}'}"
                       f"{tol}  {verdict(d)}", flush=True)
     orders = observed_orders([r for r in results if not r["information"]])
     information, info_lines = ({}, [])
@@ -120,7 +120,7 @@ def main(argv: list[str] | None = None) -> int:
                                                  "information": information}, indent=2))
     plot(results, out / "convergence.png")
     rows = [[r["name"], r["resolution"], r["error"], "" if r["tolerance"] is None else r["tolerance"], verdict(r),
-             r["wall_time_s"], r["detail"]] for r in results]
+             r["wall_time_s"], r["detail"].replace("|", "\\|")] for r in results]  # a table cell
     report = ["# Verification", "", f"Tolerances and their sources: {ref.path}.", "",
               markdown_table(["problem", "level", "error", "tolerance", "result", "wall time (s)", "what"], rows), "",
               "## Observed orders", "",

@@ -51,7 +51,8 @@ class Result:
         return asdict(self)
 
 
-def _result(name, res, err, wall, detail="", spacing=None, information=False) -> Result:
+def _measured(name, res, err, wall, detail="", spacing=None, information=False) -> Result:
+    """A measured row (judged by sphsplat.verify.reference against tests/reference/verify.yaml)."""
     return Result(name, res, err, wall, detail, spacing, information)
 
 
@@ -179,14 +180,14 @@ def kernel_moments(level: int, runs_root: Path) -> list[Result]:
                     M_lmp[c, dcoord] = vals[np.argmax(np.abs(vals - vals.mean()))]  # the worst particle
             wr, Mr = w_ref[kernel], M_ref[kernel]
             code_err = max(float(np.max(np.abs(w_lmp - wr))), float(np.max(np.abs(M_lmp - Mr))))
-            out.append(_result(f"kernel_code_{dim}d_{kernel}", KERNEL_H_OVER_DX, code_err, wall,
+            out.append(_measured(f"kernel_code_{dim}d_{kernel}", KERNEL_H_OVER_DX, code_err, wall,
                                "max |LAMMPS - exact lattice sum| of sum_j V_j W_ij and of "
                                "M = sum_j V_j (x_j - x_i) (x) grad_i W_ij, interior particles", s.spacing))
-            out.append(_result(f"kernel_integral_{dim}d_{kernel}", KERNEL_H_OVER_DX,
+            out.append(_measured(f"kernel_integral_{dim}d_{kernel}", KERNEL_H_OVER_DX,
                                float(np.max(np.abs(w_lmp - 1.0))), 0.0,
                                f"max |sum_j V_j W_ij - 1| on a square lattice, h = {KERNEL_H_OVER_DX} dx", s.spacing,
                                information=True))
-            out.append(_result(f"kernel_gradient_moment_{dim}d_{kernel}", KERNEL_H_OVER_DX,
+            out.append(_measured(f"kernel_gradient_moment_{dim}d_{kernel}", KERNEL_H_OVER_DX,
                                float(np.max(np.abs(M_lmp - np.eye(dim)))), 0.0,
                                f"max |M - I| on a square lattice, h = {KERNEL_H_OVER_DX} dx", s.spacing,
                                information=True))
@@ -236,7 +237,7 @@ def kernel_other_lattices() -> list[Result]:
                 best = min(errs, key=errs.get)
                 detail = (f"min over lattices of {label}, h = {h} dx, unit volume per particle: "
                           + ", ".join(f"{k} {v:.2e}" for k, v in errs.items()))
-                out.append(_result(f"kernel_{what}_best_lattice_{dim}d_{kernel}", h, errs[best],
+                out.append(_measured(f"kernel_{what}_best_lattice_{dim}d_{kernel}", h, errs[best],
                                    0.0, detail, information=True))
     return out
 
@@ -357,11 +358,11 @@ def poiseuille(level: int, runs_root: Path, kernel: str = "cubic", dt_factor: fl
         u_ex = float(np.mean(poiseuille_exact(y[centre], target[0])))
         errs.append((target[0], abs(u_sph - u_ex) / abs(u_ex)))
     if len(errs) < len(POIS_TIMES) + 1 or info["status"] != "ok":
-        return [_with_facts(_result(name, level, None, info["wall_time_s"],
+        return [_with_facts(_measured(name, level, None, info["wall_time_s"],
                         f"run {info['status']}; frames at {len(errs)} of {len(POIS_TIMES) + 1} times", s.spacing), s)]
     worst = max(e for _, e in errs)
     detail = "centre-line speed, relative error at t = " + ", ".join(f"{t:g} s: {e:.2%}" for t, e in errs)
-    return [_with_facts(_result(name, level, worst, info["wall_time_s"], detail, s.spacing), s)]
+    return [_with_facts(_measured(name, level, worst, info["wall_time_s"], detail, s.spacing), s)]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -424,12 +425,12 @@ def elliptical_drop(level: int, runs_root: Path, kernel: str = "cubic", dt_facto
     frames = list(iter_frames(run_dir / "dump.lammpstrj", dt_s=s.dt))
     a_ex, b_ex = ellipse_exact()
     if info["status"] != "ok" or abs(frames[-1].time_s - ELL_T) > 0.5 * s.dt:
-        return [_with_facts(_result("elliptical_drop", level, None, info["wall_time_s"],
+        return [_with_facts(_measured("elliptical_drop", level, None, info["wall_time_s"],
                                     f"run {info['status']}", s.spacing), s)]
     y = frames[-1].pos[:, 1]
     b = 2.0 * math.sqrt(float(np.mean(y * y)))
     err = abs(b - b_ex) / b_ex
-    return [_with_facts(_result("elliptical_drop", level, err, info["wall_time_s"],
+    return [_with_facts(_measured("elliptical_drop", level, err, info["wall_time_s"],
                                 f"semi-major axis {b:.4f} m vs {b_ex:.4f} m (ODE) at t = {ELL_T} s", s.spacing), s)]
 
 
@@ -520,7 +521,7 @@ def stefan(level: int, runs_root: Path, sts: tuple[float, ...] = (0.1, 0.5, 1.0)
         err = max(e for _, e in errs) if ok else None
         detail = (f"St = {st}: solid depth vs 2 lambda sqrt(alpha t), lambda = {neumann_lambda(st):.4f}; "
                   f"worst of {len(errs)} times" if ok else f"St = {st}: run {info['status']}")
-        out.append(_with_facts(_result(f"stefan_St{st:g}", level, err, info["wall_time_s"], detail,
+        out.append(_with_facts(_measured(f"stefan_St{st:g}", level, err, info["wall_time_s"], detail,
                                        s.spacing), s))
     return out
 
@@ -546,7 +547,7 @@ def front_mode(level: int, runs_root: Path) -> list[Result]:
         worst = max(worst, abs(depth - s_ex) / s.spacing)
         n += 1
     ok = info["status"] == "ok" and n >= 6
-    return [_result("front_mode", level, worst if ok else None, info["wall_time_s"],
+    return [_measured("front_mode", level, worst if ok else None, info["wall_time_s"],
                     f"max |solid depth - sqrt(2 K t)| in spacings over {n} times (K = 2 lambda^2 alpha, St = {st})",
                     s.spacing)]
 
@@ -582,7 +583,7 @@ def hydrostatic(level: int, runs_root: Path) -> list[Result]:
     run_dir, info = run_scene(s, runs_root)
     frames = list(iter_frames(run_dir / "dump.lammpstrj", dt_s=s.dt))
     if info["status"] != "ok" or not frames or abs(frames[-1].time_s - HYD_T) > 0.5 * s.dt:
-        return [_result(n, level, None, info["wall_time_s"], f"run {info['status']}", dx)
+        return [_measured(n, level, None, info["wall_time_s"], f"run {info['status']}", dx)
                 for n in ("hydrostatic", "hydrostatic_rest")]
     fr = frames[-1]
     liquid = fr.types == 1
@@ -592,8 +593,8 @@ def hydrostatic(level: int, runs_root: Path) -> list[Result]:
     p_ex = HYD_RHO * HYD_G * (y_s - y)
     err = float(np.sqrt(np.sum((p - p_ex) ** 2) / np.sum(p_ex ** 2)))
     vmax = float(np.max(np.linalg.norm(fr.vel[liquid], axis=1)))
-    return [_result("hydrostatic", level, err, info["wall_time_s"], f"pressure L2 error at t = {HYD_T} s", dx),
-            _result("hydrostatic_rest", level, vmax / math.sqrt(HYD_G * HYD_H), 0.0,
+    return [_measured("hydrostatic", level, err, info["wall_time_s"], f"pressure L2 error at t = {HYD_T} s", dx),
+            _measured("hydrostatic_rest", level, vmax / math.sqrt(HYD_G * HYD_H), 0.0,
                     f"largest liquid speed at t = {HYD_T} s over sqrt(g H): {vmax:.2e} m/s", dx)]
 
 
