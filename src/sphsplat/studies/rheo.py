@@ -25,7 +25,6 @@ What RHEO's model makes different, and how it is matched:
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import numpy as np
