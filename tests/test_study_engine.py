@@ -47,6 +47,22 @@ def test_local_workers_leave_a_core_per_mpi_rank():
     assert eng.EngineConfig(workers=3, np=2).local_workers() == 3
 
 
+def test_a_slurm_job_is_one_worker_with_the_runs_cores_and_one_run_slot():
+    """The job script dask-jobqueue would submit (rendered only: no SLURM here)."""
+    from dask_jobqueue import SLURMCluster
+
+    cfg = eng.EngineConfig(kind="slurm", np=4, slurm={"queue": "normal", "memory": "4GB", "walltime": "01:00:00",
+                                                     "scheduler_options": {"dashboard_address": ":0"}})
+    cluster = SLURMCluster(**eng.slurm_options(cfg))
+    try:
+        script = cluster.job_script()
+    finally:
+        cluster.close()
+    assert "#SBATCH --cpus-per-task=4" in script and "#SBATCH -n 1" in script and "#SBATCH -p normal" in script
+    assert "--resources run=1" in script and cfg.task_resources() == {"run": 1}
+    assert eng.EngineConfig().task_resources() is None
+
+
 def _kill_session(sid):
     """SIGKILL every process of the session (the study, its Dask workers, their mpirun and lmp)."""
     out = subprocess.run(["ps", "-eo", "pid=,sid="], capture_output=True, text=True).stdout

@@ -13,8 +13,9 @@ Configuration (``EngineConfig``, the studies' ``--engine``, ``--workers``, ``--s
 - ``local``: a ``distributed.LocalCluster`` of ``workers`` single-threaded worker processes; the
   default is one worker per ``np`` cores (cores // np, at least 1), so that the MPI ranks of the
   runs in flight never outnumber the cores and the runs' wall times stay comparable.
-- ``slurm``: a ``dask_jobqueue.SLURMCluster``; every job is one worker with ``np`` cores that
-  runs one task at a time, scaled to ``workers`` jobs.  Queue, account, memory and walltime come
+- ``slurm``: a ``dask_jobqueue.SLURMCluster``; every job is one worker with ``np`` cores of one
+  node that runs one task at a time (its mpirun starts ``np`` ranks there), scaled to ``workers``
+  jobs.  Queue, account, memory and walltime come
   from the options or from dask's own configuration (``~/.config/dask/jobqueue.yaml``, section
   ``jobqueue.slurm``), as dask-jobqueue documents.
 - ``address``: connect to a scheduler that is already running (``dask scheduler``).
@@ -53,6 +54,18 @@ class EngineConfig:
     def local_workers(self) -> int:
         return self.workers or max(1, (os.cpu_count() or 1) // max(1, self.np))
 
+    def task_resources(self) -> dict | None:
+        """What each task asks of its worker: on SLURM the job's one ``run`` slot (a job's worker
+        has np threads, as dask-jobqueue gives cores // processes, but must run one task at a time)."""
+        return {"run": 1} if self.kind == "slurm" else None
+
+
+def slurm_options(cfg: EngineConfig) -> dict:
+    """dask_jobqueue.SLURMCluster's arguments: np cores, one worker process, one run slot."""
+    opts = {"cores": cfg.np, "processes": 1, **cfg.slurm}
+    opts["worker_extra_args"] = list(opts.get("worker_extra_args") or []) + ["--resources", "run=1"]
+    return opts
+
 
 def _require():
     try:
@@ -75,10 +88,9 @@ def engine(cfg: EngineConfig) -> Iterator[Any]:
     if cfg.kind == "slurm":
         from dask_jobqueue import SLURMCluster
 
-        opts = {"cores": cfg.np, "processes": 1, **cfg.slurm}
-        # a job runs one task at a time with all its cores for the task's MPI ranks
-        opts.setdefault("job_extra_directives", [f"--ntasks={cfg.np}"])
-        cluster = SLURMCluster(**opts)
+        # a job is one single-threaded worker on np cores of one node (dask-jobqueue asks for
+        # --cpus-per-task=np): it runs one task at a time, whose mpirun starts np ranks there
+        cluster = SLURMCluster(**slurm_options(cfg))
         cluster.scale(jobs=cfg.workers or 1)
     elif cfg.kind == "local":
         cluster = LocalCluster(n_workers=cfg.local_workers(), threads_per_worker=1, processes=True,
@@ -116,7 +128,8 @@ def _save(done: Path, key: str, row: dict) -> None:
     os.replace(tmp, p)
 
 
-def run_tasks(client, tasks: list[Task], done: Path) -> Iterator[tuple[Task, dict, bool]]:
+def run_tasks(client, tasks: list[Task], done: Path,
+              resources: dict | None = None) -> Iterator[tuple[Task, dict, bool]]:
     """Yield (task, row, ran) for every task: first the ones whose row is saved (ran False), then
     the others as the engine finishes them (ran True), each saved before it is yielded."""
     from distributed import as_completed
@@ -129,7 +142,8 @@ def run_tasks(client, tasks: list[Task], done: Path) -> Iterator[tuple[Task, dic
     for t in tasks:
         if t.key in have:
             yield t, have[t.key], False
-    todo = {client.submit(t.fn, *t.args, key=f"sphsplat-{t.key}", pure=False): t for t in tasks if t.key not in have}
+    todo = {client.submit(t.fn, *t.args, key=f"sphsplat-{t.key}", pure=False, resources=resources): t
+            for t in tasks if t.key not in have}
     for fut in as_completed(list(todo)):
         t = todo[fut]
         row = fut.result()

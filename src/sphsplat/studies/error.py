@@ -868,8 +868,9 @@ def main(argv: list[str] | None = None) -> int:
     def ordered():
         return [rows_by_key[t.key] for t in tasks if t.key in rows_by_key]
 
-    with engine(engine_config(args)) as client:
-        for t, row, ran in run_tasks(client, tasks + check_tasks, done):
+    cfg = engine_config(args)
+    with engine(cfg) as client:
+        for t, row, ran in run_tasks(client, tasks + check_tasks, done, cfg.task_resources()):
             rows_by_key[t.key] = row
             print(f"{'' if ran else '(kept) '}{row['problem']:17s} {row['setting']:19s} {row['spacing_um']:9.4g} um  "
                   f"wall {row['wall_time_s']:7.2f} s  "
