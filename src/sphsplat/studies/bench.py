@@ -51,7 +51,8 @@ How it measures:
   allocation" (its data structures only, no code or libraries) is reported too.
 - A repetition counts only if the run ended ``ok`` (no watchdog stop, no error) after exactly
   the steps asked for; otherwise the variant records the failure instead of a speed and its
-  remaining repetitions are skipped (a watchdog stop repeats identically).
+  remaining repetitions are skipped (a watchdog stop repeats identically). A peer that fails is
+  a result (its row says why); the exit code is non-zero only when a plugin run fails.
 """
 
 from __future__ import annotations
@@ -794,10 +795,12 @@ def main(argv: list[str] | None = None) -> int:
         print(f"bench: run under load (load average {load_start[0]:.2f} at the start, "
               f"{bench['load_average_end'][0]:.2f} at the end, {os.cpu_count()} cores)")
     print(f"bench folder: {out}")
-    failed = [e for e in entries + entries3d if e["status"] != "ok"]
+    # a peer that cannot run a scene is a result (its row says why); the bench fails if the plugin does
+    failed = [e for e in entries + entries3d + ((accuracy or {}).get("entries") or []) if e["status"] != "ok"]
     for e in failed:
-        print(f"bench: {e['style']} np {e['np']}: {e['status']} ({e['diagnosis']})", file=sys.stderr)
-    return EXIT_RUN if failed else 0
+        print(f"bench: {e['scene'].split()[0]} {e['style']} np {e['np']}: {e['status']} ({e['diagnosis']})",
+              file=sys.stderr)
+    return EXIT_RUN if any(e["sph_style"] == "wcsph" for e in failed) else 0
 
 
 if __name__ == "__main__":
