@@ -116,17 +116,25 @@ def test_3d_droplet_is_a_ball_off_the_axis_falling_along_z(case_path):
     assert r[ox].min() > R - dx and r[~ox].max() <= R - dx + 1e-12
 
 
-def test_3d_substrate_is_a_patch_under_the_droplet(case_path):
+def test_3d_substrate_is_a_disc_under_the_droplet(case_path):
     c, d, s = scene_of(case_path, "case5")
     types = geometry.type_map(c)
     wall = s.positions[s.types == types["substrate"]]
     ds, W, dx = d["wall"]["particle_spacing_m"], c["domain"]["half_width_m"], c["resolution"]["spacing_m"]
     assert wall[:, 2].max() == pytest.approx(0.0) and wall[:, 2].min() >= -d["wall"]["thickness_m"] - 1e-12
-    assert np.abs(wall[:, :2]).max() <= W - dx + 1e-12
-    # one layer per wall spacing, a full square lattice in x-y in each
+    rad = np.hypot(wall[:, 0], wall[:, 1])
+    assert rad.max() <= W - dx + 1e-12
+    # one layer per wall spacing, each the square lattice's points within the disc: the same
+    # count in every layer, the disc's area / ds^2 within its rim (about its perimeter / ds)
     layers = np.unique(np.round(wall[:, 2] / ds).astype(int))
     per_layer = len(wall) / len(layers)
-    assert per_layer == pytest.approx((math.floor(2 * (W - dx) / ds + 1e-9) + 1) ** 2)
+    assert all(np.count_nonzero(np.round(wall[:, 2] / ds) == k) == per_layer for k in layers)
+    assert abs(per_layer - math.pi * (W - dx) ** 2 / ds ** 2) < 2 * math.pi * (W - dx) / ds
+    # the substrate needs no more particles than the splat it carries: at most 2x the droplet's
+    # at the paper's 3D spacing (100 um)
+    assert dx == pytest.approx(1e-4) and len(wall) <= 2 * s.info["droplet_particles"]
+    # it reaches past the splat's radius at 30 ms (1.93 mm, case 5 at 100 um) by more than a support
+    assert rad.max() > 1.93e-3 + d["kernel_support_m"]
     dist, _ = cKDTree(wall).query(wall, k=2)
     assert dist[:, 1].min() == pytest.approx(ds)
     (xlo, xhi), (ylo, yhi), (zlo, zhi) = s.box

@@ -62,3 +62,51 @@ def test_dt_above_limit_is_refused_unless_forced(case_path):
         physics.derive(config.load(case_path("case1"), ["time.dt_s=1.0e-5"]))
     d = physics.derive(config.load(case_path("case1"), ["time.dt_s=1.0e-5", "time.force_dt=true"]))
     assert d["dt_s"] == 1e-5 and d["dt_source"].startswith("user, forced")
+
+
+# ---------------------------------------------------------------------------------------------
+# The wall models: derived (default) keeps eq. 13's form with the softest D; paper keeps D = (c/2)^2
+# ---------------------------------------------------------------------------------------------
+
+def _wall_omega(v, D, r0):
+    return math.sqrt(physics.wall_stiffness(physics.wall_closest_approach(v, D, r0), D, r0))
+
+
+def test_derived_D_is_the_softest_bounce():
+    """D = 0.289 V^2 minimises the wall's oscillation frequency at the closest approach of a
+    particle arriving head-on at V (any other D gives a stiffer bounce), with omega = 13.2 V / r0."""
+    v, r0 = 0.3, 5e-5
+    D = physics.wall_D_derived(v)
+    w = _wall_omega(v, D, r0)
+    for f in (0.3, 0.7, 0.9, 1.1, 1.5, 3.0):
+        assert _wall_omega(v, f * D, r0) > w
+    assert w == pytest.approx(physics.WALL_A * v / r0, rel=1e-6)
+    assert physics.wall_closest_approach(v, D, r0) == pytest.approx(physics.WALL_RHO * r0, rel=1e-6)
+
+
+@pytest.mark.parametrize("name", ["case1", "case2", "case2_ra100", "case3", "case4", "case5", "case6"])
+def test_the_wall_does_not_set_the_time_step(case_path, name):
+    """With the derived wall, its own limit 0.25/omega is above the acoustic one in every case."""
+    d = physics.derive(config.load(case_path(name)))
+    lim = d["dt_limits_s"]
+    assert d["wall"]["model"] == "derived"
+    assert lim["wall"] >= lim["acoustic"] and d["dt_binding"] != "wall"
+
+
+def test_the_paper_wall_stays_selectable(case_path):
+    """wall.model: paper is eq. 13 with the paper-model constants D = (c/2)^2, r0 = dx, whose
+    stiffness binds the step (0.52 us against the acoustic 1.07 us in case 1)."""
+    d = physics.derive(config.load(case_path("case1"), ["wall.model=paper"]))
+    c = d["sound_speed_m_s"]
+    assert d["wall"]["D_m2_s2"] == pytest.approx((c / 2) ** 2) and d["wall"]["r0_m"] == pytest.approx(5e-5)
+    assert d["dt_binding"] == "wall" and d["dt_limits_s"]["wall"] < d["dt_limits_s"]["acoustic"]
+    dd = physics.derive(config.load(case_path("case1")))
+    assert dd["wall"]["D_m2_s2"] == pytest.approx(physics.WALL_BETA * dd["v_max_m_s"] ** 2)
+    # a D given explicitly is used by either model
+    for m in ("paper", "derived"):
+        assert physics.derive(config.load(case_path("case1"), [f"wall.model={m}", "wall.D_m2_s2=2.5"]))["wall"]["D_m2_s2"] == 2.5
+
+
+def test_wall_model_is_validated(case_path):
+    with pytest.raises(CaseError, match="wall.model.*derived or paper"):
+        config.load(case_path("case1"), ["wall.model=stiff"])

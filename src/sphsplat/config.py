@@ -99,7 +99,8 @@ DEFAULTS: dict[str, Any] = {
         # free: the paper's wall, repulsion only (free slip); no-slip: the substrate particles
         # also drag the liquid towards rest through the viscous term (sph/wcsph only)
         "slip": "free",
-        "D_m2_s2": "auto",  # eq. 13's D; auto: (c/2)^2, see physics.derive
+        "model": "derived",  # derived | paper: what D 'auto' means (physics.wall_model)
+        "D_m2_s2": "auto",  # eq. 13's D; auto: derived 0.289 V_max^2, paper (c/2)^2 (physics.derive)
         "r0_over_spacing": 1.0,
         "particle_spacing_over_spacing": 0.5,
         "thickness_over_spacing": 1.0,
@@ -327,10 +328,12 @@ def validate(case: dict) -> dict:
     if c["wall"]["slip"] == "no-slip" and c["sph"]["style"] != "wcsph":
         raise CaseError(f"field 'wall.slip' = 'no-slip' with sph.style = {c['sph']['style']!r}: "
                         "a no-slip substrate needs sph.style: wcsph")
+    if c["wall"]["model"] not in ("derived", "paper"):
+        raise CaseError(f"field 'wall.model' = {c['wall']['model']!r}: expected derived or paper")
     _num(c, "wall.D_m2_s2", allow_auto=True)
     _num(c, "wall.r0_over_spacing")
     _num(c, "wall.particle_spacing_over_spacing")
-    _num(c, "wall.thickness_over_spacing")
+    _num(c, "wall.thickness_over_spacing", allow_zero=True)
     if c["wall"]["particle_spacing_over_spacing"] > c["wall"]["r0_over_spacing"]:
         raise CaseError(f"field 'wall.particle_spacing_over_spacing' = {c['wall']['particle_spacing_over_spacing']!r}: "
                         "expected at most wall.r0_over_spacing, or liquid slips between wall particles")

@@ -4,8 +4,8 @@ rough), and the LAMMPS data file that carries them.
 Coordinates: the last axis is vertical (2D: x horizontal, y up; 3D: x and y horizontal, z
 up), gravity along it downwards.  The substrate's mean surface is at height 0; the droplet
 starts touching the highest point of the substrate, its lowest particle at the wall's
-standoff distance r0, moving down at the impact speed.  3D substrates are smooth: a square
-patch of particle layers under the splat.  With ``droplet.collision`` (2D) there are two
+standoff distance, moving down at the impact speed.  3D substrates are smooth: a disc of
+particle layers under the splat.  With ``droplet.collision`` (2D) there are two
 droplets instead, a radius higher, moving towards each other along x (see collision_pair).
 """
 
@@ -172,14 +172,18 @@ def droplet_particles(case: dict, center: np.ndarray, types_of: dict[str, int]) 
 
 
 def substrate_patch(case: dict, derived: dict, half: float) -> tuple[np.ndarray, np.ndarray]:
-    """3D smooth substrate: particle layers at the wall spacing on [-half, half]^2, from the
-    surface z = 0 down to the wall thickness.  Returns (particles (N, 3), surface line (2, 2))."""
+    """3D smooth substrate: particle layers at the wall spacing, from the surface z = 0 down to
+    the wall thickness, on the disc of radius ``half`` around the box's vertical axis (an axisymmetric
+    splat never reaches the square's corners: the disc has pi/4 of the square's particles).
+    Returns (particles (N, 3), surface line (2, 2))."""
     ds = derived["wall"]["particle_spacing_m"]
     thick = derived["wall"]["thickness_m"]
     xs = np.arange(-half, half + 0.5 * ds, ds)
     zs = -np.arange(0.0, thick + 0.5 * ds, ds)
     gx, gy, gz = np.meshgrid(xs, xs, zs, indexing="ij")
-    return np.column_stack([gx.ravel(), gy.ravel(), gz.ravel()]), np.array([[-half, 0.0], [half, 0.0]])
+    pts = np.column_stack([gx.ravel(), gy.ravel(), gz.ravel()])
+    pts = pts[np.hypot(pts[:, 0], pts[:, 1]) <= half + 1e-9 * ds]
+    return pts, np.array([[-half, 0.0], [half, 0.0]])
 
 
 def build_scene(case: dict, derived: dict) -> Scene:
@@ -188,7 +192,7 @@ def build_scene(case: dict, derived: dict) -> Scene:
     W, H = dom["half_width_m"], dom["height_m"]
     dx = case["resolution"]["spacing_m"]
     R = case["droplet"]["radius_m"]
-    r0 = derived["wall"]["r0_m"]
+    standoff = derived["wall"]["standoff_m"]
     thick = derived["wall"]["thickness_m"]
     dim = case["dimension"]
     up = dim - 1  # the vertical axis
@@ -203,7 +207,7 @@ def build_scene(case: dict, derived: dict) -> Scene:
     # the lowest droplet particle starts at the wall's standoff r0 above the highest substrate point
     center = np.zeros(3)
     center[0] = case["droplet"]["center_x_m"]
-    center[up] = top + r0 - drop[:, up].min()
+    center[up] = top + standoff - drop[:, up].min()
     collision = bool(case["droplet"].get("collision"))
     if collision:  # see collision_pair: center is the point where the two droplets meet
         center[up] += R

@@ -47,8 +47,51 @@ MIE_C_12_4 = (12.0 / 8.0) * (12.0 / 4.0) ** (4.0 / 8.0)
 
 
 def wall_D_auto(c: float) -> float:
-    """Eq. 13's D when the case says ``auto``: (c/2)^2, a quarter of the stiffest speed squared."""
+    """Eq. 13's D of the paper model when the case says ``auto``: (c/2)^2, a quarter of the
+    stiffest speed squared."""
     return (0.5 * c) ** 2
+
+
+def _softest_bounce() -> tuple[float, float, float]:
+    """(beta, rho, a) of the softest head-on bounce off eq. 13's wall.
+
+    A particle arriving at speed v stops where phi(r) = v^2/2; with D = beta v^2 and
+    r = rho r0 that is beta P(rho) = 1/2, P(rho) = rho^-12/12 - rho^-4/4 + 1/6.  The wall's
+    stiffness there is k = (v/r0)^2 beta |5 rho^-6 - 13 rho^-14|: it grows without bound both
+    for a stiff wall (D large: stopped near r0, where k -> 8 D / r0^2) and for a soft one
+    (D small: stopped deep, on the r^-12 branch).  Its minimum over rho, by golden section,
+    gives omega = a v / r0, the slowest oscillation any wall of this form can have for a
+    particle arriving at v."""
+    def q(rho: float) -> float:
+        p = rho ** -12 / 12.0 - rho ** -4 / 4.0 + 1.0 / 6.0
+        return 0.5 / p * abs(5.0 * rho ** -6 - 13.0 * rho ** -14)
+    lo, hi = 0.3, 0.999
+    g = (math.sqrt(5.0) - 1.0) / 2.0
+    for _ in range(200):
+        a, b = hi - g * (hi - lo), lo + g * (hi - lo)
+        if q(a) < q(b):
+            hi = b
+        else:
+            lo = a
+    rho = 0.5 * (lo + hi)
+    return 0.5 / (rho ** -12 / 12.0 - rho ** -4 / 4.0 + 1.0 / 6.0), rho, math.sqrt(q(rho))
+
+
+#: D = WALL_BETA v_max^2 stops a particle arriving at v_max at WALL_RHO r0, where the wall
+#: oscillates at omega = WALL_A v_max / r0: the softest bounce (beta 0.289, rho 0.758, a 13.2).
+WALL_BETA, WALL_RHO, WALL_A = _softest_bounce()
+
+
+def wall_D_derived(v_max: float) -> float:
+    """Eq. 13's D of the derived model: the softest bounce for a particle arriving at v_max."""
+    return WALL_BETA * v_max ** 2
+
+
+def wall_model(case: dict) -> str:
+    """The wall model of a case: ``paper`` (eq. 13 with D = (c/2)^2, stiff enough to hold the
+    impact pressure rho c V0 on its own; its oscillation sets the time step) or ``derived``
+    (D = the softest bounce for V_max, below the acoustic stiffness)."""
+    return case["wall"].get("model", "derived")
 
 
 def mie_from_paper(D: float, r0: float, mass: float) -> tuple[float, float]:
@@ -138,13 +181,27 @@ def derive(case: dict) -> dict:
     c = max(c_rules.values()) if c_given == "auto" else c_given
 
     mass = rho0 * dx ** dim
+    model = wall_model(case)
     r0 = case["wall"]["r0_over_spacing"] * dx
-    # eq. 13's D: the paper leaves it to the problem.  The wall must hold the liquid's pressure,
-    # up to rho c V0 at impact, before particles reach the steep part of the r^-12 law; per unit
-    # mass that needs D / r0 of the order of c V0 / dx.  D = (c/2)^2 does this for c >= 11 V0
-    # (which the impact rule ensures); D = V_max^2 (Monaghan 1994's choice for slow flows) lets
-    # particles sink into the wall and the run lose atoms (measured on case 1).
-    D = wall_D_auto(c) if case["wall"]["D_m2_s2"] == "auto" else case["wall"]["D_m2_s2"]
+    if case["wall"]["D_m2_s2"] != "auto":
+        D = case["wall"]["D_m2_s2"]
+    elif model == "paper":
+        # eq. 13 must hold the liquid's pressure, up to rho c V0 at impact, before particles
+        # reach the steep part of the r^-12 law; per unit mass that needs D / r0 of the order of
+        # c V0 / dx.  D = (c/2)^2 does this for c >= 11 V0 (which the impact rule ensures); D =
+        # V_max^2 (Monaghan 1994's choice for slow flows) lets particles sink into the wall and
+        # the run lose atoms (measured on case 1).  Its stiffness sets the time step (0.52 us
+        # against an acoustic 1.07 us in case 1).
+        D = wall_D_auto(c)
+    else:
+        # the softest bounce for V_max (_softest_bounce): a particle arriving head-on at V_max
+        # stops at 0.76 r0, where the wall oscillates at omega = 13.2 V_max / r0, so the wall's
+        # limit 0.25 / omega is above the acoustic 0.25 h / (c + V_max) as long as
+        # r0 > 13.2 h V_max / (c + V_max) (0.34 dx in case 1, Mach 0.02).  The liquid behind
+        # the first row decelerates acoustically, by its own pressure, as at any obstacle;
+        # measured on case 1 (50 um): r(30 ms) 2.978 mm against 2.984 mm with the paper's D,
+        # max density variation 1.1% against 2.3%, no particle below the wall.
+        D = wall_D_derived(v_max)
     eps, sigma = mie_from_paper(D, r0, mass)
     r_min = wall_closest_approach(v_max, D, r0)
 
@@ -209,8 +266,8 @@ def derive(case: dict) -> dict:
         # drag; the 12-4 repulsion is scaled with the fluid mass)
         "substrate_particle_mass_kg": (case["fluid"]["density_kg_m3"]
                                        * (case["wall"]["particle_spacing_over_spacing"] * dx) ** case["dimension"]),
-        "wall": {"D_m2_s2": D, "r0_m": r0, "mie_epsilon_J": eps, "mie_sigma_m": sigma,
-                 "closest_approach_m": r_min,
+        "wall": {"model": model, "D_m2_s2": D, "r0_m": r0, "mie_epsilon_J": eps, "mie_sigma_m": sigma,
+                 "closest_approach_m": r_min, "standoff_m": r0,
                  "particle_spacing_m": case["wall"]["particle_spacing_over_spacing"] * dx,
                  "thickness_m": case["wall"]["thickness_over_spacing"] * dx},
         "dt_limits_s": limits,

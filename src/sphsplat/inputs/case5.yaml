@@ -23,7 +23,7 @@ wall:
   # it the run's main cost
   particle_spacing_over_spacing: 1.0
 domain:
-  half_width_m: 4.5e-3   # the splat reaches about 3 mm; the substrate patch is as large as the box
+  half_width_m: 3.0e-3   # the splat reaches 2 mm (1.93 mm at 30 ms); the substrate disc spans the box
   height_m: 2.6e-3
 time:
   end_s: 0.030

@@ -21,7 +21,7 @@ wall:
 substrate:
   kind: smooth
 domain:
-  half_width_m: 4.5e-3
+  half_width_m: 3.0e-3   # as case5.yaml: the splat stops at about 2 mm
   height_m: 2.6e-3
 thermal:
   mode: front
