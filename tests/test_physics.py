@@ -68,27 +68,29 @@ def test_dt_above_limit_is_refused_unless_forced(case_path):
 # The wall models: derived (default) keeps eq. 13's form with the softest D; paper keeps D = (c/2)^2
 # ---------------------------------------------------------------------------------------------
 
-def _wall_omega(v, D, r0):
-    return math.sqrt(physics.wall_stiffness(physics.wall_closest_approach(v, D, r0), D, r0))
-
-
-def test_derived_D_is_the_softest_bounce():
-    """D = 0.289 V^2 minimises the wall's oscillation frequency at the closest approach of a
-    particle arriving head-on at V (any other D gives a stiffer bounce), with omega = 13.2 V / r0."""
-    v, r0 = 0.3, 5e-5
-    D = physics.wall_D_derived(v)
-    w = _wall_omega(v, D, r0)
+def test_derived_D_holds_the_impact_pressure_with_the_least_stiffness():
+    """D = a r0 / (x^13 - x^5), x = 1.257, holds a load a (per unit mass) where eq. 13's
+    stiffness is least: any other D holding the same load is stiffer there, k = 18.3 a / r0."""
+    c, v, r0, dx = 14.86, 0.297, 5e-5, 5e-5
+    a = c * v / dx  # the water-hammer pressure rho c V on the first row, per unit mass
+    D = physics.wall_D_least_stiff(c, v, r0, dx)
+    k = physics.wall_load_stiffness(a, D, r0)
     for f in (0.3, 0.7, 0.9, 1.1, 1.5, 3.0):
-        assert _wall_omega(v, f * D, r0) > w
-    assert w == pytest.approx(physics.WALL_A * v / r0, rel=1e-6)
-    assert physics.wall_closest_approach(v, D, r0) == pytest.approx(physics.WALL_RHO * r0, rel=1e-6)
+        assert physics.wall_load_stiffness(a, f * D, r0) > k
+    assert k == pytest.approx(physics.WALL_G * a / r0, rel=1e-6)
+    # the load is held where the force equals it, at r0 / x
+    assert physics.paper_wall_force(r0 / physics.WALL_X, D, r0) == pytest.approx(a, rel=1e-9)
 
 
 @pytest.mark.parametrize("name", ["case1", "case2", "case2_ra100", "case3", "case4", "case5", "case6"])
 def test_the_wall_does_not_set_the_time_step(case_path, name):
-    """With the derived wall, its own limit 0.25/omega is above the acoustic one in every case."""
-    d = physics.derive(config.load(case_path(name)))
-    lim = d["dt_limits_s"]
+    """With the derived wall, its own limit 0.25/omega (the stiffer of a bounce at V_max and the
+    hold of the impact pressure) is above the acoustic one in every case."""
+    c = config.load(case_path(name))
+    d = physics.derive(c)
+    lim, w = d["dt_limits_s"], d["wall"]
+    load = d["sound_speed_m_s"] * d["v_max_m_s"] / c["resolution"]["spacing_m"]
+    assert lim["wall"] <= 0.25 / math.sqrt(physics.wall_load_stiffness(load, w["D_m2_s2"], w["r0_m"])) * (1 + 1e-12)
     assert d["wall"]["model"] == "derived"
     assert lim["wall"] >= lim["acoustic"] and d["dt_binding"] != "wall"
 
@@ -101,7 +103,11 @@ def test_the_paper_wall_stays_selectable(case_path):
     assert d["wall"]["D_m2_s2"] == pytest.approx((c / 2) ** 2) and d["wall"]["r0_m"] == pytest.approx(5e-5)
     assert d["dt_binding"] == "wall" and d["dt_limits_s"]["wall"] < d["dt_limits_s"]["acoustic"]
     dd = physics.derive(config.load(case_path("case1")))
-    assert dd["wall"]["D_m2_s2"] == pytest.approx(physics.WALL_BETA * dd["v_max_m_s"] ** 2)
+    # derived: the stiffest wall whose limit is the acoustic one, between the least stiff hold and
+    # the paper's D
+    Dd = dd["wall"]["D_m2_s2"]
+    assert physics.wall_D_least_stiff(dd["sound_speed_m_s"], dd["v_max_m_s"], 5e-5, 5e-5) < Dd < d["wall"]["D_m2_s2"]
+    assert dd["dt_limits_s"]["wall"] == pytest.approx(1.01 * dd["dt_limits_s"]["acoustic"], rel=1e-6)
     # a D given explicitly is used by either model
     for m in ("paper", "derived"):
         assert physics.derive(config.load(case_path("case1"), [f"wall.model={m}", "wall.D_m2_s2=2.5"]))["wall"]["D_m2_s2"] == 2.5

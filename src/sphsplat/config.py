@@ -100,7 +100,7 @@ DEFAULTS: dict[str, Any] = {
         # also drag the liquid towards rest through the viscous term (sph/wcsph only)
         "slip": "free",
         "model": "derived",  # derived | paper: what D 'auto' means (physics.wall_model)
-        "D_m2_s2": "auto",  # eq. 13's D; auto: derived 0.289 V_max^2, paper (c/2)^2 (physics.derive)
+        "D_m2_s2": "auto",  # eq. 13's D; auto: derived (the stiffest below the acoustic limit), paper (c/2)^2
         "r0_over_spacing": 1.0,
         "particle_spacing_over_spacing": 0.5,
         "thickness_over_spacing": 1.0,

@@ -52,20 +52,7 @@ def wall_D_auto(c: float) -> float:
     return (0.5 * c) ** 2
 
 
-def _softest_bounce() -> tuple[float, float, float]:
-    """(beta, rho, a) of the softest head-on bounce off eq. 13's wall.
-
-    A particle arriving at speed v stops where phi(r) = v^2/2; with D = beta v^2 and
-    r = rho r0 that is beta P(rho) = 1/2, P(rho) = rho^-12/12 - rho^-4/4 + 1/6.  The wall's
-    stiffness there is k = (v/r0)^2 beta |5 rho^-6 - 13 rho^-14|: it grows without bound both
-    for a stiff wall (D large: stopped near r0, where k -> 8 D / r0^2) and for a soft one
-    (D small: stopped deep, on the r^-12 branch).  Its minimum over rho, by golden section,
-    gives omega = a v / r0, the slowest oscillation any wall of this form can have for a
-    particle arriving at v."""
-    def q(rho: float) -> float:
-        p = rho ** -12 / 12.0 - rho ** -4 / 4.0 + 1.0 / 6.0
-        return 0.5 / p * abs(5.0 * rho ** -6 - 13.0 * rho ** -14)
-    lo, hi = 0.3, 0.999
+def _golden_min(q, lo: float, hi: float) -> float:
     g = (math.sqrt(5.0) - 1.0) / 2.0
     for _ in range(200):
         a, b = hi - g * (hi - lo), lo + g * (hi - lo)
@@ -73,24 +60,82 @@ def _softest_bounce() -> tuple[float, float, float]:
             hi = b
         else:
             lo = a
-    rho = 0.5 * (lo + hi)
-    return 0.5 / (rho ** -12 / 12.0 - rho ** -4 / 4.0 + 1.0 / 6.0), rho, math.sqrt(q(rho))
+    return 0.5 * (lo + hi)
 
 
-#: D = WALL_BETA v_max^2 stops a particle arriving at v_max at WALL_RHO r0, where the wall
-#: oscillates at omega = WALL_A v_max / r0: the softest bounce (beta 0.289, rho 0.758, a 13.2).
-WALL_BETA, WALL_RHO, WALL_A = _softest_bounce()
+def _stiffest_hold() -> tuple[float, float]:
+    """(x, g) of the wall that holds a load with the least stiffness.
+
+    A fluid particle pressed onto the wall with a force per unit mass a rests where eq. 13's
+    force equals it: D / r0 (x^13 - x^5) = a, x = r0 / r > 1.  The stiffness there is
+    k = D / r0^2 (13 x^14 - 5 x^6) = (a / r0) g(x), g = (13 x^14 - 5 x^6) / (x^13 - x^5): it grows
+    without bound for a stiff wall (x -> 1: held at the cutoff, where the force is weak and
+    steep) and for a soft one (held deep on the r^-12 branch, g -> 13 x).  Its minimum, by
+    golden section, gives D = a r0 / (x^13 - x^5) and k = g a / r0."""
+    def g(x: float) -> float:
+        return (13.0 * x ** 14 - 5.0 * x ** 6) / (x ** 13 - x ** 5)
+    x = _golden_min(g, 1.001, 3.0)
+    return x, g(x)
 
 
-def wall_D_derived(v_max: float) -> float:
-    """Eq. 13's D of the derived model: the softest bounce for a particle arriving at v_max."""
-    return WALL_BETA * v_max ** 2
+#: D = a r0 / (WALL_X^13 - WALL_X^5) holds a load a at r0 / WALL_X with the least stiffness,
+#: k = WALL_G a / r0 (x 1.27, g 18.3).
+WALL_X, WALL_G = _stiffest_hold()
+
+
+def wall_D_least_stiff(c: float, v_max: float, r0: float, dx: float) -> float:
+    """The least stiff eq. 13 wall that holds the water-hammer pressure rho c V_max of the liquid
+    stopped on it; per unit mass of the first liquid row (area dx^(d-1), mass rho dx^d) that is
+    the load a = c V_max / dx."""
+    return c * v_max / dx * r0 / (WALL_X ** 13 - WALL_X ** 5)
+
+
+def wall_stiffness_max(c: float, v_max: float, D: float, r0: float, dx: float) -> float:
+    """The stiffer of a particle's bounce at V_max and the hold of the impact pressure (1/s^2)."""
+    return max(wall_stiffness(wall_closest_approach(v_max, D, r0), D, r0),
+               wall_load_stiffness(c * v_max / dx, D, r0))
+
+
+def wall_D_derived(c: float, v_max: float, r0: float, dx: float, h: float) -> float:
+    """Eq. 13's D of the derived model: the stiffest wall whose own limit CFL_WALL / omega is
+    still 1% above the acoustic one CFL_ACOUSTIC h / (c + V_max) (bisection above the least
+    stiff hold; the wall's stiffness grows with D from there).  If even the least stiff hold is
+    stiffer than that (Mach above about 0.03 at r0 = dx, h = 1.3 dx), it is returned and the
+    wall sets the step."""
+    # 1% above the acoustic limit, so that the acoustic one binds
+    k_max = (CFL_WALL * (c + v_max) / (1.01 * CFL_ACOUSTIC * h)) ** 2
+    lo = wall_D_least_stiff(c, v_max, r0, dx)
+    if wall_stiffness_max(c, v_max, lo, r0, dx) > k_max:
+        return lo
+    hi = lo
+    while wall_stiffness_max(c, v_max, hi, r0, dx) <= k_max:
+        hi *= 2.0
+    for _ in range(100):
+        mid = math.sqrt(lo * hi)
+        if wall_stiffness_max(c, v_max, mid, r0, dx) <= k_max:
+            lo = mid
+        else:
+            hi = mid
+    return lo
+
+
+def wall_load_stiffness(a: float, D: float, r0: float) -> float:
+    """|d f / d r| of eq. 13 per unit mass where its force equals the load a (1/s^2); the
+    cutoff's stiffness 8 D / r0^2 if a is 0."""
+    lo, hi = 1e-3 * r0, r0
+    for _ in range(200):  # bisection: f decreases monotonically on (0, r0]
+        mid = 0.5 * (lo + hi)
+        if paper_wall_force(mid, D, r0) > a:
+            lo = mid
+        else:
+            hi = mid
+    return wall_stiffness(0.5 * (lo + hi), D, r0)
 
 
 def wall_model(case: dict) -> str:
     """The wall model of a case: ``paper`` (eq. 13 with D = (c/2)^2, stiff enough to hold the
     impact pressure rho c V0 on its own; its oscillation sets the time step) or ``derived``
-    (D = the softest bounce for V_max, below the acoustic stiffness)."""
+    (D = the least stiff wall that holds the impact pressure, below the acoustic stiffness)."""
     return case["wall"].get("model", "derived")
 
 
@@ -194,14 +239,14 @@ def derive(case: dict) -> dict:
         # against an acoustic 1.07 us in case 1).
         D = wall_D_auto(c)
     else:
-        # the softest bounce for V_max (_softest_bounce): a particle arriving head-on at V_max
-        # stops at 0.76 r0, where the wall oscillates at omega = 13.2 V_max / r0, so the wall's
-        # limit 0.25 / omega is above the acoustic 0.25 h / (c + V_max) as long as
-        # r0 > 13.2 h V_max / (c + V_max) (0.34 dx in case 1, Mach 0.02).  The liquid behind
-        # the first row decelerates acoustically, by its own pressure, as at any obstacle;
-        # measured on case 1 (50 um): r(30 ms) 2.978 mm against 2.984 mm with the paper's D,
-        # max density variation 1.1% against 2.3%, no particle below the wall.
-        D = wall_D_derived(v_max)
+        # the stiffest wall whose own limit is still the acoustic one (wall_D_derived): it
+        # holds the water-hammer pressure rho c V_max of the liquid stopped on it (the least
+        # stiff wall that does, _stiffest_hold, has omega^2 = 18.3 c V_max / (r0 dx), below the
+        # acoustic ((c + V_max) / h)^2 for r0 > 18.3 (V_max / c) h^2 / dx: 0.62 dx at Mach
+        # 0.02, h = 1.3 dx), and as much more as the step allows.  Measured (case 1 at 100 um,
+        # 10 ms, at the acoustic dt): the least stiff hold (D 0.27) ended at 7.8% density
+        # variation, past the watchdog's band; D 7.0, this one, ran to the end.
+        D = wall_D_derived(c, v_max, r0, dx, h)
     eps, sigma = mie_from_paper(D, r0, mass)
     r_min = wall_closest_approach(v_max, D, r0)
 
@@ -210,7 +255,8 @@ def derive(case: dict) -> dict:
         "acoustic": CFL_ACOUSTIC * h / (c + v_max),
         "viscous": CFL_VISCOUS * h * h / nu if nu > 0 else math.inf,
         "body_force": CFL_FORCE * math.sqrt(h / g) if g > 0 else math.inf,
-        "wall": CFL_WALL / math.sqrt(wall_stiffness(r_min, D, r0)),
+        # the stiffer of a particle's bounce at V_max and the hold of the impact pressure
+        "wall": CFL_WALL / math.sqrt(wall_stiffness_max(c, v_max, D, r0, dx)),
     }
     if thermal and thermal["mode"] == "enthalpy":
         limits["thermal"] = CFL_THERMAL * h * h / thermal["alpha_max_m2_s"]
