@@ -84,20 +84,20 @@ def test_derived_D_holds_the_impact_pressure_with_the_least_stiffness():
 
 @pytest.mark.parametrize("name", ["case1", "case2", "case2_ra100", "case3", "case4", "case5", "case6"])
 def test_the_wall_does_not_set_the_time_step(case_path, name):
-    """With the derived wall, its own limit 0.25/omega (the stiffer of a bounce at V_max and the
+    """With the derived wall, its own limit 0.5/omega (the stiffer of a bounce at V_max and the
     hold of the impact pressure) is above the acoustic one in every case."""
     c = config.load(case_path(name))
     d = physics.derive(c)
     lim, w = d["dt_limits_s"], d["wall"]
     load = d["sound_speed_m_s"] * d["v_max_m_s"] / c["resolution"]["spacing_m"]
-    assert lim["wall"] <= 0.25 / math.sqrt(physics.wall_load_stiffness(load, w["D_m2_s2"], w["r0_m"])) * (1 + 1e-12)
+    assert lim["wall"] <= physics.CFL_WALL / math.sqrt(physics.wall_load_stiffness(load, w["D_m2_s2"], w["r0_m"])) * (1 + 1e-12)
     assert d["wall"]["model"] == "derived"
     assert lim["wall"] >= lim["acoustic"] and d["dt_binding"] != "wall"
 
 
 def test_the_paper_wall_stays_selectable(case_path):
     """wall.model: paper is eq. 13 with the paper-model constants D = (c/2)^2, r0 = dx, whose
-    stiffness binds the step (0.52 us against the acoustic 1.07 us in case 1)."""
+    stiffness binds the step (1.05 us against the acoustic 1.07 us in case 1)."""
     d = physics.derive(config.load(case_path("case1"), ["wall.model=paper"]))
     c = d["sound_speed_m_s"]
     assert d["wall"]["D_m2_s2"] == pytest.approx((c / 2) ** 2) and d["wall"]["r0_m"] == pytest.approx(5e-5)

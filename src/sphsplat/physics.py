@@ -19,9 +19,12 @@ CFL_VISCOUS = 0.125
 CFL_FORCE = 0.25
 #: Coefficient of the explicit conduction limit dt <= C h^2 / alpha (Cleary & Monaghan 1999 use 0.1).
 CFL_THERMAL = 0.1
-#: Fraction of one radian of the wall oscillation per step, dt <= C / omega (velocity Verlet is
-#: stable below 2/omega; 0.25/omega keeps the bounce off the wall accurate).
-CFL_WALL = 0.25
+#: Fraction of one radian of the wall oscillation per step, dt <= C / omega: velocity Verlet is
+#: stable below 2/omega, and 0.5/omega keeps a factor 4 and 12.6 steps per oscillation period.
+#: Measured (stability matrix, case 1 scene at 100 um): the paper's wall ran stable at 2x its
+#: former 0.25/omega limit (dt2x-forced), and a derived wall held to 0.25/omega (D 3.3-7 at Fr 2)
+#: let the liquid sink into the wall and gain energy (watchdog: energy), where D 14 ran to the end.
+CFL_WALL = 0.5
 
 
 def reference_length(case: dict) -> float:
@@ -239,13 +242,16 @@ def derive(case: dict) -> dict:
         # against an acoustic 1.07 us in case 1).
         D = wall_D_auto(c)
     else:
-        # the stiffest wall whose own limit is still the acoustic one (wall_D_derived): it
-        # holds the water-hammer pressure rho c V_max of the liquid stopped on it (the least
+        # the stiffest wall whose own limit is still 1% above the acoustic one (wall_D_derived):
+        # it holds the water-hammer pressure rho c V_max of the liquid stopped on it (the least
         # stiff wall that does, _stiffest_hold, has omega^2 = 18.3 c V_max / (r0 dx), below the
-        # acoustic ((c + V_max) / h)^2 for r0 > 18.3 (V_max / c) h^2 / dx: 0.62 dx at Mach
-        # 0.02, h = 1.3 dx), and as much more as the step allows.  Measured (case 1 at 100 um,
-        # 10 ms, at the acoustic dt): the least stiff hold (D 0.27) ended at 7.8% density
-        # variation, past the watchdog's band; D 7.0, this one, ran to the end.
+        # acoustic limit's for r0 > 18.3 (V_max / c) h^2 / dx (CFL_WALL / CFL_ACOUSTIC)^2), and
+        # as much more as the step allows: D = 0.93 (c/2)^2 in the paper cases.  Measured on the
+        # case 1 scene at 100 um (stability matrix, acoustic dt): softer walls (D 0.27 at Fr 0.2,
+        # D 3.3-7 at Fr 2) let the liquid sink into the wall and ended past the density band or
+        # gaining energy; D 14 and more ran to the end.  A wall of pressured boundary particles
+        # (continuity and pressure with the liquid, as the solid of a solidifying case) with a
+        # soft eq. 13 spread case 1 to 3.54 mm (against 2.98) at 4.9% density variation.
         D = wall_D_derived(c, v_max, r0, dx, h)
     eps, sigma = mie_from_paper(D, r0, mass)
     r_min = wall_closest_approach(v_max, D, r0)
