@@ -99,7 +99,9 @@ DEFAULTS: dict[str, Any] = {
         # free: the paper's wall, repulsion only (free slip); no-slip: the substrate particles
         # also drag the liquid towards rest through the viscous term (sph/wcsph only)
         "slip": "free",
-        "model": "derived",  # derived | paper: what D 'auto' means (physics.wall_model)
+        # paper | derived: what D 'auto' means and how the wall limits dt (physics.wall_model,
+        # docs/numerics.md: derived takes the wall out of the time step, not yet the default)
+        "model": "paper",
         "D_m2_s2": "auto",  # eq. 13's D; auto: derived (the stiffest below the acoustic limit), paper (c/2)^2
         "r0_over_spacing": 1.0,
         "particle_spacing_over_spacing": 0.5,

@@ -19,11 +19,13 @@ CFL_VISCOUS = 0.125
 CFL_FORCE = 0.25
 #: Coefficient of the explicit conduction limit dt <= C h^2 / alpha (Cleary & Monaghan 1999 use 0.1).
 CFL_THERMAL = 0.1
-#: Fraction of one radian of the wall oscillation per step, dt <= C / omega: velocity Verlet is
-#: stable below 2/omega, and 0.5/omega keeps a factor 4 and 12.6 steps per oscillation period.
+#: Fraction of one radian of the wall oscillation per step, dt <= C / omega.  Velocity Verlet
+#: is stable below 2/omega.  The paper model keeps 0.25/omega (the former default: it keeps the
+#: bounce off the wall accurate, and reproduces former runs); the derived model resolves the
+#: wall at 0.5/omega, a factor 4 inside Verlet's bound and 12.6 steps per oscillation period.
 #: Measured (stability matrix, case 1 scene at 100 um): the paper's wall ran stable at 2x its
-#: former 0.25/omega limit (dt2x-forced), and a derived wall held to 0.25/omega (D 3.3-7 at Fr 2)
-#: let the liquid sink into the wall and gain energy (watchdog: energy), where D 14 ran to the end.
+#: 0.25/omega limit (dt2x-forced).
+CFL_WALL_PAPER = 0.25
 CFL_WALL = 0.5
 
 
@@ -139,7 +141,7 @@ def wall_model(case: dict) -> str:
     """The wall model of a case: ``paper`` (eq. 13 with D = (c/2)^2, stiff enough to hold the
     impact pressure rho c V0 on its own; its oscillation sets the time step) or ``derived``
     (D = the least stiff wall that holds the impact pressure, below the acoustic stiffness)."""
-    return case["wall"].get("model", "derived")
+    return case["wall"].get("model", "paper")
 
 
 def mie_from_paper(D: float, r0: float, mass: float) -> tuple[float, float]:
@@ -262,7 +264,8 @@ def derive(case: dict) -> dict:
         "viscous": CFL_VISCOUS * h * h / nu if nu > 0 else math.inf,
         "body_force": CFL_FORCE * math.sqrt(h / g) if g > 0 else math.inf,
         # the stiffer of a particle's bounce at V_max and the hold of the impact pressure
-        "wall": CFL_WALL / math.sqrt(wall_stiffness_max(c, v_max, D, r0, dx)),
+        "wall": ((CFL_WALL_PAPER / math.sqrt(wall_stiffness(r_min, D, r0))) if model == "paper"
+                 else CFL_WALL / math.sqrt(wall_stiffness_max(c, v_max, D, r0, dx))),
     }
     if thermal and thermal["mode"] == "enthalpy":
         limits["thermal"] = CFL_THERMAL * h * h / thermal["alpha_max_m2_s"]

@@ -574,3 +574,11 @@ PROBLEMS = {
     "front_mode": (front_mode, (12, 25, 50), (12,), None),
     "hydrostatic": (hydrostatic, (10, 20, 40), (10,), 40),
 }
+
+# the production wall's problems (verify/wall.py): the substrate the cases run on
+from . import wall as _wall  # noqa: E402  (it reads Result and _sph above)
+
+PROBLEMS.update({
+    "wall_film": (_wall.film, (10, 20, 40), (10,), None),
+    "wall_tank": (_wall.tank, (10, 20, 40), (10,), 40),
+})

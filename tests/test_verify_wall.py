@@ -1,0 +1,68 @@
+"""The verification problems on the production wall (sphsplat.verify.wall): the substrate of
+the paper cases (geometry's substrate particles, the cases' substrate mass, eq. 13 with the
+default model's D, the no-slip boundary keyword), in small versions; `make verify` runs 10, 20 and 40."""
+
+import math
+
+import numpy as np
+import pytest
+
+from sphsplat import config, geometry, physics
+from sphsplat.verify import problems, wall
+
+
+def test_the_scenes_use_the_cases_substrate():
+    """Same wall spacing, thickness and r0 as the case defaults, the wall particles those of
+    geometry.substrate_particles, and the liquid's lowest row at the standoff."""
+    case, w, pos, types, box, dx, h, c, F, dt, steps, per = wall.film_scene(10)
+    d = config.DEFAULTS["wall"]
+    assert w["particle_spacing_m"] == pytest.approx(d["particle_spacing_over_spacing"] * dx)
+    assert w["thickness_m"] == pytest.approx(d["thickness_over_spacing"] * dx)
+    assert w["r0_m"] == pytest.approx(d["r0_over_spacing"] * dx) and w["model"] == d["model"] == "paper"
+    assert w["D_m2_s2"] == pytest.approx(physics.wall_D_auto(c))
+    sub = pos[types == 2][:, :2]
+    width = box[0][1]
+    ref, _ = geometry.substrate_particles(case, {"wall": w}, 0.0, width - w["particle_spacing_m"])
+    assert np.allclose(np.sort(sub, axis=0), np.sort(ref, axis=0))
+    assert pos[types == 1, 1].min() == pytest.approx(w["standoff_m"])
+    # the tank: floor and side walls of the same rows, no two wall particles closer than ds
+    case, w, pos, types, rho, box, dx, h, c, dt, steps, per, y_s = wall.tank_scene(10)
+    from scipy.spatial import cKDTree
+    wp = pos[types == 2][:, :2]
+    dist, _ = cKDTree(wp).query(wp, k=2)
+    assert dist[:, 1].min() >= 0.5 * w["particle_spacing_m"] - 1e-12
+    liq = pos[types == 1]
+    assert liq[:, 0].min() == pytest.approx(w["standoff_m"]) and liq[:, 1].min() == pytest.approx(w["standoff_m"])
+    assert liq[:, 0].max() == pytest.approx(wall.TANK_W - w["standoff_m"])
+
+
+def test_film_plane_fit_finds_the_root():
+    y = np.linspace(0.01, 0.5, 12)
+    u = 3.0 * ((1.0 - 0.2) * (y - 0.2) - 0.5 * (y - 0.2) ** 2)
+    assert wall.film_plane(u, y) == pytest.approx(0.2, abs=1e-9)
+
+
+def test_the_film_no_slip_plane_is_where_the_docs_put_it(tmp_path):
+    """At 10 and 20 particles deep the fitted u = 0 is within 0.1 dx of the documented plane
+    (wall.FILM_PLANE_OVER_DX, docs/numerics.md), and no liquid particle is below the wall."""
+    for level in (10, 20):
+        (r,) = wall.film(level, tmp_path)
+        assert r.passed, r.detail
+
+
+def test_the_tank_settles_without_rattling(tmp_path):
+    """Level 10 (`make verify` judges 1e-3 sqrt(g H) and 1% at 40): within the judged bounds
+    scaled at first order from 40 to 10 particles (x4), no particle near a wall faster than
+    1e-2 sqrt(g H), none past a wall."""
+    p, rest = wall.tank(10, tmp_path)
+    assert p.error is not None and rest.error is not None, (p.detail, rest.detail)
+    assert p.error <= 4 * wall.TANK_TOL, p.detail
+    assert rest.error <= 4 * wall.TANK_REST, rest.detail
+    assert "0 liquid particles past a wall" in rest.detail
+    near = float(rest.detail.split("of a wall ")[1].split(" sqrt")[0])
+    assert near <= wall.TANK_WALL_REST
+
+
+def test_the_wall_problems_are_registered():
+    assert problems.PROBLEMS["wall_film"][0] is wall.film
+    assert problems.PROBLEMS["wall_tank"][0] is wall.tank and problems.PROBLEMS["wall_tank"][3] == 40
