@@ -64,5 +64,5 @@ def test_the_tank_settles_without_rattling(tmp_path):
 
 
 def test_the_wall_problems_are_registered():
-    assert problems.PROBLEMS["wall_film"][0] is wall.film
-    assert problems.PROBLEMS["wall_tank"][0] is wall.tank and problems.PROBLEMS["wall_tank"][3] == 40
+    assert problems.PROBLEMS["wall_film"][0] is problems.wall_film and problems.PROBLEMS["wall_film"][1] == (10, 20, 40)
+    assert problems.PROBLEMS["wall_tank"][0] is problems.wall_tank and problems.PROBLEMS["wall_tank"][3] == 40

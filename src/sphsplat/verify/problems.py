@@ -575,10 +575,22 @@ PROBLEMS = {
     "hydrostatic": (hydrostatic, (10, 20, 40), (10,), 40),
 }
 
-# the production wall's problems (verify/wall.py): the substrate the cases run on
-from . import wall as _wall  # noqa: E402  (it reads Result and _sph above)
 
+
+def wall_film(level: int, runs_root: Path) -> list[Result]:
+    """The production wall's no-slip plane (verify/wall.py: film)."""
+    from . import wall
+    return wall.film(level, runs_root)
+
+
+def wall_tank(level: int, runs_root: Path) -> list[Result]:
+    """The production wall's hydrostatic tank (verify/wall.py: tank)."""
+    from . import wall
+    return wall.tank(level, runs_root)
+
+
+# the production wall's problems (verify/wall.py): the substrate the cases run on
 PROBLEMS.update({
-    "wall_film": (_wall.film, (10, 20, 40), (10,), None),
-    "wall_tank": (_wall.tank, (10, 20, 40), (10,), 40),
+    "wall_film": (wall_film, (10, 20, 40), (10,), None),
+    "wall_tank": (wall_tank, (10, 20, 40), (10,), 40),
 })

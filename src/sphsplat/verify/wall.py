@@ -38,7 +38,7 @@ from .scenes import base_case, lattice
 #: The no-slip plane of the production wall, in fluid spacings above the top wall row, and the
 #: bound on the measured plane's distance from it: 0.1 dx.  Where docs/numerics.md puts it: at
 #: the first liquid row, 0.96 dx above the top wall row (measured by this problem, 10-40
-#: particles deep: 0.963, 0.954, ... dx, the first row at 0.967 dx not moving), not midway
+#: particles deep: 0.963, 0.954, 0.946 dx, the first row at 0.967 dx not moving), not midway
 #: between the rows (0.5 dx).  The first row rests near the repulsion's cutoff r0 = dx, where
 #: only the wall particle below it reaches it: pressed on by the liquid's weight, it sits in the
 #: corrugation of the wall potential (period ds) and does not slide.  Without gravity (no
