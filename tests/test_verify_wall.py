@@ -42,27 +42,31 @@ def test_film_plane_fit_finds_the_root():
     assert wall.film_plane(u, y) == pytest.approx(0.2, abs=1e-9)
 
 
-def test_the_film_no_slip_plane_is_where_the_docs_put_it(tmp_path):
-    """At 10 and 20 particles deep the fitted u = 0 is within 0.1 dx of the documented plane
-    (wall.FILM_PLANE_OVER_DX, docs/numerics.md), and no liquid particle is below the wall."""
+def _judged(results, ref):
+    return {r.name: (r.error, ref.tolerance(r.name).tolerance, r.detail) for r in results}
+
+
+def test_the_film_no_slip_plane_is_where_the_docs_put_it(tmp_path, verify_reference):
+    """At 10 and 20 particles deep the fitted u = 0 is within the reference's 0.1 dx of the
+    documented plane (wall.FILM_PLANE_OVER_DX, docs/numerics.md), and no liquid particle is
+    below the wall (both rows are judged at every level)."""
     for level in (10, 20):
-        (r,) = wall.film(level, tmp_path)
-        assert r.passed, r.detail
+        for name, (err, tol, detail) in _judged(wall.film(level, tmp_path), verify_reference).items():
+            assert err is not None and err <= tol, (name, detail)
 
 
-def test_the_tank_settles_without_rattling(tmp_path):
-    """Level 10 (`make verify` judges 1e-3 sqrt(g H) and 1% at 40): within the judged bounds
-    scaled at first order from 40 to 10 particles (x4), no particle near a wall faster than
-    1e-2 sqrt(g H), none past a wall."""
-    p, rest = wall.tank(10, tmp_path)
-    assert p.error is not None and rest.error is not None, (p.detail, rest.detail)
-    assert p.error <= 4 * wall.TANK_TOL, p.detail
-    assert rest.error <= 4 * wall.TANK_REST, rest.detail
-    assert "0 liquid particles past a wall" in rest.detail
-    near = float(rest.detail.split("of a wall ")[1].split(" sqrt")[0])
-    assert near <= wall.TANK_WALL_REST
+def test_the_tank_settles_without_rattling(tmp_path, verify_reference):
+    """Level 10 (`make verify` judges the pressure and the rms speed at 40): those two within
+    their bounds scaled at first order from 40 to 10 particles (x4); no particle near a wall
+    faster than its bound and none past a wall (judged at every level)."""
+    rows = _judged(wall.tank(10, tmp_path), verify_reference)
+    for name, (err, tol, detail) in rows.items():
+        scale = 4.0 if name in ("wall_tank_pressure", "wall_tank_rest") else 1.0
+        assert err is not None and err <= scale * tol, (name, detail)
 
 
 def test_the_wall_problems_are_registered():
-    assert problems.PROBLEMS["wall_film"][0] is problems.wall_film and problems.PROBLEMS["wall_film"][1] == (10, 20, 40)
-    assert problems.PROBLEMS["wall_tank"][0] is problems.wall_tank and problems.PROBLEMS["wall_tank"][3] == 40
+    assert problems.PROBLEMS["wall_film"].run is problems.wall_film
+    assert problems.PROBLEMS["wall_tank"].run is problems.wall_tank
+    assert set(problems.PROBLEMS["wall_tank"].judged_rows) == {
+        "wall_tank_pressure", "wall_tank_rest", "wall_tank_wall_speed", "wall_tank_passed"}

@@ -97,6 +97,65 @@ tolerances:
       4 H / c and 6 viscous times H^2 / nu) every speed must be below 1% of sqrt(g H), the
       speed scale of gravity over the column.
 
+  wall_film_plane:
+    tolerance: 0.1
+    judged_at: null
+    measure: >
+      |y_w / dx - 0.96|, y_w the root nearest the wall of a quadratic fitted to the lower half
+      of the steady velocity profile of a 1 mm film on the production substrate under gravity,
+      driven along x by a body force (sphsplat.verify.wall.film), at every level
+    source: >
+      Exact answer: the steady film u = F / nu [(y_s - y_w)(y - y_w) - (y - y_w)^2 / 2], zero at
+      the no-slip plane y_w. Where the plane lies is the wall model's: docs/numerics.md puts it
+      at the first liquid row, 0.96 dx above the top wall row (measured 0.963, 0.954, 0.946 dx at
+      10, 20, 40 particles, 2026-12-18). Tolerance: 0.1 dx, the bound asked of the no-slip
+      plane's position; it holds at every level, since the plane is a fixed fraction of dx.
+  wall_film_passed:
+    tolerance: 0.5
+    judged_at: null
+    measure: number of liquid particles below the production substrate's top row at the end of the film run
+    source: >
+      No liquid particle may pass the substrate (the wall's purpose): any one, a count of 1 or
+      more, fails; 0.5 sits between the only passing count, 0, and the first failing one.
+  wall_tank_pressure:
+    tolerance: 0.01
+    judged_at: 40
+    measure: >
+      L2 norm of p - rho0 g (y_s - y) over the interior of a 2D tank on the production wall
+      (floor and side walls built as the substrate; more than a support from every wall and
+      from the free surface), relative to that of rho0 g (y_s - y), after 20 acoustic crossing
+      times H / c, 40 particles over the height
+    source: >
+      Exact answer: hydrostatic pressure under a free surface. Tolerance: 1% in the interior at
+      40 particles over the height, the bound asked of the production wall's tank (measured
+      1.31%, 0.78%, 0.84% at 10, 20, 40 particles, 2026-12-18).
+  wall_tank_rest:
+    tolerance: 1.0e-3
+    judged_at: 40
+    measure: rms liquid speed over sqrt(g H) after 20 acoustic crossing times H / c, 40 particles over the height
+    source: >
+      The exact state is at rest, and the liquid starts from hydrostatic density: within 20
+      acoustic crossing times the rms speed must be at most 1e-3 of sqrt(g H), the speed scale
+      of gravity over the column (measured 1.45e-3, 7.1e-4, 3.4e-4 at 10, 20, 40 particles).
+  wall_tank_wall_speed:
+    tolerance: 1.0e-2
+    judged_at: null
+    measure: >
+      largest speed of a liquid particle within 2 dx of a wall (its first rows) over sqrt(g H),
+      after 20 acoustic crossing times H / c, at every level
+    source: >
+      No rattling at the wall: an undamped oscillation of the first rows in the wall potential
+      shows as speeds there far above the bulk's (the former wall: 9-14 cm/s, 0.9-1.4
+      sqrt(g H)); 1% of sqrt(g H), 10x the bulk rms bound, allows the settling flow and nothing
+      like it (measured 4.3e-3, 2.3e-3, 1.2e-3 at 10, 20, 40 particles).
+  wall_tank_passed:
+    tolerance: 0.5
+    judged_at: null
+    measure: number of liquid particles past the tank's floor or side walls at the end of the run
+    source: >
+      No liquid particle may pass a wall: any one, a count of 1 or more, fails; 0.5 sits
+      between the only passing count, 0, and the first failing one.
+
 information:
   kernel_lattice_moments:
     target: 1.0e-3

@@ -624,7 +624,6 @@ PROBLEMS: dict[str, Problem] = {
 }
 
 
-
 def wall_film(level: int, runs_root: Path) -> list[Result]:
     """The production wall's no-slip plane (verify/wall.py: film)."""
     from . import wall
@@ -639,6 +638,7 @@ def wall_tank(level: int, runs_root: Path) -> list[Result]:
 
 # the production wall's problems (verify/wall.py): the substrate the cases run on
 PROBLEMS.update({
-    "wall_film": (wall_film, (10, 20, 40), (10,), None),
-    "wall_tank": (wall_tank, (10, 20, 40), (10,), 40),
+    "wall_film": Problem(wall_film, (10, 20, 40), (10,), ("wall_film_plane", "wall_film_passed")),
+    "wall_tank": Problem(wall_tank, (10, 20, 40), (10,),
+                         ("wall_tank_pressure", "wall_tank_rest", "wall_tank_wall_speed", "wall_tank_passed")),
 })

@@ -11,10 +11,11 @@ the liquid's lowest row starts at the wall's standoff r0 above the top wall row,
   the no-slip plane y_w.  A quadratic fitted to the lower half of the liquid's steady velocity
   gives y_w, judged against the documented plane (FILM_PLANE_OVER_DX above the top wall row).
 - tank: a 2D tank (floor and two side walls, each built as the substrate is) of liquid
-  under gravity, started from hydrostatic density; it must come to rest (rms speed at most
-  TANK_REST sqrt(g H) within TANK_CROSSINGS acoustic crossing times H / c, and no particle
-  next to a wall moving faster than TANK_WALL_REST sqrt(g H)) with the interior pressure
-  hydrostatic (TANK_TOL).
+  under gravity, started from hydrostatic density; after TANK_CROSSINGS acoustic crossing
+  times H / c: the rms speed over sqrt(g H), the largest speed within 2 dx of a wall over
+  sqrt(g H) (rattling in the wall potential), and the interior pressure against hydrostatic.
+
+Every row is judged by tests/reference/verify.yaml (sphsplat.verify.reference).
 """
 
 from __future__ import annotations
@@ -28,31 +29,21 @@ from scipy.spatial import cKDTree
 
 from .. import geometry, physics, plugin, render, runner
 from ..postproc.dumps import iter_frames
-from .problems import Result, _result, _sph
+from .problems import Result, _measured, _sph
 from .scenes import base_case, lattice
 
-# ---------------------------------------------------------------------------------------------
-# tolerances and where they come from
-# ---------------------------------------------------------------------------------------------
-
-#: The no-slip plane of the production wall, in fluid spacings above the top wall row, and the
-#: bound on the measured plane's distance from it: 0.1 dx.  Where docs/numerics.md puts it: at
-#: the first liquid row, 0.96 dx above the top wall row (measured by this problem, 10-40
-#: particles deep: 0.963, 0.954, 0.946 dx, the first row at 0.967 dx not moving), not midway
-#: between the rows (0.5 dx).  The first row rests near the repulsion's cutoff r0 = dx, where
-#: only the wall particle below it reaches it: pressed on by the liquid's weight, it sits in the
-#: corrugation of the wall potential (period ds) and does not slide.  Without gravity (no
-#: load) it slides, and the plane is 0.16-0.20 dx above the top wall row.
+#: The no-slip plane of the production wall, in fluid spacings above the top wall row, where
+#: docs/numerics.md puts it (the film problem's reference; its tolerance, 0.1 dx, is in
+#: tests/reference/verify.yaml): at the first liquid row, 0.96 dx above the top wall row
+#: (measured by this problem, 10-40 particles deep: 0.963, 0.954, 0.946 dx, the first row at
+#: 0.967 dx not moving), not midway between the rows (0.5 dx).  The first row rests near the
+#: repulsion's cutoff r0 = dx, where only the wall particle below it reaches it: pressed on by
+#: the liquid's weight, it sits in the corrugation of the wall potential (period ds) and does
+#: not slide.  Without gravity (no load) it slides, and the plane is 0.16-0.20 dx above the
+#: top wall row.
 FILM_PLANE_OVER_DX = 0.96
-FILM_PLANE_TOL = 0.1
-#: The tank: at rest means an rms speed at most 1e-3 sqrt(g H) within 20 acoustic crossing
-#: times H / c; near the walls (within 2 dx) no particle faster than 1e-2 sqrt(g H) (no rattling
-#: in the wall potential); the interior pressure (more than a support from every wall and from the
-#: free surface) within 1% of rho0 g (y_s - y) in the L2 norm.
-TANK_REST = 1e-3
+#: The tank is judged at TANK_CROSSINGS acoustic crossing times H / c.
 TANK_CROSSINGS = 20
-TANK_WALL_REST = 1e-2
-TANK_TOL = 0.01
 
 FILM_H, FILM_NU, FILM_RHO, FILM_UMAX, FILM_G = 1.0e-3, 1.0e-4, 1000.0, 1.0e-2, 9.81
 #: steady: the slowest mode of a film with a free surface decays as exp(-(pi/2)^2 nu t / H^2),
@@ -161,7 +152,8 @@ def film(level: int, runs_root: Path) -> list[Result]:
                          dx, h, c, FILM_NU, dt, steps, per, runs_root)
     frames = list(iter_frames(run_dir / "dump.lammpstrj", dt_s=dt))
     if info["status"] != "ok" or not frames:
-        return [_result("wall_film_plane", level, None, FILM_PLANE_TOL, info["wall_time_s"], f"run {info['status']}", dx)]
+        return [_measured(n, level, None, info["wall_time_s"], f"run {info['status']}", dx)
+                for n in ("wall_film_plane", "wall_film_passed")]
     fr = frames[-1]
     liq = fr.types == 1
     y, u = fr.pos[liq, 1], fr.vel[liq, 0]
@@ -170,14 +162,13 @@ def film(level: int, runs_root: Path) -> list[Result]:
     ur = np.array([u[rows == k].mean() for k in np.unique(rows)])
     lower = yr < yr.min() + 0.5 * FILM_H  # the lower half: clear of the free surface's kernel deficit
     y_w = film_plane(ur[lower], yr[lower])
-    err = abs(y_w / dx - FILM_PLANE_OVER_DX)
     below = int(np.count_nonzero(y < 0.0))
-    r = _result("wall_film_plane", level, err, FILM_PLANE_TOL, info["wall_time_s"],
-                f"fitted u = 0 at {y_w / dx:.3f} dx above the top wall row (documented {FILM_PLANE_OVER_DX} dx); "
-                f"first row at {yr.min() / dx:.3f} dx moving at {ur[0] / ur.max():.3f} of the top speed; "
-                f"{below} liquid particles below the wall's top row", dx)
-    r.passed = r.passed and below == 0
-    return [r]
+    return [_measured("wall_film_plane", level, abs(y_w / dx - FILM_PLANE_OVER_DX), info["wall_time_s"],
+                      f"fitted u = 0 at {y_w / dx:.3f} dx above the top wall row (documented "
+                      f"{FILM_PLANE_OVER_DX} dx); first row at {yr.min() / dx:.3f} dx moving at "
+                      f"{ur[0] / ur.max():.3f} of the top speed", dx),
+            _measured("wall_film_passed", level, float(below), info["wall_time_s"],
+                      f"{below} liquid particles below the wall's top row at t = {fr.time_s:.3g} s", dx)]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -235,9 +226,9 @@ def tank(level: int, runs_root: Path) -> list[Result]:
     run_dir, info = _run(case["name"], case, wall, pos, types, rho, box, "f f p", (TANK_G, (0.0, -1.0, 0.0)),
                          dx, h, c, TANK_NU, dt, steps, per, runs_root)
     frames = list(iter_frames(run_dir / "dump.lammpstrj", dt_s=dt))
+    names = ("wall_tank_pressure", "wall_tank_rest", "wall_tank_wall_speed", "wall_tank_passed")
     if info["status"] != "ok" or not frames:
-        return [_result("wall_tank_pressure", level, None, TANK_TOL, info["wall_time_s"], f"run {info['status']}", dx),
-                _result("wall_tank_rest", level, None, TANK_REST, info["wall_time_s"], f"run {info['status']}", dx)]
+        return [_measured(n, level, None, info["wall_time_s"], f"run {info['status']}", dx) for n in names]
     fr = frames[-1]
     liq = fr.types == 1
     x, y, rh = fr.pos[liq, 0], fr.pos[liq, 1], fr.rho[liq]
@@ -250,15 +241,15 @@ def tank(level: int, runs_root: Path) -> list[Result]:
     p_ex = TANK_RHO * TANK_G * (ys - y)
     err = float(np.sqrt(np.sum((p[inside] - p_ex[inside]) ** 2) / np.sum(p_ex[inside] ** 2)))
     rms = float(np.sqrt(np.mean(speed ** 2)))
-    near = (x < 2 * dx + wall["standoff_m"]) | (x > TANK_W - 2 * dx - wall["standoff_m"]) | (y < 2 * dx + wall["standoff_m"])
+    reach = 2 * dx + wall["standoff_m"]
+    near = (x < reach) | (x > TANK_W - reach) | (y < reach)
     v_near = float(np.max(speed[near]))
-    below = int(np.count_nonzero((y < 0) | (x < 0) | (x > TANK_W)))
+    past = int(np.count_nonzero((y < 0) | (x < 0) | (x > TANK_W)))
     t = fr.time_s
-    rp = _result("wall_tank_pressure", level, err, TANK_TOL, info["wall_time_s"],
-                 f"interior pressure L2 error at t = {t:.3g} s ({TANK_CROSSINGS} crossings H / c); "
-                 f"{int(np.count_nonzero(inside))} interior particles", dx)
-    rr = _result("wall_tank_rest", level, rms / gh, TANK_REST, info["wall_time_s"],
-                 f"rms speed / sqrt(g H) at t = {t:.3g} s; largest speed within 2 dx of a wall "
-                 f"{v_near / gh:.2e} sqrt(g H) (bound {TANK_WALL_REST:g}); {below} liquid particles past a wall", dx)
-    rr.passed = rr.passed and v_near <= TANK_WALL_REST * gh and below == 0
-    return [rp, rr]
+    w = info["wall_time_s"]
+    return [_measured(names[0], level, err, w, f"interior pressure L2 error at t = {t:.3g} s "
+                      f"({TANK_CROSSINGS} crossings H / c); {int(np.count_nonzero(inside))} interior particles", dx),
+            _measured(names[1], level, rms / gh, w, f"rms liquid speed / sqrt(g H) at t = {t:.3g} s", dx),
+            _measured(names[2], level, v_near / gh, w,
+                      f"largest speed within 2 dx of a wall / sqrt(g H) at t = {t:.3g} s", dx),
+            _measured(names[3], level, float(past), w, f"{past} liquid particles past a wall at t = {t:.3g} s", dx)]
