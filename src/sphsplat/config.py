@@ -335,7 +335,7 @@ def validate(case: dict) -> dict:
     _num(c, "wall.D_m2_s2", allow_auto=True)
     _num(c, "wall.r0_over_spacing")
     _num(c, "wall.particle_spacing_over_spacing")
-    _num(c, "wall.thickness_over_spacing", allow_zero=True)
+    _num(c, "wall.thickness_over_spacing")
     if c["wall"]["particle_spacing_over_spacing"] > c["wall"]["r0_over_spacing"]:
         raise CaseError(f"field 'wall.particle_spacing_over_spacing' = {c['wall']['particle_spacing_over_spacing']!r}: "
                         "expected at most wall.r0_over_spacing, or liquid slips between wall particles")

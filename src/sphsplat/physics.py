@@ -138,9 +138,11 @@ def wall_load_stiffness(a: float, D: float, r0: float) -> float:
 
 
 def wall_model(case: dict) -> str:
-    """The wall model of a case: ``paper`` (eq. 13 with D = (c/2)^2, stiff enough to hold the
-    impact pressure rho c V0 on its own; its oscillation sets the time step) or ``derived``
-    (D = the least stiff wall that holds the impact pressure, below the acoustic stiffness)."""
+    """The wall model of a case: ``paper`` (the default: eq. 13 with D = (c/2)^2, stiff enough to
+    hold the impact pressure rho c V0 on its own; its oscillation sets the time step) or
+    ``derived`` (D = the stiffest wall whose own limit stays above the acoustic one, so that the
+    acoustic limit binds; at that step seven variants of the stability matrix gain energy or
+    pass the density band, see docs/numerics.md, so it is not the default)."""
     return case["wall"].get("model", "paper")
 
 
