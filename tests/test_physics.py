@@ -90,7 +90,8 @@ def test_the_wall_does_not_set_the_time_step(case_path, name):
     d = physics.derive(c)
     lim, w = d["dt_limits_s"], d["wall"]
     load = d["sound_speed_m_s"] * d["v_max_m_s"] / c["resolution"]["spacing_m"]
-    assert lim["wall"] <= physics.CFL_WALL / math.sqrt(physics.wall_load_stiffness(load, w["D_m2_s2"], w["r0_m"])) * (1 + 1e-12)
+    k_load = physics.wall_load_stiffness(load, w["D_m2_s2"], w["r0_m"])
+    assert lim["wall"] <= physics.CFL_WALL / math.sqrt(k_load) * (1 + 1e-12)
     assert d["wall"]["model"] == "derived"
     assert lim["wall"] >= lim["acoustic"] and d["dt_binding"] != "wall"
 
@@ -114,7 +115,8 @@ def test_the_paper_wall_is_the_default(case_path):
     assert dd["dt_binding"] == "acoustic" and dd["steps"] <= d["steps"] // 2
     # a D given explicitly is used by either model
     for m in ("paper", "derived"):
-        assert physics.derive(config.load(case_path("case1"), [f"wall.model={m}", "wall.D_m2_s2=2.5"]))["wall"]["D_m2_s2"] == 2.5
+        given = physics.derive(config.load(case_path("case1"), [f"wall.model={m}", "wall.D_m2_s2=2.5"]))
+        assert given["wall"]["D_m2_s2"] == 2.5
 
 
 def test_wall_model_is_validated(case_path):

@@ -2,10 +2,9 @@
 the paper cases (geometry's substrate particles, the cases' substrate mass, eq. 13 with the
 default model's D, the no-slip boundary keyword), in small versions; `make verify` runs 10, 20 and 40."""
 
-import math
-
 import numpy as np
 import pytest
+from scipy.spatial import cKDTree
 
 from sphsplat import config, geometry, physics
 from sphsplat.verify import problems, wall
@@ -27,7 +26,6 @@ def test_the_scenes_use_the_cases_substrate():
     assert pos[types == 1, 1].min() == pytest.approx(w["standoff_m"])
     # the tank: floor and side walls of the same rows, no two wall particles closer than ds
     case, w, pos, types, rho, box, dx, h, c, dt, steps, per, y_s = wall.tank_scene(10)
-    from scipy.spatial import cKDTree
     wp = pos[types == 2][:, :2]
     dist, _ = cKDTree(wp).query(wp, k=2)
     assert dist[:, 1].min() >= 0.5 * w["particle_spacing_m"] - 1e-12
@@ -46,6 +44,7 @@ def _judged(results, ref):
     return {r.name: (r.error, ref.tolerance(r.name).tolerance, r.detail) for r in results}
 
 
+@pytest.mark.lammps
 def test_the_film_no_slip_plane_is_where_the_docs_put_it(tmp_path, verify_reference):
     """At 10 and 20 particles deep the fitted u = 0 is within the reference's 0.1 dx of the
     documented plane (wall.FILM_PLANE_OVER_DX, docs/numerics.md), and no liquid particle is
@@ -55,6 +54,7 @@ def test_the_film_no_slip_plane_is_where_the_docs_put_it(tmp_path, verify_refere
             assert err is not None and err <= tol, (name, detail)
 
 
+@pytest.mark.lammps
 def test_the_tank_settles_without_rattling(tmp_path, verify_reference):
     """Level 10 (`make verify` judges the pressure and the rms speed at 40): those two within
     their bounds scaled at first order from 40 to 10 particles (x4); no particle near a wall

@@ -90,7 +90,8 @@ def _run(name: str, case: dict, wall: dict, pos, types, rho, box, boundary: str,
          "kernel_support_m": 2.0 * h, "sound_speed_m_s": c, "kinematic_viscosity_m2_s": nu,
          "dynamic_viscosity_Pa_s": rho0 * nu, "particle_mass_kg": masses[1],
          "substrate_particle_mass_kg": masses[2], "wall": wall}
-    info = {"droplet_particles": int(np.count_nonzero(types == 1)), "liquid_particles": int(np.count_nonzero(types == 1)),
+    n_liquid = int(np.count_nonzero(types == 1))
+    info = {"droplet_particles": n_liquid, "liquid_particles": n_liquid,
             "oxide_particles": 0, "substrate_particles": int(np.count_nonzero(types == 2))}
     ctx = render.context(case, d, info, types_of, runner.FILES, f"sphsplat.verify ({name})", plugin.build(),
                          boundary=boundary, body_force=body_force)
