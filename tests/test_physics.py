@@ -62,3 +62,63 @@ def test_dt_above_limit_is_refused_unless_forced(case_path):
         physics.derive(config.load(case_path("case1"), ["time.dt_s=1.0e-5"]))
     d = physics.derive(config.load(case_path("case1"), ["time.dt_s=1.0e-5", "time.force_dt=true"]))
     assert d["dt_s"] == 1e-5 and d["dt_source"].startswith("user, forced")
+
+
+# ---------------------------------------------------------------------------------------------
+# The wall models: derived (default) keeps eq. 13's form with the softest D; paper keeps D = (c/2)^2
+# ---------------------------------------------------------------------------------------------
+
+def test_derived_D_holds_the_impact_pressure_with_the_least_stiffness():
+    """D = a r0 / (x^13 - x^5), x = 1.257, holds a load a (per unit mass) where eq. 13's
+    stiffness is least: any other D holding the same load is stiffer there, k = 18.3 a / r0."""
+    c, v, r0, dx = 14.86, 0.297, 5e-5, 5e-5
+    a = c * v / dx  # the water-hammer pressure rho c V on the first row, per unit mass
+    D = physics.wall_D_least_stiff(c, v, r0, dx)
+    k = physics.wall_load_stiffness(a, D, r0)
+    for f in (0.3, 0.7, 0.9, 1.1, 1.5, 3.0):
+        assert physics.wall_load_stiffness(a, f * D, r0) > k
+    assert k == pytest.approx(physics.WALL_G * a / r0, rel=1e-6)
+    # the load is held where the force equals it, at r0 / x
+    assert physics.paper_wall_force(r0 / physics.WALL_X, D, r0) == pytest.approx(a, rel=1e-9)
+
+
+@pytest.mark.parametrize("name", ["case1", "case2", "case2_ra100", "case3", "case4", "case5", "case6"])
+def test_the_wall_does_not_set_the_time_step(case_path, name):
+    """With the derived wall (wall.model: derived), its own limit 0.5/omega (the stiffer of a bounce at V_max and the
+    hold of the impact pressure) is above the acoustic one in every case."""
+    c = config.load(case_path(name), ["wall.model=derived"])
+    d = physics.derive(c)
+    lim, w = d["dt_limits_s"], d["wall"]
+    load = d["sound_speed_m_s"] * d["v_max_m_s"] / c["resolution"]["spacing_m"]
+    k_load = physics.wall_load_stiffness(load, w["D_m2_s2"], w["r0_m"])
+    assert lim["wall"] <= physics.CFL_WALL / math.sqrt(k_load) * (1 + 1e-12)
+    assert d["wall"]["model"] == "derived"
+    assert lim["wall"] >= lim["acoustic"] and d["dt_binding"] != "wall"
+
+
+def test_the_paper_wall_is_the_default(case_path):
+    """wall.model: paper (the default) is eq. 13 with the paper-model constants D = (c/2)^2,
+    r0 = dx, whose stiffness binds the step at 0.25/omega (0.52 us against the acoustic 1.07 us
+    in case 1, as before the derived model existed)."""
+    d = physics.derive(config.load(case_path("case1")))
+    c = d["sound_speed_m_s"]
+    assert d["wall"]["model"] == "paper"
+    assert d["wall"]["D_m2_s2"] == pytest.approx((c / 2) ** 2) and d["wall"]["r0_m"] == pytest.approx(5e-5)
+    assert d["dt_binding"] == "wall" and d["dt_limits_s"]["wall"] == pytest.approx(5.2412e-7, rel=1e-4)
+    assert d["steps"] == 57240
+    dd = physics.derive(config.load(case_path("case1"), ["wall.model=derived"]))
+    # derived: the stiffest wall whose limit is 1% above the acoustic one, between the least
+    # stiff hold of the impact pressure and the paper's D
+    Dd = dd["wall"]["D_m2_s2"]
+    assert physics.wall_D_least_stiff(dd["sound_speed_m_s"], dd["v_max_m_s"], 5e-5, 5e-5) < Dd < d["wall"]["D_m2_s2"]
+    assert dd["dt_limits_s"]["wall"] == pytest.approx(1.01 * dd["dt_limits_s"]["acoustic"], rel=1e-6)
+    assert dd["dt_binding"] == "acoustic" and dd["steps"] <= d["steps"] // 2
+    # a D given explicitly is used by either model
+    for m in ("paper", "derived"):
+        given = physics.derive(config.load(case_path("case1"), [f"wall.model={m}", "wall.D_m2_s2=2.5"]))
+        assert given["wall"]["D_m2_s2"] == 2.5
+
+
+def test_wall_model_is_validated(case_path):
+    with pytest.raises(CaseError, match="wall.model.*derived or paper"):
+        config.load(case_path("case1"), ["wall.model=stiff"])
