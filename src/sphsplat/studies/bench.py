@@ -14,8 +14,8 @@ runs in its own folder below it ({2d,3d,accuracy}/<variant>/np<N>/rep<k>/, deck 
 How it measures:
 
 - Headline: fluid-steps/s/core = droplet (fluid) particles x steps / loop time / np, from
-  LAMMPS's "Loop time of ..." line. Wall particles are not counted (in the 3D scene 15,842 of
-  20,038 atoms are wall): they are the price of a code's boundary, not flow. atom-steps/s/core
+  LAMMPS's "Loop time of ..." line. Wall particles are not counted (most of the 3D scene's
+  atoms are wall): they are the price of a code's boundary, not flow. atom-steps/s/core
   (all atoms) is reported beside it. The median over the repetitions is the result; the timer
   breakdown is the median repetition's.
 - 2D variants, on the case 1 scene: ``wcsph-cubic`` (the plugin with its defaults: cubic
