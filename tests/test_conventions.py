@@ -52,4 +52,6 @@ def test_make_clean_removes_only_build_products_and_caches():
     removed = [w for line in out.splitlines() if line.startswith("rm ") for w in line.split()[2:]]
     allowed = {"build", "dist", "src/*.egg-info", ".venv/share/sphsplat/plugin", ".pytest_cache", ".ruff_cache"}
     assert removed and set(removed) <= allowed, removed
-    assert "runs" not in out and "-name __pycache__" in out
+    # (the commands, not make's "Entering directory" lines: a checkout's path may contain "runs")
+    commands = "\n".join(line for line in out.splitlines() if not line.startswith("make"))
+    assert "runs" not in commands and "-name __pycache__" in commands
