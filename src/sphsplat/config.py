@@ -43,6 +43,7 @@ DEFAULTS: dict[str, Any] = {
     "fluid": {
         "density_kg_m3": 6980.0,  # molten tin; without surface tension the dynamics do not depend on it
         "kinematic_viscosity_m2_s": None,  # either this or numbers.Re
+        "surface_tension_N_m": None,  # sigma; null: no surface tension (sph.style wcsph only)
     },
     "droplet": {
         "radius_m": 1.0e-3,
@@ -103,6 +104,7 @@ DEFAULTS: dict[str, Any] = {
         "r0_over_spacing": 1.0,
         "particle_spacing_over_spacing": 0.5,
         "thickness_over_spacing": 1.0,
+        "contact_angle_deg": None,  # static contact angle through the liquid; null: none (needs sigma)
     },
     "time": {
         "end_s": 0.030,
@@ -374,12 +376,30 @@ def validate(case: dict) -> dict:
         raise CaseError(f"field 'domain.height_m' = {c['domain']['height_m']!r}: expected at least 2.2 droplet "
                         f"radii ({2.2 * r:g} m) to hold the droplet")
     _num(c, "limits.max_density_variation")
+    validate_capillary(c)
     if c["thermal"] is not None:
         c["thermal"] = validate_thermal(c["thermal"], c)
     c["more_droplets"] = validate_more_droplets(c["more_droplets"], c)
     if not isinstance(c["paper"], dict):
         raise CaseError(f"field 'paper' = {c['paper']!r}: expected a mapping of reference values")
     return c
+
+
+def validate_capillary(c: dict) -> None:
+    """Surface tension (N/m) and the wall's static contact angle (degrees, 0 < theta < 180)."""
+    _num(c, "fluid.surface_tension_N_m", allow_none=True)
+    _num(c, "wall.contact_angle_deg", allow_none=True)
+    sigma, theta = c["fluid"]["surface_tension_N_m"], c["wall"]["contact_angle_deg"]
+    if sigma is not None and c["sph"]["style"] != "wcsph":
+        raise CaseError(f"field 'fluid.surface_tension_N_m' = {sigma!r} with sph.style {c['sph']['style']!r}: "
+                        "surface tension is the plugin's fix sph/surface/tension; expected sph.style: wcsph or null")
+    if theta is not None:
+        if not 0.0 < theta < 180.0:
+            raise CaseError(f"field 'wall.contact_angle_deg' = {theta!r}: expected an angle between 0 and 180 degrees "
+                            "(exclusive)")
+        if sigma is None:
+            raise CaseError(f"field 'wall.contact_angle_deg' = {theta!r} without fluid.surface_tension_N_m: "
+                            "a contact angle needs surface tension; expected null or give sigma")
 
 
 def validate_thermal(raw: Any, case: dict) -> dict:

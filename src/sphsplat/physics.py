@@ -19,6 +19,9 @@ CFL_VISCOUS = 0.125
 CFL_FORCE = 0.25
 #: Coefficient of the explicit conduction limit dt <= C h^2 / alpha (Cleary & Monaghan 1999 use 0.1).
 CFL_THERMAL = 0.1
+#: Coefficient of the capillary limit dt <= C sqrt(rho h^3 / (2 pi sigma)) (Brackbill, Kothe &
+#: Zemach 1992: the shortest capillary wave resolved, lambda = 2 h, travels under one h per step).
+CFL_CAPILLARY = 0.25
 #: Fraction of one radian of the wall oscillation per step, dt <= C / omega (velocity Verlet is
 #: stable below 2/omega; 0.25/omega keeps the bounce off the wall accurate).
 CFL_WALL = 0.25
@@ -155,6 +158,9 @@ def derive(case: dict) -> dict:
         "body_force": CFL_FORCE * math.sqrt(h / g) if g > 0 else math.inf,
         "wall": CFL_WALL / math.sqrt(wall_stiffness(r_min, D, r0)),
     }
+    sigma_st = case["fluid"].get("surface_tension_N_m")
+    if sigma_st is not None:
+        limits["capillary"] = CFL_CAPILLARY * math.sqrt(rho0 * h ** 3 / (2.0 * math.pi * sigma_st))
     if thermal and thermal["mode"] == "enthalpy":
         limits["thermal"] = CFL_THERMAL * h * h / thermal["alpha_max_m2_s"]
     binding = min(limits, key=limits.get)
@@ -187,6 +193,15 @@ def derive(case: dict) -> dict:
         "CFL": {"value": dt * (c + v_max) / h, "definition": "dt (c + V_max) / h"},
         "resolution_R_over_dx": {"value": R / dx, "definition": "droplet radius / particle spacing"},
     }
+    if sigma_st is not None:
+        D0 = 2.0 * R
+        numbers.update({
+            "We": {"value": rho0 * V0 ** 2 * D0 / sigma_st,
+                   "definition": "rho V0^2 D / sigma, D = droplet diameter (inertia over surface tension)"},
+            "Oh": {"value": mu / math.sqrt(rho0 * sigma_st * D0),
+                   "definition": "mu / sqrt(rho sigma D), D = droplet diameter (viscosity over inertia and capillarity)"},
+            "Ca": {"value": mu * V0 / sigma_st, "definition": "mu V0 / sigma (viscous over capillary forces)"},
+        })
     if thermal:
         numbers.update(thermal.pop("numbers"))
     return {

@@ -43,6 +43,7 @@ add_library(sphsplatplugin MODULE
   fix_sph_capture.cpp
   fix_sph_watchdog.cpp
   fix_sph_shift.cpp
+  fix_sph_surface_tension.cpp
   fix_sph_verlet.cpp
 )
 target_include_directories(sphsplatplugin PRIVATE "${LAMMPS_INCLUDE_DIR}")

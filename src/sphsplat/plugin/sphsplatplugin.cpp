@@ -8,6 +8,7 @@
 #include "fix_sph_capture.h"
 #include "fix_sph_watchdog.h"
 #include "fix_sph_shift.h"
+#include "fix_sph_surface_tension.h"
 #include "fix_sph_verlet.h"
 #include "pair_sph_wcsph.h"
 
@@ -56,6 +57,11 @@ static Fix *fix_sph_shift_creator(LAMMPS *lmp, int argc, char **argv)
   return new FixSPHShift(lmp, argc, argv);
 }
 
+static Fix *fix_sph_surface_tension_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixSPHSurfaceTension(lmp, argc, argv);
+}
+
 static Fix *fix_sph_verlet_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new FixSPHVerlet(lmp, argc, argv);
@@ -91,6 +97,12 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "sph/shift";
   plugin.info = "sphsplat particle shifting (concentration gradient, free-surface aware)";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_sph_shift_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.style = "fix";
+  plugin.name = "sph/surface/tension";
+  plugin.info = "sphsplat continuum surface force with a wall contact angle";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_sph_surface_tension_creator;
   (*register_plugin)(&plugin, lmp);
 
   plugin.style = "fix";

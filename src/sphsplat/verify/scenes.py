@@ -46,6 +46,8 @@ class VerifyScene:
     thermal: dict | None = None  # a solidifying scene (see render.context)
     esph: np.ndarray | None = None
     cv: np.ndarray | None = None
+    # surface tension and wetting: {"surface_tension_N_m": sigma, "contact_angle_deg": theta or None}
+    capillary: dict | None = None
 
 
 def base_case(name: str, dimension: int, spacing: float, rho0: float, sph: dict) -> dict:
@@ -84,6 +86,9 @@ def run_scene(s: VerifyScene, runs_root: Path, np_: int = 1) -> tuple[Path, dict
     run_dir = runner.new_run_dir(runs_root, s.name)
     case = base_case(s.name, s.dimension, s.spacing, s.rho0, s.sph)
     case["limits"].update(s.limits)
+    if s.capillary:
+        case["fluid"]["surface_tension_N_m"] = s.capillary["surface_tension_N_m"]
+        case["wall"]["contact_angle_deg"] = s.capillary.get("contact_angle_deg")
     d = derived_for(s)
     masses = {t: d["particle_mass_kg"] for t in s.types_of.values()}
     scene = geometry.Scene(s.positions, s.types, s.velocities, np.zeros((2, 2)), np.zeros(3), s.box, {},

@@ -1,0 +1,392 @@
+/* ----------------------------------------------------------------------
+   sphsplat plugin: fix sph/surface/tension
+
+   fix ID group sph/surface/tension kernel h sigma keyword value ...
+
+     kernel          cubic, lucy or wendland (sph_kernel.h; the pair style's)
+     h               smoothing length (m); the kernel support is 2h
+     sigma           surface tension (N/m)
+     wall t1 t2 ...  the atom types t1 t2 ... are a wall: they fill the colour function (no
+                     surface where the liquid lies on the wall)
+     angle theta     the liquid meets the wall at the static contact angle theta (degrees,
+                     through the liquid); needs wall
+     valid v         a particle is on the surface if h |grad c| > v (default 0.25)
+     near n          a surface particle is at the wall if h |grad c_wall| > n (default 0.1)
+
+   A continuum surface force for a liquid whose outside is void (Brackbill, Kothe & Zemach
+   1992; Morris 2000), on the atoms of the group, every step after the pair forces:
+     colour gradient   g_i = sum_j V_j grad_i W_ij    over group and wall neighbours j
+                       (the colour of the liquid and the wall is 1, of the void 0; V = m/rho)
+     inward normal     n_i = G_i / |G_i|,  G_i = sum_j V_j W_ij g_j (over group j and i),
+                       on surface particles (h |g_i| > v)
+     wall correction   at a surface particle within a wall's support (h |g_w,i| > n, g_w the
+                       wall's part of g), n_i = -t_i sin(theta) - e_i cos(theta), e_i the unit
+                       wall normal into the liquid (-g_w,i), t_i the unit tangent along the wall
+                       of the outward normal (Breinlinger et al. 2013)
+     curvature         kappa_i = -(d - 1) sum_j V_j (n_j - n_i) . grad_i W_ij / tr(B_i P_i),
+                       over surface neighbours j: the divergence of n normalised by the
+                       tangential moment of the neighbours that carry a normal,
+                       B_i = sum_j V_j grad_i W_ij (x) (x_j - x_i), P_i = I - n_i n_i
+     smoothed          kappa~_i = sum_j kappa_j V_j W_ij / sum_j V_j W_ij over surface
+                       neighbours (and i), for every particle within their support
+     at the interface  kappa_s,i = kappa~_i / (1 + kappa~_i delta_i / (d - 1)), delta_i = V_i^(1/d) / 2:
+                       the surface lies half a particle beyond the centres of the surface particles
+     force             F_i = 2 sigma kappa_s,i g_i V_i
+   The factor 2: the smoothed colour is 1/2 at a sharp surface (the kernel is symmetric), so
+   the particles, all inside the liquid, carry half of the jump of c; the other half lies in
+   the void.  Summed across the surface, F_i gives the Laplace jump sigma kappa.
+   Per atom (f_ID[k]): 1 curvature kappa_i (surface particles; else 0), 2 smoothed curvature
+   kappa~_i (0 where no surface particle is near), 3 h |g_i|.
+   Output (f_ID[k]): 1 surface particles, 2 their mean curvature (1/m), 3 particles that took
+   the contact-angle normal, 4 the largest |F_i| (N).  See docs/styles/fix_sph_surface_tension.md.
+------------------------------------------------------------------------- */
+
+#include "fix_sph_surface_tension.h"
+
+#include "sph_kernel.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "memory.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "utils.h"
+
+#include <cmath>
+#include <cstring>
+
+// The lammps wheel ships no neigh_request.h; its library exports NeighRequest::set_cutoff,
+// the documented way for a fix to ask for a list with its own cutoff.  The colour function
+// needs every neighbour within 2h, also the wall atoms that a free-slip wall's short-ranged
+// repulsion keeps out of the pair style's list.
+namespace LAMMPS_NS {
+class NeighRequest {
+ public:
+  void set_cutoff(double);
+};
+}    // namespace LAMMPS_NS
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+enum { GX = 0, GY, GZ, WX, WY, WZ, NX, NY, NZ, VALID, KAPPA, KOK, NWORK };
+
+FixSPHSurfaceTension::FixSPHSurfaceTension(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), iswall(nullptr), list(nullptr), nmax(0), work(nullptr), peratom(nullptr), stage(0)
+{
+  if (narg < 6)
+    error->all(FLERR, "fix sph/surface/tension: expected fix ID group sph/surface/tension kernel h sigma "
+                      "[wall types...] [angle theta] [valid v] [near n]");
+  kind = SPHSPLAT::Kernel::kind_from_name(arg[3]);
+  if (kind < 0) error->all(FLERR, "fix sph/surface/tension: kernel '{}': expected cubic, lucy or wendland", arg[3]);
+  h = utils::numeric(FLERR, arg[4], false, lmp);
+  if (!(h > 0.0)) error->all(FLERR, "fix sph/surface/tension: h = {}: expected a positive length", arg[4]);
+  sigma = utils::numeric(FLERR, arg[5], false, lmp);
+  if (!(sigma > 0.0)) error->all(FLERR, "fix sph/surface/tension: sigma = {}: expected a positive surface tension", arg[5]);
+  theta = -1.0;
+  valid = 0.25;
+  wallnear = 0.1;
+  const int nt = atom->ntypes;
+  memory->create(iswall, nt + 1, "sph/surface/tension:iswall");
+  for (int t = 0; t <= nt; t++) iswall[t] = 0;
+  int iarg = 6;
+  while (iarg < narg) {
+    if (strcmp(arg[iarg], "wall") == 0 && iarg + 1 < narg) {
+      iarg++;
+      int n = 0;
+      while (iarg < narg && utils::is_integer(arg[iarg])) {
+        const int t = utils::inumeric(FLERR, arg[iarg], false, lmp);
+        if (t < 1 || t > nt) error->all(FLERR, "fix sph/surface/tension: wall type {}: expected 1..{}", arg[iarg], nt);
+        iswall[t] = 1;
+        iarg++;
+        n++;
+      }
+      if (n == 0) error->all(FLERR, "fix sph/surface/tension: wall: expected at least one atom type");
+    } else if (strcmp(arg[iarg], "angle") == 0 && iarg + 1 < narg) {
+      const double deg = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(deg > 0.0 && deg < 180.0))
+        error->all(FLERR, "fix sph/surface/tension: angle = {}: expected 0 < theta < 180 degrees", arg[iarg + 1]);
+      theta = deg * SPHSPLAT::Kernel::PI / 180.0;
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "valid") == 0 && iarg + 1 < narg) {
+      valid = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(valid > 0.0)) error->all(FLERR, "fix sph/surface/tension: valid = {}: expected > 0", arg[iarg + 1]);
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "near") == 0 && iarg + 1 < narg) {
+      wallnear = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(wallnear > 0.0)) error->all(FLERR, "fix sph/surface/tension: near = {}: expected > 0", arg[iarg + 1]);
+      iarg += 2;
+    } else {
+      error->all(FLERR, "fix sph/surface/tension: unknown or incomplete keyword '{}' (expected wall, angle, valid, near)",
+                 arg[iarg]);
+    }
+  }
+  if (theta >= 0.0) {
+    int any = 0;
+    for (int t = 1; t <= nt; t++) any |= iswall[t];
+    if (!any) error->all(FLERR, "fix sph/surface/tension: angle needs the wall's atom types (keyword wall)");
+  }
+  vector_flag = 1;
+  size_vector = 4;
+  global_freq = 1;
+  extvector = 0;
+  comm_forward = 4;
+  peratom_flag = 1;
+  size_peratom_cols = 3;
+  peratom_freq = 1;
+  for (double &s : stats) s = 0.0;
+}
+
+FixSPHSurfaceTension::~FixSPHSurfaceTension()
+{
+  memory->destroy(work);
+  memory->destroy(peratom);
+  memory->destroy(iswall);
+}
+
+int FixSPHSurfaceTension::setmask()
+{
+  return POST_FORCE;
+}
+
+void FixSPHSurfaceTension::init()
+{
+  if (!atom->rho_flag) error->all(FLERR, "fix sph/surface/tension needs an atom style with rho (atom_style sph)");
+  neighbor->add_request(this, NeighConst::REQ_FULL)->set_cutoff(2.0 * h);
+}
+
+void FixSPHSurfaceTension::init_list(int, NeighList *ptr)
+{
+  list = ptr;
+}
+
+void FixSPHSurfaceTension::setup(int vflag)
+{
+  post_force(vflag);
+}
+
+void FixSPHSurfaceTension::grow()
+{
+  if (atom->nmax > nmax) {
+    nmax = atom->nmax;
+    memory->destroy(work);
+    memory->create(work, nmax, NWORK, "sph/surface/tension:work");
+    memory->destroy(peratom);
+    memory->create(peratom, nmax, 3, "sph/surface/tension:peratom");
+    array_atom = peratom;
+  }
+}
+
+void FixSPHSurfaceTension::post_force(int)
+{
+  grow();
+  double **x = atom->x;
+  double **f = atom->f;
+  const double *rho = atom->rho;
+  const double *mass = atom->mass;
+  const double *rmass = atom->rmass;
+  const int *type = atom->type;
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const int dim = domain->dimension;
+  const double cut2 = 4.0 * h * h;
+  const bool walls = theta >= 0.0;
+  const double ct = walls ? cos(theta) : 0.0, st = walls ? sin(theta) : 0.0;
+  const double w0 = SPHSPLAT::Kernel::w(kind, 0.0, h, dim);
+  auto vol = [&](int j) { return (rmass ? rmass[j] : mass[type[j]]) / rho[j]; };
+
+  for (int i = 0; i < nall; i++)
+    for (int k = 0; k < NWORK; k++) work[i][k] = 0.0;
+  for (int i = 0; i < nlocal; i++) peratom[i][0] = peratom[i][1] = peratom[i][2] = 0.0;
+  double counts[2] = {0.0, 0.0};    // surface particles, contact-angle normals
+
+  // 1. colour gradient g and its wall part
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    if (!(mask[i] & groupbit)) continue;
+    double *wi = work[i];
+    const int *jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const bool wallj = iswall[type[j]];
+      if (!wallj && !(mask[j] & groupbit)) continue;
+      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+      const double rsq = dx * dx + dy * dy + dz * dz;
+      if (rsq >= cut2 || rsq == 0.0) continue;
+      const double r = sqrt(rsq);
+      const double a = vol(j) * SPHSPLAT::Kernel::dwdr(kind, r, h, dim) / r;    // V_j grad_i W_ij = a (x_i - x_j)
+      wi[GX] += a * dx;
+      wi[GY] += a * dy;
+      wi[GZ] += a * dz;
+      if (wallj) {
+        wi[WX] += a * dx;
+        wi[WY] += a * dy;
+        wi[WZ] += a * dz;
+      }
+    }
+    if (dim == 2) wi[GZ] = wi[WZ] = 0.0;
+  }
+  stage = 0;
+  comm->forward_comm(this);
+
+  // 2. unit normal along the kernel average of g (the raw g of a particle surface jumps from
+  //    one particle to the next), turned to the contact angle at a wall
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    if (!(mask[i] & groupbit)) continue;
+    double *wi = work[i];
+    const double g = sqrt(wi[GX] * wi[GX] + wi[GY] * wi[GY] + wi[GZ] * wi[GZ]);
+    peratom[i][2] = h * g;
+    if (!(h * g > valid)) continue;
+    double gs[3] = {vol(i) * w0 * wi[GX], vol(i) * w0 * wi[GY], vol(i) * w0 * wi[GZ]};
+    const int *jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      if (!(mask[j] & groupbit)) continue;
+      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+      const double rsq = dx * dx + dy * dy + dz * dz;
+      if (rsq >= cut2) continue;
+      const double vw = vol(j) * SPHSPLAT::Kernel::w(kind, sqrt(rsq), h, dim);
+      gs[0] += vw * work[j][GX];
+      gs[1] += vw * work[j][GY];
+      gs[2] += vw * work[j][GZ];
+    }
+    const double gl = sqrt(gs[0] * gs[0] + gs[1] * gs[1] + gs[2] * gs[2]);
+    if (!(gl > 0.0)) continue;
+    wi[VALID] = 1.0;
+    counts[0] += 1.0;
+    double n[3] = {gs[0] / gl, gs[1] / gl, gs[2] / gl};
+    const double gw = sqrt(wi[WX] * wi[WX] + wi[WY] * wi[WY] + wi[WZ] * wi[WZ]);
+    if (walls && h * gw > wallnear) {
+      const double e[3] = {-wi[WX] / gw, -wi[WY] / gw, -wi[WZ] / gw};    // wall normal into the liquid
+      const double ne = n[0] * e[0] + n[1] * e[1] + n[2] * e[2];
+      const double t[3] = {-n[0] + ne * e[0], -n[1] + ne * e[1], -n[2] + ne * e[2]};    // along the wall, outwards
+      const double tl = sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+      if (tl > 1e-3) {
+        for (int k = 0; k < 3; k++) n[k] = -t[k] / tl * st - e[k] * ct;
+        counts[1] += 1.0;
+      }
+    }
+    wi[NX] = n[0];
+    wi[NY] = n[1];
+    wi[NZ] = n[2];
+  }
+  stage = 1;
+  comm->forward_comm(this);
+
+  // 3. curvature of the surface particles: kappa = -div n over the surface neighbours,
+  //    normalised by their tangential moment
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    if (!(mask[i] & groupbit) || work[i][VALID] == 0.0) continue;
+    double *wi = work[i];
+    double N = 0.0, B[3][3] = {{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};
+    const int *jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      if (!(mask[j] & groupbit) || work[j][VALID] == 0.0) continue;
+      const double d[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
+      const double rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+      if (rsq >= cut2 || rsq == 0.0) continue;
+      const double r = sqrt(rsq);
+      const double a = vol(j) * SPHSPLAT::Kernel::dwdr(kind, r, h, dim) / r;
+      const double *wj = work[j];
+      N += a * ((wj[NX] - wi[NX]) * d[0] + (wj[NY] - wi[NY]) * d[1] + (wj[NZ] - wi[NZ]) * d[2]);
+      for (int p = 0; p < 3; p++)
+        for (int q = 0; q < 3; q++) B[p][q] -= a * d[p] * d[q];    // grad_i W (x) (x_j - x_i)
+    }
+    const double n[3] = {wi[NX], wi[NY], wi[NZ]};
+    double trBP = 0.0;
+    for (int p = 0; p < dim; p++)
+      for (int q = 0; q < dim; q++) trBP += B[p][q] * ((p == q ? 1.0 : 0.0) - n[p] * n[q]);
+    if (!(trBP > 0.05 * (dim - 1))) continue;
+    wi[KAPPA] = -(dim - 1) * N / trBP;    // div of the inward normal is -kappa (kappa > 0: convex)
+    wi[KOK] = 1.0;
+  }
+  stage = 2;
+  comm->forward_comm(this);
+
+  // 4. curvature averaged over the surface neighbours, and the force
+  double fmax = 0.0, ksum = 0.0, kcount = 0.0;
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    if (!(mask[i] & groupbit)) continue;
+    double *wi = work[i];
+    double num = 0.0, den = 0.0;
+    if (wi[KOK] != 0.0) {
+      num = wi[KAPPA] * vol(i) * w0;
+      den = vol(i) * w0;
+    }
+    const int *jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      if (!(mask[j] & groupbit) || work[j][KOK] == 0.0) continue;
+      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+      const double rsq = dx * dx + dy * dy + dz * dz;
+      if (rsq >= cut2) continue;
+      const double vw = vol(j) * SPHSPLAT::Kernel::w(kind, sqrt(rsq), h, dim);
+      num += work[j][KAPPA] * vw;
+      den += vw;
+    }
+    if (!(den > 0.0)) continue;
+    // at the interface, half a particle size beyond the surface particles' centres (where
+    // kappa is measured): radius (d - 1) / kappa + delta, delta = V_i^(1/d) / 2
+    const double kp = num / den;
+    const double delta = 0.5 * pow(vol(i), 1.0 / dim);
+    const double den_s = 1.0 + kp * delta / (dim - 1);
+    const double kap = den_s > 0.5 ? kp / den_s : kp;
+    peratom[i][0] = wi[KOK] != 0.0 ? wi[KAPPA] : 0.0;
+    peratom[i][1] = kap;
+    if (wi[VALID] != 0.0) {
+      ksum += kap;
+      kcount += 1.0;
+    }
+    const double c = 2.0 * sigma * kap * vol(i);
+    const double F[3] = {c * wi[GX], c * wi[GY], dim == 3 ? c * wi[GZ] : 0.0};
+    f[i][0] += F[0];
+    f[i][1] += F[1];
+    f[i][2] += F[2];
+    const double fl = sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]);
+    if (fl > fmax) fmax = fl;
+  }
+
+  double loc[4] = {counts[0], counts[1], ksum, kcount}, all[4];
+  MPI_Allreduce(loc, all, 4, MPI_DOUBLE, MPI_SUM, world);
+  double fm;
+  MPI_Allreduce(&fmax, &fm, 1, MPI_DOUBLE, MPI_MAX, world);
+  stats[0] = all[0];
+  stats[1] = all[3] > 0.0 ? all[2] / all[3] : 0.0;
+  stats[2] = all[1];
+  stats[3] = fm;
+}
+
+double FixSPHSurfaceTension::compute_vector(int n)
+{
+  return (n >= 0 && n < 4) ? stats[n] : 0.0;
+}
+
+int FixSPHSurfaceTension::pack_forward_comm(int n, int *idx, double *buf, int, int *)
+{
+  static const int COLS[3][4] = {{GX, GY, GZ, GX}, {NX, NY, NZ, VALID}, {KAPPA, KOK, KAPPA, KOK}};
+  int m = 0;
+  for (int k = 0; k < n; k++)
+    for (int c = 0; c < 4; c++) buf[m++] = work[idx[k]][COLS[stage][c]];
+  return m;
+}
+
+void FixSPHSurfaceTension::unpack_forward_comm(int n, int first, double *buf)
+{
+  static const int COLS[3][4] = {{GX, GY, GZ, GX}, {NX, NY, NZ, VALID}, {KAPPA, KOK, KAPPA, KOK}};
+  int m = 0;
+  for (int i = first; i < first + n; i++)
+    for (int c = 0; c < 4; c++) work[i][COLS[stage][c]] = buf[m++];
+}
+
+double FixSPHSurfaceTension::memory_usage()
+{
+  return (double) nmax * (NWORK + 3) * sizeof(double);
+}
