@@ -146,7 +146,7 @@ def square_drop(level: int, runs_root: Path) -> list[Result]:
 # Oscillating 2D drop, mode n = 2
 # ---------------------------------------------------------------------------------------------
 
-OSC_N, OSC_EPS, OSC_NU, OSC_C, OSC_PERIODS = 2, 0.05, 1.0e-5, 50.0, 2.0
+OSC_N, OSC_EPS, OSC_NU, OSC_C, OSC_PERIODS = 2, 0.05, 1.0e-4, 20.0, 2.0
 
 
 def osc_omega(n: int = OSC_N, R: float = CAP_R) -> float:
@@ -197,7 +197,7 @@ def oscillating_drop(level: int, runs_root: Path) -> list[Result]:
 # Sessile drop on the substrate
 # ---------------------------------------------------------------------------------------------
 
-SES_C, SES_NU, SES_T = 20.0, 1.0e-4, 0.04
+SES_C, SES_NU, SES_T = 20.0, 1.0e-3, 0.02
 SES_ANGLES = (60.0, 90.0, 120.0)
 
 
