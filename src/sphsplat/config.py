@@ -388,7 +388,7 @@ def validate(case: dict) -> dict:
 def validate_capillary(c: dict) -> None:
     """Surface tension (N/m) and the wall's static contact angle (degrees, 0 < theta < 180)."""
     _num(c, "fluid.surface_tension_N_m", allow_none=True)
-    _num(c, "wall.contact_angle_deg", allow_none=True)
+    _num(c, "wall.contact_angle_deg", positive=False, allow_none=True)
     sigma, theta = c["fluid"]["surface_tension_N_m"], c["wall"]["contact_angle_deg"]
     if sigma is not None and c["sph"]["style"] != "wcsph":
         raise CaseError(f"field 'fluid.surface_tension_N_m' = {sigma!r} with sph.style {c['sph']['style']!r}: "

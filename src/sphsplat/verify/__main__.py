@@ -15,7 +15,10 @@ import sys
 from pathlib import Path
 
 from ..studies.common import markdown_table, study_dir
+from .capillary import PROBLEMS as CAPILLARY_PROBLEMS
 from .problems import PROBLEMS
+
+PROBLEMS = {**PROBLEMS, **CAPILLARY_PROBLEMS}
 
 
 def observed_orders(results: list[dict]) -> dict[str, dict]:

@@ -1,0 +1,119 @@
+"""Surface tension and wetting: the inputs (sigma, theta), their derived numbers and time-step
+limit, the deck lines they add (and that a case without them has none), and small versions of
+the capillary verification problems (tolerances: tests/reference/capillary.yaml)."""
+
+import difflib
+import math
+import re
+from pathlib import Path
+
+import pytest
+
+from sphsplat import config, physics, runner
+from sphsplat.config import CaseError
+from sphsplat.verify import capillary
+
+
+def render(case_path, tmp_path, name, *overrides):
+    c = config.load(case_path(name), list(overrides))
+    run_dir = tmp_path / "run"
+    run_dir.mkdir(parents=True)
+    resolved = runner.prepare(c, str(case_path(name)), run_dir)
+    return (run_dir / "deck.lmp").read_text(), resolved
+
+
+def test_defaults_are_null_and_a_case_without_them_has_no_surface_tension(case_path, tmp_path):
+    assert config.DEFAULTS["fluid"]["surface_tension_N_m"] is None
+    assert config.DEFAULTS["wall"]["contact_angle_deg"] is None
+    deck, res = render(case_path, tmp_path, "case1")
+    assert not re.search(r"surface.tension|sph/surface|capillary|contact angle", deck)
+    d = physics.derive(config.load(case_path("case1")))
+    assert "capillary" not in d["dt_limits_s"] and not {"We", "Oh", "Ca"} & set(d["numbers"])
+
+
+def test_sigma_adds_only_its_lines_to_the_deck(case_path, tmp_path):
+    """With sigma and theta the deck gains the fix (wall type, angle) and loses only the dt-limit
+    comment (a new limit) and the watchdog's energy check (which does not count surface energy)."""
+    plain, _ = render(case_path, tmp_path / "a", "case1")
+    deck, _ = render(case_path, tmp_path / "b", "case1", "fluid.surface_tension_N_m=0.55",
+                     "wall.contact_angle_deg=140")
+    assert re.search(r"^fix\s+surface_tension fluid sph/surface/tension cubic \S+ 0.55 wall 3 angle 140.0$", deck, re.M)
+    removed = [l for l in difflib.ndiff(plain.splitlines(), deck.splitlines()) if l.startswith("- ")]
+    assert removed and all("dt limits" in l or "watchdog" in l or "kinetic + potential" in l for l in removed), removed
+    no_angle, _ = render(case_path, tmp_path / "c", "case1", "fluid.surface_tension_N_m=0.55")
+    assert re.search(r"sph/surface/tension cubic \S+ 0.55 wall 3$", no_angle, re.M)
+
+
+def test_numbers_and_capillary_limit(case_path):
+    """We = rho V0^2 D / sigma, Oh = mu / sqrt(rho sigma D), Ca = mu V0 / sigma and
+    dt <= 0.25 sqrt(rho h^3 / (2 pi sigma)); case 1 with tin's sigma: We about 1.2."""
+    c = config.load(case_path("case1"), ["fluid.surface_tension_N_m=0.55"])
+    d = physics.derive(c)
+    rho, sig, D = c["fluid"]["density_kg_m3"], 0.55, 2 * c["droplet"]["radius_m"]
+    V0, mu, h = d["impact_velocity_m_s"], d["dynamic_viscosity_Pa_s"], d["smoothing_length_m"]
+    n = d["numbers"]
+    assert n["We"]["value"] == pytest.approx(rho * V0 ** 2 * D / sig) and "sigma" in n["We"]["definition"]
+    assert n["Oh"]["value"] == pytest.approx(mu / math.sqrt(rho * sig * D))
+    assert n["Ca"]["value"] == pytest.approx(mu * V0 / sig)
+    assert 1.1 < n["We"]["value"] < 1.4
+    assert d["dt_limits_s"]["capillary"] == pytest.approx(0.25 * math.sqrt(rho * h ** 3 / (2 * math.pi * sig)))
+    # a strong enough sigma binds the step, and a user step above it is refused
+    strong = physics.derive(config.load(case_path("case1"), ["fluid.surface_tension_N_m=500"]))
+    assert strong["dt_binding"] == "capillary"
+    with pytest.raises(CaseError, match="capillary"):
+        physics.derive(config.load(case_path("case1"), ["fluid.surface_tension_N_m=500",
+                                                        f"time.dt_s={2 * strong['dt_s']}"]))
+
+
+@pytest.mark.parametrize("overrides, words", [
+    (["fluid.surface_tension_N_m=0"], "fluid.surface_tension_N_m"),
+    (["fluid.surface_tension_N_m=-1"], "fluid.surface_tension_N_m"),
+    (["fluid.surface_tension_N_m=abc"], "fluid.surface_tension_N_m"),
+    (["fluid.surface_tension_N_m=0.5", "wall.contact_angle_deg=0"], "between 0 and 180"),
+    (["fluid.surface_tension_N_m=0.5", "wall.contact_angle_deg=180"], "between 0 and 180"),
+    (["wall.contact_angle_deg=90"], "needs surface tension"),
+    (["fluid.surface_tension_N_m=0.5", "sph.style=stock"], "sph.style"),
+])
+def test_bad_capillary_input_is_named(case_path, overrides, words):
+    with pytest.raises(CaseError, match=re.escape(words)):
+        config.load(case_path("case1"), overrides)
+
+
+# ---- small versions of `make verify`'s capillary rows -------------------------------------
+
+
+@pytest.mark.lammps
+def test_laplace_pressure_coarse(tmp_path):
+    (r,) = capillary.laplace(20, tmp_path)
+    assert r.error is not None and r.error <= capillary.tolerance("laplace_2d_quick"), r.detail
+
+
+@pytest.mark.lammps
+def test_square_drop_becomes_round(tmp_path):
+    (r,) = capillary.square_drop(20, tmp_path)
+    assert r.passed, r.detail
+
+
+@pytest.mark.lammps
+def test_oscillating_drop_frequency_coarse(tmp_path):
+    (r,) = capillary.oscillating_drop(20, tmp_path)
+    assert r.error is not None and r.error <= capillary.tolerance("oscillating_drop_2d_quick"), r.detail
+
+
+@pytest.mark.lammps
+def test_sessile_drops_order_by_contact_angle(tmp_path):
+    """From the same half disc (90 degrees), the drop on a 60-degree wall spreads and the one on
+    a 120-degree wall draws in: the measured angles keep the walls' order.  (The 5-degree bound
+    is judged in make verify at 40 particles across.)"""
+    rows = capillary.sessile(20, tmp_path)
+    th = [float(re.search(r"theta ([0-9.]+) deg", r.detail).group(1)) for r in rows]
+    assert th[0] < 85.0 < th[2] and th[0] < th[1] < th[2], [r.detail for r in rows]
+
+
+def test_reference_file_has_a_source_for_every_row():
+    rows = ["laplace_2d", "laplace_2d_quick", "square_drop_2d", "oscillating_drop_2d", "oscillating_drop_2d_quick"]
+    rows += [f"sessile_{a:g}deg_2d" for a in capillary.SES_ANGLES]
+    import yaml
+    ref = yaml.safe_load((Path(__file__).parent / "reference" / "capillary.yaml").read_text())["tolerances"]
+    for name in rows:
+        assert ref[name]["tolerance"] > 0 and ref[name]["source"].strip(), name
