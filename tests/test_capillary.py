@@ -26,7 +26,7 @@ def test_defaults_are_null_and_a_case_without_them_has_no_surface_tension(case_p
     assert config.DEFAULTS["fluid"]["surface_tension_N_m"] is None
     assert config.DEFAULTS["wall"]["contact_angle_deg"] is None
     deck, res = render(case_path, tmp_path, "case1")
-    body = "\n".join(l for l in deck.splitlines() if not l.startswith("# Rendered by"))  # it names the case's path
+    body = deck.replace(str(Path(__file__).resolve().parents[1]), "<source tree>")  # paths may hold any word
     assert not re.search(r"surface.tension|sph/surface|capillary|contact angle", body)
     d = physics.derive(config.load(case_path("case1")))
     assert "capillary" not in d["dt_limits_s"] and not {"We", "Oh", "Ca"} & set(d["numbers"])
