@@ -22,6 +22,15 @@ tolerances:
       The 2% bound at 40 particles across carried to 20 with the observed first order of the
       error (7.4% and 3.9% before the half-particle interface correction, 1.9% and 1.0% with
       it, measured 2026-12-18): 2% x 40/20.
+  laplace_3d:
+    tolerance: 0.05
+    judged_at: 20
+    measure: >
+      |p - 2 sigma/R| / (2 sigma/R), as laplace_2d for a sphere, R = (3 sum V_i / (4 pi))^(1/3),
+      20 particles across the diameter (simple cubic lattice at the start)
+    source: >
+      Exact answer: Young-Laplace for a sphere, p_inside - p_outside = 2 sigma / R.
+      Tolerance: 5% at 20 particles across, the bound asked of the model in 3D.
   square_drop_2d:
     tolerance: 1.0
     judged_at: null

@@ -62,17 +62,27 @@ def _disc(n_across: int, R: float = CAP_R) -> tuple[np.ndarray, float]:
     return np.column_stack([pts, np.zeros(len(pts))]), dx
 
 
+def _ball(n_across: int, R: float = CAP_R) -> tuple[np.ndarray, float]:
+    """Simple-cubic lattice points (cell-centred, spacing 2R/n_across) inside the sphere of radius R."""
+    dx = 2.0 * R / n_across
+    n = n_across // 2 + 1
+    i = (np.arange(-n, n) + 0.5) * dx
+    g = np.stack(np.meshgrid(i, i, i, indexing="ij"), -1).reshape(-1, 3)
+    return g[np.linalg.norm(g, axis=1) <= R], dx
+
+
 def _free_drop_scene(name: str, pos: np.ndarray, dx: float, vel: np.ndarray, c: float, nu: float,
-                     t_end: float, nout: int) -> VerifyScene:
+                     t_end: float, nout: int, dimension: int = 2) -> VerifyScene:
     h = 1.3 * dx
     dt = min(0.25 * h / c, 0.125 * h * h / nu if nu > 0 else math.inf,
              0.25 * math.sqrt(CAP_RHO * h ** 3 / (2 * math.pi * CAP_SIGMA)))
     per = int(math.ceil(t_end / nout / dt))
     dt = t_end / nout / per
-    L = 4.0 * CAP_R
+    L = 4.0 * CAP_R if dimension == 2 else 2.0 * CAP_R
     return VerifyScene(
-        name=name, dimension=2, spacing=dx, positions=pos, types=np.ones(len(pos), dtype=int), velocities=vel,
-        box=((-L, L), (-L, L), (-0.5 * dx, 0.5 * dx)), boundary="f f p", types_of={"liquid": 1}, rho0=CAP_RHO,
+        name=name, dimension=dimension, spacing=dx, positions=pos, types=np.ones(len(pos), dtype=int), velocities=vel,
+        box=((-L, L), (-L, L), (-0.5 * dx, 0.5 * dx) if dimension == 2 else (-L, L)),
+        boundary="f f p" if dimension == 2 else "f f f", types_of={"liquid": 1}, rho0=CAP_RHO,
         sound_speed=c, kinematic_viscosity=nu, h=h, dt=dt, steps=nout * per, dump_every=per,
         sph=_sph("cubic", delta=0.1), capillary={"surface_tension_N_m": CAP_SIGMA, "contact_angle_deg": None})
 
@@ -90,33 +100,37 @@ def _volumes(fr, mass):
 LAP_C, LAP_NU, LAP_T = 20.0, 1.0e-3, 0.004
 
 
-def laplace(level: int, runs_root: Path) -> list[Result]:
+def laplace(level: int, runs_root: Path, dimension: int = 2) -> list[Result]:
     """Pressure p = c^2 (rho - rho0) of the particles within R/2 of the centroid, averaged over
-    the last quarter of the run, against sigma / R with R = sqrt(sum V_i / pi)."""
-    pos, dx = _disc(level)
-    s = _free_drop_scene(f"verify-laplace-{level}", pos, dx, np.zeros_like(pos), LAP_C, LAP_NU, LAP_T, 12)
+    the last quarter of the run, against sigma / R with R = sqrt(sum V_i / pi) (2D), or
+    2 sigma / R with R = (3 sum V_i / (4 pi))^(1/3) (3D)."""
+    name = f"laplace_{dimension}d"
+    pos, dx = _disc(level) if dimension == 2 else _ball(level)
+    s = _free_drop_scene(f"verify-laplace{'' if dimension == 2 else '-3d'}-{level}", pos, dx, np.zeros_like(pos),
+                         LAP_C, LAP_NU, LAP_T, 12, dimension)
     run_dir, info = run_scene(s, runs_root)
     frames = list(iter_frames(run_dir / "dump.lammpstrj", dt_s=s.dt))
     if info["status"] != "ok" or len(frames) < 12:
-        return [_with_facts(_result("laplace_2d", level, None, tolerance("laplace_2d"), info["wall_time_s"],
+        return [_with_facts(_result(name, level, None, tolerance(name), info["wall_time_s"],
                                     f"run {info['status']}", dx), s)]
-    mass = CAP_RHO * dx * dx
+    mass = CAP_RHO * dx ** dimension
     dps, radii, vmax = [], [], 0.0
     for fr in frames[-3:]:
-        V = _volumes(fr, mass)
-        R = math.sqrt(float(np.sum(V)) / math.pi)
-        cen = fr.pos[:, :2].mean(axis=0)
-        inner = np.hypot(*(fr.pos[:, :2] - cen).T) < 0.5 * R
+        V = float(np.sum(_volumes(fr, mass)))
+        R = math.sqrt(V / math.pi) if dimension == 2 else (3.0 * V / (4.0 * math.pi)) ** (1.0 / 3.0)
+        cen = fr.pos[:, :dimension].mean(axis=0)
+        inner = np.linalg.norm(fr.pos[:, :dimension] - cen, axis=1) < 0.5 * R
         dps.append(float(np.mean(LAP_C ** 2 * (fr.rho[inner] - CAP_RHO))))
         radii.append(R)
         vmax = max(vmax, float(np.max(np.linalg.norm(fr.vel, axis=1))))
     dp, R = float(np.mean(dps)), float(np.mean(radii))
-    exact = CAP_SIGMA / R
+    exact = (dimension - 1) * CAP_SIGMA / R
     err = abs(dp - exact) / exact
     mu = CAP_RHO * LAP_NU
-    detail = (f"p inside {dp:.1f} Pa vs sigma/R = {exact:.1f} Pa (R = {R * 1e3:.4f} mm, "
-              f"t = {0.75 * LAP_T:g}-{LAP_T:g} s); largest speed {vmax:.2e} m/s = {vmax * mu / CAP_SIGMA:.2e} sigma/mu")
-    return [_with_facts(_result("laplace_2d", level, err, tolerance("laplace_2d"), info["wall_time_s"], detail, dx), s)]
+    detail = (f"p inside {dp:.1f} Pa vs {'sigma' if dimension == 2 else '2 sigma'}/R = {exact:.1f} Pa "
+              f"(R = {R * 1e3:.4f} mm, t = {0.75 * LAP_T:g}-{LAP_T:g} s); largest speed {vmax:.2e} m/s = "
+              f"{vmax * mu / CAP_SIGMA:.2e} sigma/mu")
+    return [_with_facts(_result(name, level, err, tolerance(name), info["wall_time_s"], detail, dx), s)]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -281,6 +295,7 @@ def sessile(level: int, runs_root: Path, angles: tuple[float, ...] = SES_ANGLES)
 #: the convergence order (levels above 40 cost minutes each on a shared machine).
 PROBLEMS = {
     "laplace_2d": (laplace, (20, 28, 40), (20,), 40),
+    "laplace_3d": (functools.partial(laplace, dimension=3), (12, 16, 20), (12,), 20),
     "square_drop_2d": (square_drop, (20, 28, 40), (20,), None),
     "oscillating_drop_2d": (oscillating_drop, (20, 28, 40), (20,), 40),
     "sessile_2d": (sessile, (20, 28, 40), (20,), 40),
