@@ -31,7 +31,8 @@
                        neighbours (and i), for every particle within their support
      at the interface  kappa_s,i = kappa~_i / (1 + kappa~_i delta_i / (d - 1)), delta_i = V_i^(1/d) / 2:
                        the surface lies half a particle beyond the centres of the surface particles
-     force             F_i = 2 sigma kappa_s,i g_i V_i
+     force             F_i = 2 sigma kappa_s,i g_i V_i; at a wall (h |g_w,i| > n) without the
+                       part that pushes into the wall, which the wall's repulsion holds
    The factor 2: the smoothed colour is 1/2 at a sharp surface (the kernel is symmetric), so
    the particles, all inside the liquid, carry half of the jump of c; the other half lies in
    the void.  Summed across the surface, F_i gives the Laplace jump sigma kappa.
@@ -72,7 +73,7 @@ class NeighRequest {
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
-enum { GX = 0, GY, GZ, WX, WY, WZ, NX, NY, NZ, VALID, KAPPA, KOK, NWORK };
+enum { GX = 0, GY, GZ, WX, WY, WZ, NX, NY, NZ, VALID, KAPPA, KOK, ATWALL, NWORK };
 
 FixSPHSurfaceTension::FixSPHSurfaceTension(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), iswall(nullptr), list(nullptr), nmax(0), work(nullptr), peratom(nullptr), stage(0)
@@ -261,6 +262,7 @@ void FixSPHSurfaceTension::post_force(int)
     counts[0] += 1.0;
     double n[3] = {gs[0] / gl, gs[1] / gl, gs[2] / gl};
     const double gw = sqrt(wi[WX] * wi[WX] + wi[WY] * wi[WY] + wi[WZ] * wi[WZ]);
+    if (gw > 0.0 && h * gw > wallnear) wi[ATWALL] = 1.0;
     if (walls && h * gw > wallnear) {
       const double e[3] = {-wi[WX] / gw, -wi[WY] / gw, -wi[WZ] / gw};    // wall normal into the liquid
       const double ne = n[0] * e[0] + n[1] * e[1] + n[2] * e[2];
@@ -346,7 +348,18 @@ void FixSPHSurfaceTension::post_force(int)
       kcount += 1.0;
     }
     const double c = 2.0 * sigma * kap * vol(i);
-    const double F[3] = {c * wi[GX], c * wi[GY], dim == 3 ? c * wi[GZ] : 0.0};
+    double F[3] = {c * wi[GX], c * wi[GY], dim == 3 ? c * wi[GZ] : 0.0};
+    if (wi[ATWALL] != 0.0) {
+      // at the wall the part of F along the wall normal presses on the wall, which holds it
+      // (its repulsion); only the part along the wall moves the contact line
+      const double gw = sqrt(wi[WX] * wi[WX] + wi[WY] * wi[WY] + wi[WZ] * wi[WZ]);
+      const double fe = (F[0] * wi[WX] + F[1] * wi[WY] + F[2] * wi[WZ]) / (gw * gw);
+      if (fe > 0.0) {    // only a push into the wall is dropped
+        F[0] -= fe * wi[WX];
+        F[1] -= fe * wi[WY];
+        F[2] -= fe * wi[WZ];
+      }
+    }
     f[i][0] += F[0];
     f[i][1] += F[1];
     f[i][2] += F[2];
