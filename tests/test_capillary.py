@@ -1,6 +1,8 @@
 """Surface tension and wetting: the inputs (sigma, theta), their derived numbers and time-step
 limit, the deck lines they add (and that a case without them has none), and small versions of
-the capillary verification problems (tolerances: tests/reference/capillary.yaml)."""
+the capillary verification problems (tolerances: tests/reference/verify.yaml, fixture
+verify_reference; a bound stated at 40 particles across is carried to the 20 run here at
+first order, as the file's source says)."""
 
 import difflib
 import math
@@ -83,22 +85,28 @@ def test_bad_capillary_input_is_named(case_path, overrides, words):
 # ---- small versions of `make verify`'s capillary rows -------------------------------------
 
 
+def carried(ref, name: str, level: int) -> float:
+    """The row's tolerance, stated at its judged level, carried to ``level`` at first order."""
+    tol = ref.tolerance(name)
+    return tol.tolerance * (tol.judged_at / level if tol.judged_at else 1.0)
+
+
 @pytest.mark.lammps
-def test_laplace_pressure_coarse(tmp_path):
+def test_laplace_pressure_coarse(tmp_path, verify_reference):
     (r,) = capillary.laplace(20, tmp_path)
-    assert r.error is not None and r.error <= capillary.tolerance("laplace_2d_quick"), r.detail
+    assert r.error is not None and r.error <= carried(verify_reference, "laplace_2d", 20), r.detail
 
 
 @pytest.mark.lammps
-def test_square_drop_becomes_round(tmp_path):
+def test_square_drop_becomes_round(tmp_path, verify_reference):
     (r,) = capillary.square_drop(20, tmp_path)
-    assert r.passed, r.detail
+    assert r.error is not None and r.error <= verify_reference.tolerance("square_drop_2d").tolerance, r.detail
 
 
 @pytest.mark.lammps
-def test_oscillating_drop_frequency_coarse(tmp_path):
+def test_oscillating_drop_frequency_coarse(tmp_path, verify_reference):
     (r,) = capillary.oscillating_drop(20, tmp_path)
-    assert r.error is not None and r.error <= capillary.tolerance("oscillating_drop_2d_quick"), r.detail
+    assert r.error is not None and r.error <= carried(verify_reference, "oscillating_drop_2d", 20), r.detail
 
 
 @pytest.mark.lammps
@@ -109,12 +117,3 @@ def test_sessile_drops_order_by_contact_angle(tmp_path):
     rows = capillary.sessile(20, tmp_path)
     th = [float(re.search(r"theta ([0-9.]+) deg", r.detail).group(1)) for r in rows]
     assert th[0] < 85.0 < th[2] and th[0] < th[1] < th[2], [r.detail for r in rows]
-
-
-def test_reference_file_has_a_source_for_every_row():
-    rows = ["laplace_2d", "laplace_2d_quick", "square_drop_2d", "oscillating_drop_2d", "oscillating_drop_2d_quick"]
-    rows += [f"sessile_{a:g}deg_2d" for a in capillary.SES_ANGLES]
-    import yaml
-    ref = yaml.safe_load((Path(__file__).parent / "reference" / "capillary.yaml").read_text())["tolerances"]
-    for name in rows:
-        assert ref[name]["tolerance"] > 0 and ref[name]["source"].strip(), name

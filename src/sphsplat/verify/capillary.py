@@ -2,7 +2,8 @@
 force with the wall-normal contact-angle correction) against exact capillary solutions.
 No gravity; SI units; 2D drops of radius R = 1 mm, rho = 1000 kg/m^3, sigma = 1 N/m.
 
-- Laplace pressure of a resting 2D drop: p_inside = sigma / R (Young-Laplace, one curvature).
+- Laplace pressure of a resting 2D drop: p_inside = sigma / R (Young-Laplace, one curvature);
+  of a 3D drop: 2 sigma / R.
 - square drop relaxing to a circle: the final shape's circularity and the largest spurious
   speed left, in units of the capillary speed sigma / mu.
 - oscillating 2D drop, mode n = 2 (Rayleigh 1879, Lamb 1932 s. 275 for a cylinder):
@@ -13,42 +14,36 @@ No gravity; SI units; 2D drops of radius R = 1 mm, rho = 1000 kg/m^3, sigma = 1 
   theta = 2 atan(H / a).
 
 The resolution level of every problem is the number of particles across the drop's diameter.
+The tolerances and their sources are in tests/reference/verify.yaml (rows laplace_2d, ...).
 """
 
 from __future__ import annotations
 
 import functools
 import math
-import os
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from ..postproc.dumps import iter_frames
-from .problems import Result, _result, _sph, _with_facts
-from .scenes import VerifyScene, run_scene, steps_for
+from .scenes import VerifyScene, run_scene
 
 CAP_R, CAP_RHO, CAP_SIGMA = 1.0e-3, 1000.0, 1.0
 
-#: the tolerances, each with its source, beside the tests (relative to the working directory,
-#: the source tree; SPHSPLAT_CAPILLARY_REFERENCE names another file)
-REFERENCE = Path("tests") / "reference" / "capillary.yaml"
 
 
-@functools.lru_cache(maxsize=4)
-def _tolerances(path: str) -> dict[str, dict]:
-    p = Path(path)
-    if not p.is_file():
-        p = Path(__file__).resolve().parents[3] / REFERENCE  # a source checkout run from elsewhere
-    if not p.is_file():
-        raise FileNotFoundError(f"capillary tolerances {path} not found: run from the source tree or set "
-                                "SPHSPLAT_CAPILLARY_REFERENCE")
-    return yaml.safe_load(p.read_text())["tolerances"]
+def _row(name: str, level: int, err, wall: float, detail: str, s: VerifyScene):
+    """A measured row (judged against tests/reference/verify.yaml), with the scene's run facts.
+    problems.py registers this module's problems, so it is imported here, not at the top."""
+    from .problems import _measured, _with_facts
+
+    return _with_facts(_measured(name, level, err, wall, detail, s.spacing), s)
 
 
-def tolerance(name: str) -> float:
-    return float(_tolerances(os.environ.get("SPHSPLAT_CAPILLARY_REFERENCE", str(REFERENCE)))[name]["tolerance"])
+def _sph(**kw) -> dict:
+    from .problems import _sph as sph
+
+    return sph("cubic", **kw)
 
 
 def _disc(n_across: int, R: float = CAP_R) -> tuple[np.ndarray, float]:
@@ -84,7 +79,7 @@ def _free_drop_scene(name: str, pos: np.ndarray, dx: float, vel: np.ndarray, c: 
         box=((-L, L), (-L, L), (-0.5 * dx, 0.5 * dx) if dimension == 2 else (-L, L)),
         boundary="f f p" if dimension == 2 else "f f f", types_of={"liquid": 1}, rho0=CAP_RHO,
         sound_speed=c, kinematic_viscosity=nu, h=h, dt=dt, steps=nout * per, dump_every=per,
-        sph=_sph("cubic", delta=0.1), capillary={"surface_tension_N_m": CAP_SIGMA, "contact_angle_deg": None})
+        sph=_sph(delta=0.1), capillary={"surface_tension_N_m": CAP_SIGMA, "contact_angle_deg": None})
 
 
 def _volumes(fr, mass):
@@ -100,7 +95,7 @@ def _volumes(fr, mass):
 LAP_C, LAP_NU, LAP_T = 20.0, 1.0e-3, 0.004
 
 
-def laplace(level: int, runs_root: Path, dimension: int = 2) -> list[Result]:
+def laplace(level: int, runs_root: Path, dimension: int = 2) -> list:
     """Pressure p = c^2 (rho - rho0) of the particles within R/2 of the centroid, averaged over
     the last quarter of the run, against sigma / R with R = sqrt(sum V_i / pi) (2D), or
     2 sigma / R with R = (3 sum V_i / (4 pi))^(1/3) (3D)."""
@@ -111,8 +106,7 @@ def laplace(level: int, runs_root: Path, dimension: int = 2) -> list[Result]:
     run_dir, info = run_scene(s, runs_root)
     frames = list(iter_frames(run_dir / "dump.lammpstrj", dt_s=s.dt))
     if info["status"] != "ok" or len(frames) < 12:
-        return [_with_facts(_result(name, level, None, tolerance(name), info["wall_time_s"],
-                                    f"run {info['status']}", dx), s)]
+        return [_row(name, level, None, info["wall_time_s"], f"run {info['status']}", s)]
     mass = CAP_RHO * dx ** dimension
     dps, radii, vmax = [], [], 0.0
     for fr in frames[-3:]:
@@ -130,7 +124,7 @@ def laplace(level: int, runs_root: Path, dimension: int = 2) -> list[Result]:
     detail = (f"p inside {dp:.1f} Pa vs {'sigma' if dimension == 2 else '2 sigma'}/R = {exact:.1f} Pa "
               f"(R = {R * 1e3:.4f} mm, t = {0.75 * LAP_T:g}-{LAP_T:g} s); largest speed {vmax:.2e} m/s = "
               f"{vmax * mu / CAP_SIGMA:.2e} sigma/mu")
-    return [_with_facts(_result(name, level, err, tolerance(name), info["wall_time_s"], detail, dx), s)]
+    return [_row(name, level, err, info["wall_time_s"], detail, s)]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -140,7 +134,7 @@ def laplace(level: int, runs_root: Path, dimension: int = 2) -> list[Result]:
 SQ_T = 0.01  # s: 10 visco-capillary times mu R / sigma (the shape relaxes overdamped at Oh = 0.7)
 
 
-def square_drop(level: int, runs_root: Path) -> list[Result]:
+def square_drop(level: int, runs_root: Path) -> list:
     """A square of the circle's area (side sqrt(pi) R, ``level`` particles across its
     equivalent diameter) left to relax; at the end: the spread of the outer radius over 36
     angular bins in spacings (judged: at most one), and the largest speed in sigma / mu."""
@@ -154,8 +148,7 @@ def square_drop(level: int, runs_root: Path) -> list[Result]:
     run_dir, info = run_scene(s, runs_root)
     frames = list(iter_frames(run_dir / "dump.lammpstrj", dt_s=s.dt))
     if info["status"] != "ok" or len(frames) < 10:
-        return [_with_facts(_result("square_drop_2d", level, None, tolerance("square_drop_2d"), info["wall_time_s"],
-                                    f"run {info['status']}", dx), s)]
+        return [_row("square_drop_2d", level, None, info["wall_time_s"], f"run {info['status']}", s)]
     fr = frames[-1]
     rel = fr.pos[:, :2] - fr.pos[:, :2].mean(axis=0)
     r, ang = np.hypot(*rel.T), np.arctan2(rel[:, 1], rel[:, 0])
@@ -168,7 +161,7 @@ def square_drop(level: int, runs_root: Path) -> list[Result]:
     detail = (f"outer radius over 36 bins: max - min = {spread:.2f} dx (square at start: "
               f"{(math.sqrt(2) - 1) * side / 2 / dx:.1f} dx; circularity r_min/r_max = {rout.min() / rout.max():.4f}); "
               f"largest speed at t = {SQ_T:g} s {vmax:.2e} m/s = {vmax * mu / CAP_SIGMA:.2e} sigma/mu")
-    return [_with_facts(_result("square_drop_2d", level, spread, tolerance("square_drop_2d"), info["wall_time_s"], detail, dx), s)]
+    return [_row("square_drop_2d", level, spread, info["wall_time_s"], detail, s)]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -182,7 +175,7 @@ def osc_omega(n: int = OSC_N, R: float = CAP_R) -> float:
     return math.sqrt((n ** 3 - n) * CAP_SIGMA / (CAP_RHO * R ** 3))
 
 
-def oscillating_drop(level: int, runs_root: Path) -> list[Result]:
+def oscillating_drop(level: int, runs_root: Path) -> list:
     """Velocity potential phi = (A/2)(x^2 - y^2), A = eps omega (radial amplitude eps R);
     D(t) = <x^2> - <y^2> fitted with c0 + B exp(-gamma t) sin(omega t + phi) over two periods.
     omega R / c = 0.05: compressibility shifts omega by about (omega R / c)^2 / 8, 0.03%."""
@@ -195,8 +188,7 @@ def oscillating_drop(level: int, runs_root: Path) -> list[Result]:
     run_dir, info = run_scene(s, runs_root)
     frames = list(iter_frames(run_dir / "dump.lammpstrj", dt_s=s.dt))
     if info["status"] != "ok" or len(frames) < 60:
-        return [_with_facts(_result("oscillating_drop_2d", level, None, tolerance("oscillating_drop_2d"), info["wall_time_s"],
-                                    f"run {info['status']}", dx), s)]
+        return [_row("oscillating_drop_2d", level, None, info["wall_time_s"], f"run {info['status']}", s)]
     ts, Ds = [], []
     for fr in frames:
         rel = fr.pos[:, :2] - fr.pos[:, :2].mean(axis=0)
@@ -212,8 +204,7 @@ def oscillating_drop(level: int, runs_root: Path) -> list[Result]:
     try:
         p, _ = curve_fit(model, ts, Ds, p0=[float(Ds.mean()), B0, 0.0, w, 0.0], maxfev=20000)
     except RuntimeError as exc:
-        return [_with_facts(_result("oscillating_drop_2d", level, None, tolerance("oscillating_drop_2d"), info["wall_time_s"],
-                                    f"fit failed: {exc}", dx), s)]
+        return [_row("oscillating_drop_2d", level, None, info["wall_time_s"], f"fit failed: {exc}", s)]
     om, gam = abs(float(p[3])), float(p[2])
     gam_ex = 2 * OSC_N * (OSC_N - 1) * OSC_NU / CAP_R ** 2
     w_v = math.sqrt(w * w - gam_ex * gam_ex)  # the weakly damped oscillator's frequency
@@ -221,7 +212,7 @@ def oscillating_drop(level: int, runs_root: Path) -> list[Result]:
     detail = (f"omega {om:.1f} rad/s vs sqrt(omega0^2 - gamma^2) = {w_v:.1f} rad/s (omega0 = sqrt(6 sigma/(rho R^3)) "
               f"= {w:.1f}); amplitude decay rate {gam:.1f} 1/s vs the viscous 2 n (n-1) nu / R^2 = {gam_ex:.1f} 1/s "
               "(reported)")
-    return [_with_facts(_result("oscillating_drop_2d", level, err, tolerance("oscillating_drop_2d"), info["wall_time_s"], detail, dx), s)]
+    return [_row("oscillating_drop_2d", level, err, info["wall_time_s"], detail, s)]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -254,7 +245,7 @@ def _sessile_scene(level: int, theta: float) -> VerifyScene:
         velocities=np.zeros_like(allpos), box=((-L, L), (-(layers + 1) * dx, 2 * CAP_R), (-0.5 * dx, 0.5 * dx)),
         boundary="p f p", types_of={"liquid": 1, "substrate": 2}, rho0=CAP_RHO, sound_speed=SES_C,
         kinematic_viscosity=SES_NU, h=h, dt=dt, steps=nout * per, dump_every=per, wall_r0_over_spacing=1.0,
-        sph=_sph("cubic", delta=0.1), capillary={"surface_tension_N_m": CAP_SIGMA, "contact_angle_deg": theta})
+        sph=_sph(delta=0.1), capillary={"surface_tension_N_m": CAP_SIGMA, "contact_angle_deg": theta})
 
 
 def sessile_angle(fr, dx: float) -> tuple[float, float, float]:
@@ -270,7 +261,7 @@ def sessile_angle(fr, dx: float) -> tuple[float, float, float]:
     return math.degrees(2 * math.atan2(H, a)), H, a
 
 
-def sessile(level: int, runs_root: Path, angles: tuple[float, ...] = SES_ANGLES) -> list[Result]:
+def sessile(level: int, runs_root: Path, angles: tuple[float, ...] = SES_ANGLES) -> list:
     out = []
     for theta in angles:
         name = f"sessile_{theta:g}deg_2d"
@@ -278,25 +269,25 @@ def sessile(level: int, runs_root: Path, angles: tuple[float, ...] = SES_ANGLES)
         run_dir, info = run_scene(s, runs_root)
         frames = list(iter_frames(run_dir / "dump.lammpstrj", dt_s=s.dt))
         if info["status"] != "ok" or len(frames) < 8:
-            out.append(_with_facts(_result(name, level, None, tolerance(name), info["wall_time_s"],
-                                           f"run {info['status']}", s.spacing), s))
+            out.append(_row(name, level, None, info["wall_time_s"], f"run {info['status']}", s))
             continue
         th, H, a = sessile_angle(frames[-1], s.spacing)
         th_prev = sessile_angle(frames[-3], s.spacing)[0]
         detail = (f"theta {th:.1f} deg from H = {H * 1e3:.3f} mm, a = {a * 1e3:.3f} mm at t = {SES_T:g} s "
                   f"({th_prev:.1f} deg at t = {frames[-3].time_s:.3g} s) vs {theta:g} deg on the wall")
-        out.append(_with_facts(_result(name, level, abs(th - theta), tolerance(name), info["wall_time_s"], detail,
-                                       s.spacing), s))
+        out.append(_row(name, level, abs(th - theta), info["wall_time_s"], detail, s))
     return out
 
 
-#: name: (function, levels, quick levels, the level a tolerance is judged at), as
-#: problems.PROBLEMS: the bounds are stated at 40 particles across the diameter; 20 and 28 give
-#: the convergence order (levels above 40 cost minutes each on a shared machine).
-PROBLEMS = {
-    "laplace_2d": (laplace, (20, 28, 40), (20,), 40),
-    "laplace_3d": (functools.partial(laplace, dimension=3), (12, 16, 20), (12,), 20),
-    "square_drop_2d": (square_drop, (20, 28, 40), (20,), None),
-    "oscillating_drop_2d": (oscillating_drop, (20, 28, 40), (20,), 40),
-    "sessile_2d": (sessile, (20, 28, 40), (20,), 40),
-}
+def problems(Problem) -> dict:
+    """The capillary problems as problems.PROBLEMS registers them: Problem(run, levels, quick
+    levels, judged rows).  The bounds are stated at 40 particles across the diameter (3D: 20);
+    the coarser levels give the convergence order (finer levels cost minutes each on a shared
+    machine)."""
+    return {
+        "laplace_2d": Problem(laplace, (20, 28, 40), (20,), ("laplace_2d",)),
+        "laplace_3d": Problem(functools.partial(laplace, dimension=3), (12, 16, 20), (12,), ("laplace_3d",)),
+        "square_drop_2d": Problem(square_drop, (20, 28, 40), (20,), ("square_drop_2d",)),
+        "oscillating_drop_2d": Problem(oscillating_drop, (20, 28, 40), (20,), ("oscillating_drop_2d",)),
+        "sessile_2d": Problem(sessile, (20, 28, 40), (20,), tuple(f"sessile_{a:g}deg_2d" for a in SES_ANGLES)),
+    }

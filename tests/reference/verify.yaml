@@ -1,0 +1,163 @@
+# Tolerances of the verification problems (python -m sphsplat.verify, `make verify`), kept out
+# of the code under test (src/sphsplat/verify/problems.py computes errors; this file judges them).
+# Each row name is a Result.name; judged_at is the level a tolerance is stated at (null: every
+# level). Coarser levels are run for the observed convergence order only.
+# tests/test_verify_reference.py checks that every judged row of every registered problem has an
+# entry here with a tolerance and a source.
+
+tolerances:
+  kernel_code_2d_cubic: &kernel_code
+    tolerance: 1.0e-9
+    judged_at: null
+    measure: >
+      max |LAMMPS - exact lattice sum| over interior particles of sum_j V_j W_ij (read from
+      summation density) and of M = sum_j V_j (x_j - x_i) (x) grad_i W_ij (read from continuity
+      with v_c = x_d), square (2D) or simple cubic (3D) lattice, h = 1.3 dx
+    source: >
+      Both sides are exact sums of the same kernel formulas (paper eq. 10; Lucy; Wendland C2,
+      Dehnen & Aly 2012 Table 1) over the same neighbours, so they differ only by round-off:
+      the dump is written with 12 significant digits (format float %.12g) of O(1) values, and
+      the two sums add about 20 (2D) to 70 (3D) terms in different orders. 1e-9 is two
+      to three digits above that round-off (measured 5e-12), and far below the sums' own
+      departures from 1 and I at this h/dx (3e-5 to 3e-2), which a formula error would shift.
+  kernel_code_2d_lucy: *kernel_code
+  kernel_code_2d_wendland: *kernel_code
+  kernel_code_3d_cubic: *kernel_code
+  kernel_code_3d_lucy: *kernel_code
+  kernel_code_3d_wendland: *kernel_code
+
+  poiseuille: &poiseuille
+    tolerance: 0.02
+    judged_at: 40
+    measure: >
+      worst relative error of the centre-line speed at t = 0.0225, 0.045, 0.1125, 0.225 s and
+      at steady state (0.9 s), 40 particles across the channel
+    source: >
+      Exact answer: the series solution of body-force-driven start-up flow between no-slip
+      plates (Morris, Fox & Zhu 1997, J. Comput. Phys. 136, 214, section 4.1), 200 terms.
+      Tolerance: 2% at 40 particles across, the accuracy asked of the no-slip wall
+      treatment; the error falls at first order or better
+      (observed order reported), so the coarse levels are larger and not judged.
+  poiseuille_tensor:
+    <<: *poiseuille
+    measure: >
+      as poiseuille, with the paper's strain-rate tensor viscosity (eqs. 8-9) and the
+      kernel-gradient correction
+
+  elliptical_drop:
+    tolerance: 0.02
+    judged_at: null
+    measure: semi-major axis at t = 7.6 ms, relative error against the ODE, at every level
+    source: >
+      Exact answer: Monaghan (1994, J. Comput. Phys. 110, 399): an inviscid drop in
+      u = -A x, v = A y stays elliptic with A' = A^2 (a^2 - b^2)/(a^2 + b^2), a' = -A a,
+      a b = R^2, integrated by RK4 with 200,000 steps (area kept to 1e-9). Tolerance: 2% of
+      the semi-major axis at every level from 10 particles per radius.
+
+  stefan_St0.1: &stefan
+    tolerance: 0.03
+    judged_at: 50
+    measure: >
+      worst relative error of the solid depth over the last three quarters of the run,
+      50 particles over the final depth
+    source: >
+      Exact answer: the one-phase Neumann solution, front 2 lambda sqrt(alpha t) with
+      lambda exp(lambda^2) erf(lambda) = St / sqrt(pi) (root to 1e-12). Tolerance: 3% at 50
+      particles over the final depth; the enthalpy method smears the front over about one
+      particle (2% of the final depth at 50), and the error falls at first order or better
+      (observed order reported), so the coarse levels are not judged.
+  stefan_St0.5: *stefan
+  stefan_St1: *stefan
+
+  front_mode:
+    tolerance: 1.0
+    judged_at: null
+    measure: max |solid depth - sqrt(2 K t)| in particle spacings over the output times (St = 0.5)
+    source: >
+      The paper's front capture (eq. 6) freezes whole particle layers, so the captured depth
+      is a staircase under the exact sqrt(2 K t) (K = 2 lambda^2 alpha, the Neumann
+      solution's): at every level it must stay within one particle spacing of it.
+
+  hydrostatic:
+    tolerance: 0.02
+    judged_at: 40
+    measure: >
+      L2 norm of p - rho0 g (y_s - y) over the liquid, relative to that of rho0 g (y_s - y),
+      at t = 0.06 s, 40 particles over the column height
+    source: >
+      Exact answer: hydrostatic pressure under a free surface. Tolerance: 2% at 40 particles
+      over the height, as for Poiseuille (the same wall treatment); the error falls with
+      resolution (observed order reported).
+  hydrostatic_rest:
+    tolerance: 1.0e-2
+    judged_at: 40
+    measure: largest liquid speed at t = 0.06 s over sqrt(g H), 40 particles over the column height
+    source: >
+      The exact state is at rest. After the start-up transient (0.06 s: 15 acoustic periods
+      4 H / c and 6 viscous times H^2 / nu) every speed must be below 1% of sqrt(g H), the
+      speed scale of gravity over the column.
+
+  # surface tension and wetting (src/sphsplat/verify/capillary.py, docs/surface-tension.md)
+  laplace_2d:
+    tolerance: 0.02
+    judged_at: 40
+    measure: >
+      |p - sigma/R| / (sigma/R), p = c^2 (rho - rho0) averaged over the particles within R/2
+      of the centroid and over the last quarter of the run, R = sqrt(sum V_i / pi)
+    source: >
+      Exact answer: Young-Laplace for a cylinder, p_inside - p_outside = sigma / R (one
+      principal curvature). Tolerance: 2% at 40 particles across the diameter, the bound
+      asked of the surface-tension model. make test runs 20 across against 2% x 40/20, the
+      bound carried to half the resolution at first order (observed order 0.9).
+  laplace_3d:
+    tolerance: 0.05
+    judged_at: 20
+    measure: >
+      |p - 2 sigma/R| / (2 sigma/R), as laplace_2d for a sphere, R = (3 sum V_i / (4 pi))^(1/3),
+      20 particles across the diameter (simple cubic lattice at the start)
+    source: >
+      Exact answer: Young-Laplace for a sphere, p_inside - p_outside = 2 sigma / R.
+      Tolerance: 5% at 20 particles across, the bound asked of the model in 3D.
+  square_drop_2d:
+    tolerance: 1.0
+    judged_at: null
+    measure: >
+      spread of the outer radius over 36 angular bins, (r_max - r_min) / dx, of a square drop
+      of the circle's area after 10 visco-capillary times mu R / sigma
+    source: >
+      Exact answer: a circle. Tolerance: one particle spacing, the resolution of an outline
+      drawn with particles (the square starts at 3.7 dx at 20 across, 7.3 dx at 40).
+  oscillating_drop_2d:
+    tolerance: 0.03
+    judged_at: 40
+    measure: >
+      |omega - omega_v| / omega_v, omega fitted to <x^2> - <y^2> over two periods,
+      omega_v = sqrt(omega0^2 - gamma^2) the viscous frequency with gamma = 2 n (n-1) nu / R^2
+    source: >
+      Exact answer: Rayleigh's capillary oscillation of a cylinder, omega0^2 = (n^3 - n) sigma
+      / (rho R^3) (Lamb 1932, Hydrodynamics, s. 275), mode n = 2, with the weak-damping rate
+      2 n (n-1) nu / R^2 of the potential-flow dissipation. Tolerance: 3% at 40 across.
+      make test runs 20 across against 3% x 40/20 (first order; the observed order is 2.2).
+  sessile_60deg_2d: &sessile
+    tolerance: 5.0
+    judged_at: 40
+    measure: >
+      |theta - theta_wall| in degrees, theta = 2 atan(H / a) from the cap height H and base
+      half-width a of the liquid on the no-slip substrate after 20 visco-capillary times
+    source: >
+      Exact answer: a drop at rest without gravity is a circular segment meeting the wall at
+      the static contact angle; for a segment tan(theta/2) = H / a. Tolerance: 5 degrees at
+      40 particles across, the bound asked of the wetting model.
+  sessile_90deg_2d: *sessile
+  sessile_120deg_2d: *sessile
+
+information:
+  kernel_lattice_moments:
+    target: 1.0e-3
+    source: >
+      Reported, not judged: |sum_j V_j W_ij - 1| and |M - I| on a lattice, at the cases'
+      h = 1.3 dx and on the best of the simple lattices, beside the h/dx from which each
+      kernel keeps them within the target up to 4 dx. These are exact lattice sums (the code
+      is judged against them by the kernel_code rows); at h = 1.3 dx they are properties of
+      the kernels, which alias with h/dx rather than converge, and no kernel keeps both
+      within 1e-3 on any simple lattice there.
