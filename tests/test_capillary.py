@@ -41,8 +41,9 @@ def test_sigma_adds_only_its_lines_to_the_deck(case_path, tmp_path):
     deck, _ = render(case_path, tmp_path / "b", "case1", "fluid.surface_tension_N_m=0.55",
                      "wall.contact_angle_deg=140")
     assert re.search(r"^fix\s+surface_tension fluid sph/surface/tension cubic \S+ 0.55 wall 3 angle 140.0$", deck, re.M)
-    removed = [l for l in difflib.ndiff(plain.splitlines(), deck.splitlines()) if l.startswith("- ")]
-    assert removed and all("dt limits" in l or "watchdog" in l or "kinetic + potential" in l for l in removed), removed
+    removed = [line for line in difflib.ndiff(plain.splitlines(), deck.splitlines()) if line.startswith("- ")]
+    assert removed and all("dt limits" in line or "watchdog" in line or "kinetic + potential" in line
+                           for line in removed), removed
     no_angle, _ = render(case_path, tmp_path / "c", "case1", "fluid.surface_tension_N_m=0.55")
     assert re.search(r"sph/surface/tension cubic \S+ 0.55 wall 3$", no_angle, re.M)
 
