@@ -100,7 +100,10 @@ DEFAULTS: dict[str, Any] = {
         # free: the paper's wall, repulsion only (free slip); no-slip: the substrate particles
         # also drag the liquid towards rest through the viscous term (sph/wcsph only)
         "slip": "free",
-        "D_m2_s2": "auto",  # eq. 13's D; auto: (c/2)^2, see physics.derive
+        # paper | derived: what D 'auto' means and how the wall limits dt (physics.wall_model,
+        # docs/numerics.md: derived takes the wall out of the time step, not yet the default)
+        "model": "paper",
+        "D_m2_s2": "auto",  # eq. 13's D; auto: derived (the stiffest below the acoustic limit), paper (c/2)^2
         "r0_over_spacing": 1.0,
         "particle_spacing_over_spacing": 0.5,
         "thickness_over_spacing": 1.0,
@@ -329,6 +332,8 @@ def validate(case: dict) -> dict:
     if c["wall"]["slip"] == "no-slip" and c["sph"]["style"] != "wcsph":
         raise CaseError(f"field 'wall.slip' = 'no-slip' with sph.style = {c['sph']['style']!r}: "
                         "a no-slip substrate needs sph.style: wcsph")
+    if c["wall"]["model"] not in ("derived", "paper"):
+        raise CaseError(f"field 'wall.model' = {c['wall']['model']!r}: expected derived or paper")
     _num(c, "wall.D_m2_s2", allow_auto=True)
     _num(c, "wall.r0_over_spacing")
     _num(c, "wall.particle_spacing_over_spacing")

@@ -22,9 +22,14 @@ CFL_THERMAL = 0.1
 #: Coefficient of the capillary limit dt <= C sqrt(rho h^3 / (2 pi sigma)) (Brackbill, Kothe &
 #: Zemach 1992: the shortest capillary wave resolved, lambda = 2 h, travels under one h per step).
 CFL_CAPILLARY = 0.25
-#: Fraction of one radian of the wall oscillation per step, dt <= C / omega (velocity Verlet is
-#: stable below 2/omega; 0.25/omega keeps the bounce off the wall accurate).
-CFL_WALL = 0.25
+#: Fraction of one radian of the wall oscillation per step, dt <= C / omega.  Velocity Verlet
+#: is stable below 2/omega.  The paper model keeps 0.25/omega (the former default: it keeps the
+#: bounce off the wall accurate, and reproduces former runs); the derived model resolves the
+#: wall at 0.5/omega, a factor 4 inside Verlet's bound and 12.6 steps per oscillation period.
+#: Measured (stability matrix, case 1 scene at 100 um): the paper's wall ran stable at 2x its
+#: 0.25/omega limit (dt2x-forced).
+CFL_WALL_PAPER = 0.25
+CFL_WALL = 0.5
 
 
 def reference_length(case: dict) -> float:
@@ -50,8 +55,98 @@ MIE_C_12_4 = (12.0 / 8.0) * (12.0 / 4.0) ** (4.0 / 8.0)
 
 
 def wall_D_auto(c: float) -> float:
-    """Eq. 13's D when the case says ``auto``: (c/2)^2, a quarter of the stiffest speed squared."""
+    """Eq. 13's D of the paper model when the case says ``auto``: (c/2)^2, a quarter of the
+    stiffest speed squared."""
     return (0.5 * c) ** 2
+
+
+def _golden_min(q, lo: float, hi: float) -> float:
+    g = (math.sqrt(5.0) - 1.0) / 2.0
+    for _ in range(200):
+        a, b = hi - g * (hi - lo), lo + g * (hi - lo)
+        if q(a) < q(b):
+            hi = b
+        else:
+            lo = a
+    return 0.5 * (lo + hi)
+
+
+def _stiffest_hold() -> tuple[float, float]:
+    """(x, g) of the wall that holds a load with the least stiffness.
+
+    A fluid particle pressed onto the wall with a force per unit mass a rests where eq. 13's
+    force equals it: D / r0 (x^13 - x^5) = a, x = r0 / r > 1.  The stiffness there is
+    k = D / r0^2 (13 x^14 - 5 x^6) = (a / r0) g(x), g = (13 x^14 - 5 x^6) / (x^13 - x^5): it grows
+    without bound for a stiff wall (x -> 1: held at the cutoff, where the force is weak and
+    steep) and for a soft one (held deep on the r^-12 branch, g -> 13 x).  Its minimum, by
+    golden section, gives D = a r0 / (x^13 - x^5) and k = g a / r0."""
+    def g(x: float) -> float:
+        return (13.0 * x ** 14 - 5.0 * x ** 6) / (x ** 13 - x ** 5)
+    x = _golden_min(g, 1.001, 3.0)
+    return x, g(x)
+
+
+#: D = a r0 / (WALL_X^13 - WALL_X^5) holds a load a at r0 / WALL_X with the least stiffness,
+#: k = WALL_G a / r0 (x 1.27, g 18.3).
+WALL_X, WALL_G = _stiffest_hold()
+
+
+def wall_D_least_stiff(c: float, v_max: float, r0: float, dx: float) -> float:
+    """The least stiff eq. 13 wall that holds the water-hammer pressure rho c V_max of the liquid
+    stopped on it; per unit mass of the first liquid row (area dx^(d-1), mass rho dx^d) that is
+    the load a = c V_max / dx."""
+    return c * v_max / dx * r0 / (WALL_X ** 13 - WALL_X ** 5)
+
+
+def wall_stiffness_max(c: float, v_max: float, D: float, r0: float, dx: float) -> float:
+    """The stiffer of a particle's bounce at V_max and the hold of the impact pressure (1/s^2)."""
+    return max(wall_stiffness(wall_closest_approach(v_max, D, r0), D, r0),
+               wall_load_stiffness(c * v_max / dx, D, r0))
+
+
+def wall_D_derived(c: float, v_max: float, r0: float, dx: float, h: float) -> float:
+    """Eq. 13's D of the derived model: the stiffest wall whose own limit CFL_WALL / omega is
+    still 1% above the acoustic one CFL_ACOUSTIC h / (c + V_max) (bisection above the least
+    stiff hold; the wall's stiffness grows with D from there).  If even the least stiff hold is
+    stiffer than that (Mach above about 0.03 at r0 = dx, h = 1.3 dx), it is returned and the
+    wall sets the step."""
+    # 1% above the acoustic limit, so that the acoustic one binds
+    k_max = (CFL_WALL * (c + v_max) / (1.01 * CFL_ACOUSTIC * h)) ** 2
+    lo = wall_D_least_stiff(c, v_max, r0, dx)
+    if wall_stiffness_max(c, v_max, lo, r0, dx) > k_max:
+        return lo
+    hi = lo
+    while wall_stiffness_max(c, v_max, hi, r0, dx) <= k_max:
+        hi *= 2.0
+    for _ in range(100):
+        mid = math.sqrt(lo * hi)
+        if wall_stiffness_max(c, v_max, mid, r0, dx) <= k_max:
+            lo = mid
+        else:
+            hi = mid
+    return lo
+
+
+def wall_load_stiffness(a: float, D: float, r0: float) -> float:
+    """|d f / d r| of eq. 13 per unit mass where its force equals the load a (1/s^2); the
+    cutoff's stiffness 8 D / r0^2 if a is 0."""
+    lo, hi = 1e-3 * r0, r0
+    for _ in range(200):  # bisection: f decreases monotonically on (0, r0]
+        mid = 0.5 * (lo + hi)
+        if paper_wall_force(mid, D, r0) > a:
+            lo = mid
+        else:
+            hi = mid
+    return wall_stiffness(0.5 * (lo + hi), D, r0)
+
+
+def wall_model(case: dict) -> str:
+    """The wall model of a case: ``paper`` (the default: eq. 13 with D = (c/2)^2, stiff enough to
+    hold the impact pressure rho c V0 on its own; its oscillation sets the time step) or
+    ``derived`` (D = the stiffest wall whose own limit stays above the acoustic one, so that the
+    acoustic limit binds; at that step seven variants of the stability matrix gain energy or
+    pass the density band, see docs/numerics.md, so it is not the default)."""
+    return case["wall"].get("model", "paper")
 
 
 def mie_from_paper(D: float, r0: float, mass: float) -> tuple[float, float]:
@@ -141,13 +236,30 @@ def derive(case: dict) -> dict:
     c = max(c_rules.values()) if c_given == "auto" else c_given
 
     mass = rho0 * dx ** dim
+    model = wall_model(case)
     r0 = case["wall"]["r0_over_spacing"] * dx
-    # eq. 13's D: the paper leaves it to the problem.  The wall must hold the liquid's pressure,
-    # up to rho c V0 at impact, before particles reach the steep part of the r^-12 law; per unit
-    # mass that needs D / r0 of the order of c V0 / dx.  D = (c/2)^2 does this for c >= 11 V0
-    # (which the impact rule ensures); D = V_max^2 (Monaghan 1994's choice for slow flows) lets
-    # particles sink into the wall and the run lose atoms (measured on case 1).
-    D = wall_D_auto(c) if case["wall"]["D_m2_s2"] == "auto" else case["wall"]["D_m2_s2"]
+    if case["wall"]["D_m2_s2"] != "auto":
+        D = case["wall"]["D_m2_s2"]
+    elif model == "paper":
+        # eq. 13 must hold the liquid's pressure, up to rho c V0 at impact, before particles
+        # reach the steep part of the r^-12 law; per unit mass that needs D / r0 of the order of
+        # c V0 / dx.  D = (c/2)^2 does this for c >= 11 V0 (which the impact rule ensures); D =
+        # V_max^2 (Monaghan 1994's choice for slow flows) lets particles sink into the wall and
+        # the run lose atoms (measured on case 1).  Its stiffness sets the time step (0.52 us
+        # against an acoustic 1.07 us in case 1).
+        D = wall_D_auto(c)
+    else:
+        # the stiffest wall whose own limit is still 1% above the acoustic one (wall_D_derived):
+        # it holds the water-hammer pressure rho c V_max of the liquid stopped on it (the least
+        # stiff wall that does, _stiffest_hold, has omega^2 = 18.3 c V_max / (r0 dx), below the
+        # acoustic limit's for r0 > 18.3 (V_max / c) h^2 / dx (CFL_WALL / CFL_ACOUSTIC)^2), and
+        # as much more as the step allows: D = 0.93 (c/2)^2 in the paper cases.  Measured on the
+        # case 1 scene at 100 um (stability matrix, acoustic dt): softer walls (D 0.27 at Fr 0.2,
+        # D 3.3-7 at Fr 2) let the liquid sink into the wall and ended past the density band or
+        # gaining energy; D 14 and more ran to the end.  A wall of pressured boundary particles
+        # (continuity and pressure with the liquid, as the solid of a solidifying case) with a
+        # soft eq. 13 spread case 1 to 3.54 mm (against 2.98) at 4.9% density variation.
+        D = wall_D_derived(c, v_max, r0, dx, h)
     eps, sigma = mie_from_paper(D, r0, mass)
     r_min = wall_closest_approach(v_max, D, r0)
 
@@ -156,7 +268,9 @@ def derive(case: dict) -> dict:
         "acoustic": CFL_ACOUSTIC * h / (c + v_max),
         "viscous": CFL_VISCOUS * h * h / nu if nu > 0 else math.inf,
         "body_force": CFL_FORCE * math.sqrt(h / g) if g > 0 else math.inf,
-        "wall": CFL_WALL / math.sqrt(wall_stiffness(r_min, D, r0)),
+        # the stiffer of a particle's bounce at V_max and the hold of the impact pressure
+        "wall": ((CFL_WALL_PAPER / math.sqrt(wall_stiffness(r_min, D, r0))) if model == "paper"
+                 else CFL_WALL / math.sqrt(wall_stiffness_max(c, v_max, D, r0, dx))),
     }
     sigma_st = case["fluid"].get("surface_tension_N_m")
     if sigma_st is not None:
@@ -224,8 +338,8 @@ def derive(case: dict) -> dict:
         # drag; the 12-4 repulsion is scaled with the fluid mass)
         "substrate_particle_mass_kg": (case["fluid"]["density_kg_m3"]
                                        * (case["wall"]["particle_spacing_over_spacing"] * dx) ** case["dimension"]),
-        "wall": {"D_m2_s2": D, "r0_m": r0, "mie_epsilon_J": eps, "mie_sigma_m": sigma,
-                 "closest_approach_m": r_min,
+        "wall": {"model": model, "D_m2_s2": D, "r0_m": r0, "mie_epsilon_J": eps, "mie_sigma_m": sigma,
+                 "closest_approach_m": r_min, "standoff_m": r0,
                  "particle_spacing_m": case["wall"]["particle_spacing_over_spacing"] * dx,
                  "thickness_m": case["wall"]["thickness_over_spacing"] * dx},
         "dt_limits_s": limits,

@@ -623,6 +623,25 @@ PROBLEMS: dict[str, Problem] = {
     "hydrostatic": Problem(hydrostatic, (10, 20, 40), (10,), ("hydrostatic", "hydrostatic_rest")),
 }
 
+def wall_film(level: int, runs_root: Path) -> list[Result]:
+    """The production wall's no-slip plane (verify/wall.py: film)."""
+    from . import wall
+    return wall.film(level, runs_root)
+
+
+def wall_tank(level: int, runs_root: Path) -> list[Result]:
+    """The production wall's hydrostatic tank (verify/wall.py: tank)."""
+    from . import wall
+    return wall.tank(level, runs_root)
+
+
+# the production wall's problems (verify/wall.py): the substrate the cases run on
+PROBLEMS.update({
+    "wall_film": Problem(wall_film, (10, 20, 40), (10,), ("wall_film_plane", "wall_film_passed")),
+    "wall_tank": Problem(wall_tank, (10, 20, 40), (10,),
+                         ("wall_tank_pressure", "wall_tank_rest", "wall_tank_wall_speed", "wall_tank_passed")),
+})
+
 # surface tension and wetting (capillary.py): Laplace pressure, square and oscillating drops, sessile drops
 from . import capillary as _capillary  # noqa: E402  (capillary imports this module's helpers lazily)
 
