@@ -9,7 +9,7 @@ No gravity; SI units; 2D drops of radius R = 1 mm, rho = 1000 kg/m^3, sigma = 1 
 - oscillating 2D drop, mode n = 2 (Rayleigh 1879, Lamb 1932 s. 275 for a cylinder):
   omega^2 = (n^3 - n) sigma / (rho R^3); its amplitude decays at the rate 2 n (n - 1) nu / R^2
   of a weakly viscous cylinder (reported against the fit, not judged).
-- sessile drop on the substrate (no-slip wall, as in the cases) at theta = 60, 90, 120 deg:
+- sessile drop on a no-slip wall (three rows of particles continuing the lattice) at theta = 60, 90, 120 deg:
   the angle from the cap's height H and base half-width a of a circular segment,
   theta = 2 atan(H / a).
 
