@@ -159,7 +159,8 @@ def test_mpirun_two_ranks_gives_the_serial_metrics(tmp_path):
     assert [n for _, n in ref["penetrated_series"]][9:11] == [1, 1]
     assert ref["first_solid_ms"] == pytest.approx(30.0) and ref["mass_error"] != 0
     assert any("incomplete last frame" in n for n in ref["notes"])
-    assert ref["status"] == "ok" and ref["np"] == 2  # run_info kept: the LAMMPS run's np
+    # run_info said ok, but the dump's last frame is cut: not a successful run
+    assert ref["status"] == "failed: dump cut short" and ref["np"] == 2  # run_info kept: the LAMMPS run's np
     # each rank wrote its frames' VTU; rank 0 the .pvd; same figures from the same frames
     assert vtk_files(par) == vtk_files(serial) and len(vtk_files(par)) == 13
     for png in ("snapshots.png", "spread_radius.png", "front_height.png"):

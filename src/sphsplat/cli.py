@@ -1,36 +1,82 @@
-"""Command line: ``sphsplat run|render|analyze ...``.
+"""Command line: ``sphsplat run|render|analyze|status ...``.
 
-Exit codes: 0 success, 2 bad input (nothing was started), 3 the simulation failed
-numerically or LAMMPS stopped with an error (the run folder keeps all output).
+Exit codes: 0 success, 2 bad input (nothing was started, no folder made), 3 the simulation
+failed numerically or LAMMPS stopped with an error (the run folder keeps all output), or an
+analysed run did not end ok, 128 + N a run stopped by signal N (130: Ctrl-C, 143: SIGTERM).
 """
 
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import os
+import signal
 import sys
 from pathlib import Path
 
-from . import config, physics, runner
-from .workflow import EXIT_INPUT, EXIT_RUN, run_case
+from . import config, physics, rundir, runner
+from .workflow import EXIT_INPUT, EXIT_RUN, EXIT_SIGNAL_BASE, run_case
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with its usage errors on one line (exit 2, as any input error)."""
+
+    def error(self, message):
+        self.exit(EXIT_INPUT, f"sphsplat: input error: {config.clip(message)} (see {self.prog} --help)\n")
 
 
 def _add_case_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("case", help="case file, e.g. inputs/case2.yaml")
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="FIELD=VALUE",
-                   help="override a case field, e.g. --set resolution.spacing_m=2.5e-5 (repeatable)")
-    p.add_argument("--name", help="run under this case name (default: the case's name, with overrides noted)")
+                   help="override a case field, e.g. --set resolution.spacing_m=2.5e-5 (repeatable); the run "
+                        "goes to its own name <case>-set-<hash> unless --name is given, and the overrides are "
+                        "recorded in case.json")
+    p.add_argument("--name", help="run under this case name (letters, digits, '.', '_', '-')")
     p.add_argument("--runs-dir", default="runs", help="root folder of run folders (default: runs)")
+    lim = config.SIZE_LIMITS
+    p.add_argument("--max-particles", type=float, default=lim["particles"],
+                   help=f"refuse runs with more particles, droplets and substrate (default {lim['particles']:g})")
+    p.add_argument("--max-steps", type=float, default=lim["steps"],
+                   help=f"refuse runs with more time steps (default {lim['steps']:g})")
+    p.add_argument("--max-frames", type=float, default=lim["frames"],
+                   help=f"refuse runs dumping more frames (default {lim['frames']:g})")
+    p.add_argument("--max-output-gb", type=float, default=lim["output_bytes"] / 1e9,
+                   help=f"refuse runs writing more output (default {lim['output_bytes'] / 1e9:g} GB)")
 
 
-def _load(args) -> dict:
-    """Load and fully check a case (including the time-step limits) before any folder is made."""
+def run_name(case_name: str, overrides: list[str]) -> str:
+    """The name a run with --set overrides goes to: the case's, with a short hash of the overrides."""
+    if not overrides:
+        return case_name
+    digest = hashlib.sha256("\n".join(overrides).encode("utf-8", "replace")).hexdigest()[:8]
+    return f"{case_name[:config.NAME_MAX - 13]}-set-{digest}"
+
+
+def _load(args) -> tuple[dict, dict]:
+    """Load and fully check a case (time-step limits, Mach number, run size, runs folder) before
+    any folder is made."""
+    if args.name is not None:
+        config.check_name(args.name, "--name")
+    rundir.check_runs_root(Path(args.runs_dir))
     case = config.load(args.case, args.overrides)
-    if args.name:
-        case["name"] = args.name
-    physics.derive(case)
-    return case
+    if args.overrides:
+        case["overrides"] = list(args.overrides)
+    case["name"] = args.name if args.name is not None else run_name(case["name"], args.overrides)
+    config.check_name(case["name"], "name")
+    derived = physics.derive(case)
+    config.check_derived(case, derived)
+    limits = {"particles": args.max_particles, "steps": args.max_steps, "frames": args.max_frames,
+              "output_bytes": args.max_output_gb * 1e9}
+    for key, value in limits.items():
+        if not value > 0:
+            raise config.CaseError(f"option {config.SIZE_OPTIONS[key]} = {value!r}: expected a positive number")
+    est = config.check_size(case, derived, limits)
+    case["size_estimate"] = {k: float(f"{v:.3g}") for k, v in est.items()}
+    for note in case.get("defaults_taken") or []:
+        print(f"sphsplat: note: the case has no '{note.split(':')[0]}' section; took the default ({note})",
+              file=sys.stderr)
+    return case, derived
 
 
 def _summary(run_dir: Path, m: dict) -> str:
@@ -52,46 +98,125 @@ STUDIES = {"study-error": "error", "study-stability": "stability", "study-length
            "study-solidification": "solidification", "bench": "bench"}
 
 
+def check_run_folder(run_dir: Path) -> None:
+    """Refuse, with one line, what is not a run folder (nothing is read beyond its listing)."""
+    shown = config.show(str(run_dir), 200)
+    if "\0" in str(run_dir):
+        raise config.CaseError(f"run folder {shown}: expected a path without NUL bytes")
+    try:
+        if run_dir.is_symlink() and not run_dir.exists():
+            raise config.CaseError(f"run folder {shown} is a link to a missing folder "
+                                   f"({os.readlink(run_dir)}): expected an existing run folder")
+        if not run_dir.exists():
+            raise config.CaseError(f"run folder {shown} does not exist: expected a folder such as "
+                                   "runs/case1/latest")
+        if not run_dir.is_dir():
+            raise config.CaseError(f"run folder {shown} is not a folder: expected a folder such as runs/case1/latest")
+        if not (run_dir / rundir.FILES["case"]).is_file():
+            runs = sorted(p.name for p in run_dir.iterdir() if (p / rundir.FILES["case"]).is_file())[:3]
+            if runs or (run_dir / rundir.LAST).is_symlink() or (run_dir / rundir.LATEST).is_symlink():
+                raise config.CaseError(f"run folder {shown} is a case's folder of runs: expected one of its runs, "
+                                       f"e.g. {run_dir / (rundir.LATEST if (run_dir / rundir.LATEST).exists() else (runs or [rundir.LAST])[-1])}")
+            raise config.CaseError(f"run folder {shown} has no {rundir.FILES['case']}: expected a run folder made by "
+                                   "sphsplat run or render")
+    except OSError as exc:
+        raise config.CaseError(f"run folder {shown} cannot be read: {exc.strerror or exc}") from None
+
+
+def _analyze(args) -> int:
+    from .postproc.analyze import analyze_run, fresh_output_dir
+
+    run_dir = Path(args.run_dir)
+    check_run_folder(run_dir)
+    if args.out is not None:
+        rundir.check_runs_root(Path(args.out))
+    else:
+        rundir.check_runs_root(Path(args.runs_dir))
+    info: dict = {}
+    info_file = run_dir / rundir.FILES["run_info"]
+    try:
+        loaded = json.loads(info_file.read_text()) if info_file.is_file() else {}
+        info = loaded if isinstance(loaded, dict) else {}
+    except (OSError, ValueError):
+        print(f"sphsplat: note: {info_file} is unreadable; the run's state comes from its status file",
+              file=sys.stderr)
+    try:
+        if args.out is not None:
+            out = rundir.new_run_dir(Path(args.out), "analyses")
+        else:
+            out = fresh_output_dir(run_dir, Path(args.runs_dir))
+        m = analyze_run(run_dir, info, out_dir=out)
+    except (ValueError, OSError, IndexError, KeyError, TypeError, MemoryError, EOFError, RuntimeError) as exc:
+        what = str(exc) or type(exc).__name__
+        print(f"sphsplat: analysis of {run_dir} failed: {config.clip(what, 300)}", file=sys.stderr)
+        return EXIT_RUN
+    print(_summary(out, m))
+    if m.get("status") != rundir.OK:
+        print(f"sphsplat: the run did not end ok ({m.get('status')})", file=sys.stderr)
+        return EXIT_RUN
+    return 0
+
+
+def _status(args) -> int:
+    run_dir = Path(args.run_dir)
+    check_run_folder(run_dir)
+    print(f"{run_dir}: {runner.describe(run_dir)}")
+    return 0 if rundir.state(run_dir) in (rundir.OK, rundir.RUNNING) else EXIT_RUN
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     if argv and argv[0] in STUDIES:
         import importlib
         return importlib.import_module(f".studies.{STUDIES[argv[0]]}", __package__).main(argv[1:])
-    ap = argparse.ArgumentParser(prog="sphsplat", description=__doc__.splitlines()[0],
-                                 epilog="Studies: " + ", ".join(f"sphsplat {k} [--help]" for k in STUDIES))
-    sub = ap.add_subparsers(dest="cmd", required=True)
+    ap = _Parser(prog="sphsplat", description=__doc__.splitlines()[0],
+                 epilog="Studies: " + ", ".join(f"sphsplat {k} [--help]" for k in STUDIES))
+    sub = ap.add_subparsers(dest="cmd", required=True, parser_class=_Parser)
     p_run = sub.add_parser("run", help="render a case into a new run folder, run it with MPI, postprocess")
     _add_case_args(p_run)
     p_run.add_argument("--np", type=int, default=os.cpu_count() or 1, help="MPI ranks (default: all cores)")
     p_run.add_argument("--no-post", action="store_true", help="skip postprocessing")
+    p_run.add_argument("--no-progress", action="store_true", help="no progress line while LAMMPS runs")
     p_ren = sub.add_parser("render", help="render a case into a new run folder without running it")
     _add_case_args(p_ren)
-    p_an = sub.add_parser("analyze", help="(re)compute metrics and figures of a run folder")
+    p_an = sub.add_parser("analyze", help="(re)compute metrics and figures of a run folder (a re-analysis goes "
+                                          "to a fresh analysis-<timestamp> folder: the first record is kept)")
     p_an.add_argument("run_dir")
-    args = ap.parse_args(argv)
+    p_an.add_argument("--runs-dir", default="runs", help="where the analysis of a read-only run folder goes "
+                                                         "(RUNS/analyses/<timestamp>; default: runs)")
+    p_an.add_argument("--out", default=None, help="write the analysis under OUT/analyses/<timestamp>")
+    p_st = sub.add_parser("status", help="the state and progress of a run folder (running or ended)")
+    p_st.add_argument("run_dir")
 
     try:
+        args = ap.parse_args(argv)
         if args.cmd == "analyze":
-            from .postproc.analyze import analyze_run
-            run_dir = Path(args.run_dir)
-            info_file = run_dir / "run_info.json"
-            info = json.loads(info_file.read_text()) if info_file.exists() else {}
-            m = analyze_run(run_dir, info)
-            print(_summary(run_dir, m))
-            return 0 if m.get("status", "ok") == "ok" else EXIT_RUN
-        case = _load(args)
+            return _analyze(args)
+        if args.cmd == "status":
+            return _status(args)
+        case, _ = _load(args)
         if args.cmd == "render":
-            run_dir = runner.new_run_dir(Path(args.runs_dir), case["name"])
-            runner.prepare(case, args.case, run_dir)
-            print(f"rendered: {run_dir / runner.FILES['deck']}")
+            p = runner.plan(case, args.case)
+            run_dir = rundir.new_run_dir(Path(args.runs_dir), case["name"])
+            runner.write(p, run_dir)
+            print(f"rendered: {run_dir / rundir.FILES['deck']}")
             return 0
         if args.np < 1:
             raise config.CaseError(f"option --np = {args.np}: expected a positive number of MPI ranks")
-        run_dir, m = run_case(case, args.case, Path(args.runs_dir), args.np, post=not args.no_post)
-    except config.CaseError as exc:
-        print(f"sphsplat: input error: {exc}", file=sys.stderr)
+        run_dir, m = run_case(case, args.case, Path(args.runs_dir), args.np, post=not args.no_post,
+                              progress=not args.no_progress)
+    except (config.CaseError, rundir.RunDirError) as exc:
+        print(f"sphsplat: input error: {config.clip(str(exc))}", file=sys.stderr)
         return EXIT_INPUT
+    except KeyboardInterrupt:
+        print("sphsplat: interrupted (Ctrl-C)", file=sys.stderr)
+        return EXIT_SIGNAL_BASE + signal.SIGINT
     print(_summary(run_dir, m))
+    if m.get("status") == rundir.INTERRUPTED:
+        sig = getattr(signal, str(m.get("signal")), signal.SIGINT)
+        print(f"sphsplat: the run was stopped ({m.get('diagnosis')}); its output is kept in {run_dir}",
+              file=sys.stderr)
+        return EXIT_SIGNAL_BASE + int(sig)
     if m.get("status") != "ok":
         print(f"sphsplat: the run failed ({m.get('status')}); its output is kept in {run_dir}", file=sys.stderr)
         return EXIT_RUN

@@ -16,13 +16,116 @@ from typing import Any
 import yaml
 
 
+#: a message is one line of at most this many characters (a hostile value cannot flood the screen)
+MESSAGE_LIMIT = 400
+
+
+def clip(text: str, limit: int = MESSAGE_LIMIT) -> str:
+    """``text`` on one line (whitespace runs, line breaks included, become one space), cut to
+    ``limit`` characters."""
+    one = " ".join(str(text).split())
+    return one if len(one) <= limit else one[:limit - 5] + " ..."
+
+
+def show(value: Any, limit: int = 80) -> str:
+    """A value as a message shows it: its repr, cut short."""
+    try:
+        text = repr(value)
+    except (ValueError, RecursionError):  # e.g. an integer past Python's digit limit
+        text = f"<{type(value).__name__}>"
+    return text if len(text) <= limit else text[:limit - 4] + " ..."
+
+
 class CaseError(ValueError):
-    """A case file is malformed; the message names field, value and expectation."""
+    """A case file is malformed; the message names field, value and expectation (one line)."""
+
+    def __init__(self, message: str):
+        super().__init__(clip(message))
+
+
+#: A case file is a small, flat document: refused beyond these
+MAX_CASE_BYTES = 256 * 1024
+MAX_DEPTH = 8
+
+#: Names of cases and runs (they become folder names): this alphabet, at most this long
+NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]*$")
+NAME_MAX = 64
+#: free text (description): at most this long
+TEXT_MAX = 500
+
+
+def check_name(name: Any, where: str = "name") -> str:
+    """A case or run name: letters, digits, '.', '_', '-' (not first), at most NAME_MAX characters."""
+    label = f"option --name" if where == "--name" else f"field '{where}'"
+    if not isinstance(name, str) or not NAME_RE.match(name) or len(name) > NAME_MAX:
+        raise CaseError(f"{label} = {show(name)}: expected a name of 1 to {NAME_MAX} letters, digits, '.', '_' "
+                        "or '-', starting with a letter or digit (it names a folder under the runs folder)")
+    return name
 
 
 class _Loader(yaml.SafeLoader):
     """PyYAML follows YAML 1.1, where 5e-5 (no dot) is a string; YAML 1.2 and every user read
-    it as a number.  This loader resolves such exponent forms as floats too."""
+    it as a number.  This loader resolves such exponent forms as floats too.
+
+    It also refuses what a case file has no use for and a hostile one exploits: aliases
+    (``&a``/``*a``: one line can stand for a billion), nesting deeper than MAX_DEPTH,
+    duplicate keys (YAML would keep the last silently), and YAML 1.1's sexagesimal
+    (``1:30`` = 90) and underscored (``1_000``) numbers."""
+
+    def __init__(self, stream):
+        super().__init__(stream)
+        self._depth = 0
+
+    def compose_node(self, parent, index):
+        if self.check_event(yaml.AliasEvent):
+            ev = self.peek_event()
+            raise CaseError(f"YAML alias '*{ev.anchor}' at line {ev.start_mark.line + 1}: expected plain values "
+                            "(a case file takes no anchors or aliases)")
+        if self.check_event(yaml.ScalarEvent, yaml.MappingStartEvent, yaml.SequenceStartEvent):
+            ev = self.peek_event()
+            if ev.anchor is not None:
+                raise CaseError(f"YAML anchor '&{ev.anchor}' at line {ev.start_mark.line + 1}: expected plain "
+                                "values (a case file takes no anchors or aliases)")
+        self._depth += 1
+        try:
+            if self._depth > MAX_DEPTH:
+                mark = self.peek_event().start_mark
+                raise CaseError(f"YAML nested more than {MAX_DEPTH} levels deep at line {mark.line + 1}: "
+                                "expected a case file's fields and their sub-fields")
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
+
+    def construct_mapping(self, node, deep=False):
+        seen = {}
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=True)
+            try:
+                hash(key)
+            except TypeError:
+                raise CaseError(f"YAML key at line {key_node.start_mark.line + 1}: expected a plain field name") from None
+            if key in seen:
+                raise CaseError(f"duplicate field {show(key)} at line {key_node.start_mark.line + 1} (first at line "
+                                f"{seen[key] + 1}): expected each field once")
+            seen[key] = key_node.start_mark.line
+        return super().construct_mapping(node, deep)
+
+
+def _refuse_yaml11_number(loader, node, construct):
+    text = node.value
+    if "_" in text or ":" in text:
+        raise CaseError(f"value {show(text)} at line {node.start_mark.line + 1}: YAML 1.1 reads it as "
+                        f"{construct(loader, node)!r}; expected a plain number (no '_' or ':'), or quote it")
+    if len(text.lstrip("+-")) > 40:
+        raise CaseError(f"value {show(text)} at line {node.start_mark.line + 1}: expected a number of at most 40 "
+                        "digits")
+    return construct(loader, node)
+
+
+_Loader.add_constructor("tag:yaml.org,2002:int",
+                        lambda lo, n: _refuse_yaml11_number(lo, n, yaml.SafeLoader.construct_yaml_int))
+_Loader.add_constructor("tag:yaml.org,2002:float",
+                        lambda lo, n: _refuse_yaml11_number(lo, n, yaml.SafeLoader.construct_yaml_float))
 
 
 _Loader.add_implicit_resolver(
@@ -156,8 +259,81 @@ DENSITIES = ("continuity", "summation")
 PROFILES = ("square", "sine", "triangle")
 
 
+#: Plausible range of every numeric field: dotted field -> (low, high, why), both ends allowed.
+#: A value outside is refused before anything is made; the reason is the physics (or the
+#: numerics) that bounds it.  ``more_droplets.*`` applies to each inserted droplet and
+#: ``time.snapshot_ms`` to each listed time.  Checks that relate fields (oxide thinner than the
+#: radius, Mach number, run size) follow in :func:`validate` and :func:`check_derived`.
+PLAUSIBLE: dict[str, tuple[float, float, str]] = {
+    "gravity_m_s2": (0.0, 1.0e3, "from free space (0) to 100 g"),
+    "fluid.density_kg_m3": (10.0, 1.0e5, "liquids: from liquid hydrogen (71 kg/m3) to beyond the densest "
+                                         "metals (osmium, 22,600 kg/m3)"),
+    "fluid.kinematic_viscosity_m2_s": (1.0e-9, 10.0, "liquids: below liquid metals (about 1e-7 m2/s) to beyond "
+                                                     "molten glass at its working point"),
+    "droplet.radius_m": (1.0e-7, 1.0, "a droplet from 0.1 um (spray mist) to 1 m"),
+    "droplet.velocity_m_s": (0.0, 1.0e3, "at rest to beyond thermal spray (a few 100 m/s)"),
+    "droplet.oxide_thickness_over_spacing": (0.5, 50.0, "the skin is resolved by at least half a spacing; "
+                                                        "it must also be thinner than the radius"),
+    "droplet.center_x_m": (-10.0, 10.0, "inside a domain of at most 10 m"),
+    "numbers.Re": (1.0e-4, 1.0e6, "from creeping flow to beyond the splashing regime; a laminar viscous model"),
+    "numbers.Fr": (1.0e-4, 1.0e4, "g L / V0^2: from inertia-dominated impact to a droplet set down by gravity"),
+    "resolution.spacing_m": (1.0e-9, 0.1, "particles of 1 nm to 10 cm; at least 4 across the radius"),
+    "resolution.smoothing_length_over_spacing": (1.0, 3.0, "below 1 a particle has too few neighbours in the "
+                                                           "2h support (8 in 2D at 1.0, the paper's value); above "
+                                                           "3 the kernel smears the droplet over several spacings"),
+    "sph.delta": (0.0, 1.0, "delta-SPH diffusion: 0.1 is the usual value (Marrone et al. 2011); beyond 1 it "
+                            "dominates the continuity equation"),
+    "sph.alpha": (0.0, 5.0, "Monaghan artificial viscosity: 0.01-1 in practice"),
+    "sph.tensile_correction": (0.0, 1.0, "Monaghan (2000) epsilon: 0.2-0.3 in practice"),
+    "sph.pressure_floor_Pa": (-1.0e9, 1.0e9, "within 1 GPa: beyond any liquid's tensile strength"),
+    "sph.cavitation_pressure_Pa": (-1.0e9, 1.0e9, "within 1 GPa: beyond any liquid's tensile strength"),
+    "sph.shifting": (0.0, 100.0, "shifting coefficient: 4 is delta+-SPH's (Sun et al. 2017)"),
+    "sph.kernel_support_over_h": (1.0, 4.0, "the stock Lucy kernel's support: 2h is the usual value"),
+    "sph.sound_speed_m_s": (1.0e-3, 1.0e5, "numerical sound speed; the Mach number V0/c is also held at most "
+                                           "0.3 (weak compressibility)"),
+    "sph.density_variation_target": (1.0e-4, 0.2, "weakly compressible SPH: a few percent"),
+    "substrate.Ra_m": (1.0e-9, 1.0, "roughness up to the droplet radius"),
+    "substrate.wavelength_m": (1.0e-9, 10.0, "within a domain of at most 10 m"),
+    "wall.D_m2_s2": (1.0e-12, 1.0e12, "eq. 13's strength, of the order of the squared speeds (c/2)^2"),
+    "wall.r0_over_spacing": (0.25, 4.0, "the wall's standoff: a spacing is the paper's value"),
+    "wall.particle_spacing_over_spacing": (0.1, 2.0, "wall particles from 10 per spacing to one per 2 spacings"),
+    "wall.thickness_over_spacing": (0.25, 20.0, "a wall of a few layers: the repulsion reaches one r0"),
+    "time.end_s": (1.0e-9, 1.0e3, "simulated time up to 1000 s"),
+    "time.dt_s": (1.0e-15, 1.0, "a time step from 1 fs to 1 s"),
+    "time.max_move_over_h": (1.0e-3, 1.0, "a particle moves at most one smoothing length in a step"),
+    "time.output_every_s": (1.0e-12, 1.0e3, "at most time.end_s; the number of frames is also bounded"),
+    "time.snapshot_ms": (0.0, 1.0e6, "times within 1000 s"),
+    "domain.half_width_m": (1.0e-7, 10.0, "a domain of at most 10 m, at most 1000 droplet radii"),
+    "domain.height_m": (1.0e-7, 10.0, "a domain of at most 10 m, at most 1000 droplet radii"),
+    "limits.max_density_variation": (1.0e-4, 1.0, "the watchdog's density band: 10% is weak compressibility's "
+                                                  "edge"),
+    "thermal.T_melt_K": (1.0, 1.0e4, "melting points of real materials"),
+    "thermal.latent_J_kg": (1.0, 1.0e8, "latent heats of real materials (water: 3.3e5 J/kg)"),
+    "thermal.cp_J_kgK": (1.0, 1.0e5, "specific heats of real materials (water: 4.2e3 J/(kg K))"),
+    "thermal.k_liquid_W_mK": (1.0e-3, 1.0e4, "thermal conductivities of real materials"),
+    "thermal.k_solid_W_mK": (1.0e-3, 1.0e4, "thermal conductivities of real materials"),
+    "thermal.T_initial_K": (1.0, 1.0e4, "temperatures of molten materials"),
+    "thermal.T_substrate_K": (1.0, 1.0e4, "from a cryogenic substrate to a hot one"),
+    "thermal.k_substrate_W_mK": (1.0e-3, 1.0e4, "thermal conductivities of real materials"),
+    "thermal.substrate_cp_J_kgK": (1.0, 1.0e5, "specific heats of real materials"),
+    "more_droplets.center_x_m": (-10.0, 10.0, "inside a domain of at most 10 m"),
+    "more_droplets.release_s": (0.0, 1.0e3, "before time.end_s"),
+    "more_droplets.bottom_height_m": (0.0, 10.0, "inside a domain of at most 10 m"),
+}
+#: the Mach number V0 / c the sound speed must keep (weak compressibility: rho'/rho0 ~ Ma^2)
+MAX_MACH = 0.3
+#: a domain at most this many droplet radii wide or high
+MAX_DOMAIN_OVER_RADIUS = 1000.0
+
+#: Default bounds on the size of a run (the command line's --max-* options raise them).
+#: particles: droplet and substrate; output: the dump and the analysis's VTU copy.
+SIZE_LIMITS = {"particles": 5.0e6, "steps": 1.0e8, "frames": 2.0e4, "output_bytes": 2.0e10}
+#: bytes per particle per dumped frame (id type x y z vx vy vz rho: 9 numbers as text, plus the
+#: VTU copy of the analysis)
+BYTES_PER_PARTICLE_FRAME = 200
+
 #: Top-level fields whose content is free-form (not merged against DEFAULTS).
-FREE_FORM = ("name", "paper", "thermal", "more_droplets")
+FREE_FORM = ("name", "paper", "thermal", "more_droplets", "defaults_taken")
 
 
 def _merge(base: dict, over: dict, path: str = "") -> dict:
@@ -171,15 +347,21 @@ def _merge(base: dict, over: dict, path: str = "") -> dict:
             raise CaseError(f"unknown field '{where}' (known here: {', '.join(sorted(base))})")
         elif isinstance(base[key], dict):
             if not isinstance(val, dict):
-                raise CaseError(f"field '{where}' = {val!r}: expected a mapping of sub-fields")
+                raise CaseError(f"field '{where}' = {show(val)}: expected a mapping of sub-fields")
             out[key] = _merge(base[key], val, where + ".")
         else:
             out[key] = val
     return out
 
 
+def _plausible(dotted: str, val: float, table_key: str | None = None) -> None:
+    lo, hi, why = PLAUSIBLE.get(table_key or dotted, (-math.inf, math.inf, ""))
+    if not lo <= val <= hi:
+        raise CaseError(f"field '{dotted}' = {show(val)}: expected {lo:g} to {hi:g} ({why})")
+
+
 def _num(case: dict, dotted: str, *, positive: bool = True, allow_zero: bool = False,
-         allow_none: bool = False, allow_auto: bool = False) -> None:
+         allow_none: bool = False, allow_auto: bool = False, table_key: str | None = None) -> None:
     node = case
     *parents, leaf = dotted.split(".")
     for p in parents:
@@ -194,11 +376,33 @@ def _num(case: dict, dotted: str, *, positive: bool = True, allow_zero: bool = F
         expect = "a number >= 0" if allow_zero else "a positive number"
     if allow_auto:
         expect += " or 'auto'"
-    if isinstance(val, bool) or not isinstance(val, (int, float)) or not math.isfinite(val):
-        raise CaseError(f"field '{dotted}' = {val!r}: expected {expect}")
-    if positive and (val < 0 or (val == 0 and not allow_zero)):
-        raise CaseError(f"field '{dotted}' = {val!r}: expected {expect}")
-    node[leaf] = float(val)
+    if isinstance(val, bool) or not isinstance(val, (int, float)):
+        raise CaseError(f"field '{dotted}' = {show(val)}: expected {expect}")
+    try:
+        f = float(val)
+    except OverflowError:  # an integer beyond any float
+        raise CaseError(f"field '{dotted}' = {show(val)}: expected {expect} of plausible size") from None
+    if not math.isfinite(f):
+        raise CaseError(f"field '{dotted}' = {show(val)}: expected {expect}")
+    if positive and (f < 0 or (f == 0 and not allow_zero)):
+        raise CaseError(f"field '{dotted}' = {show(val)}: expected {expect}")
+    _plausible(dotted, f, table_key)
+    node[leaf] = f
+
+
+def _reference_value(v: Any, depth: int = 0) -> bool:
+    if isinstance(v, bool) or v is None:
+        return True
+    if isinstance(v, (int, float)):
+        try:
+            return math.isfinite(float(v))
+        except OverflowError:
+            return False
+    if isinstance(v, str):
+        return len(v) <= TEXT_MAX
+    if isinstance(v, list) and depth < 2:
+        return len(v) <= 1000 and all(_reference_value(x, depth + 1) for x in v)
+    return False
 
 
 def validate(case: dict) -> dict:
@@ -207,14 +411,22 @@ def validate(case: dict) -> dict:
         raise CaseError(f"case = {case!r}: expected a mapping of fields")
     if "name" not in case:
         raise CaseError("field 'name' is missing: expected a short case name such as 'case1'")
-    name = case["name"]
-    if not isinstance(name, str) or not name or any(c in name for c in "/\\ "):
-        raise CaseError(f"field 'name' = {name!r}: expected a non-empty name without spaces or slashes")
+    name = check_name(case["name"], "name")
+    if not all(isinstance(k, str) for k in case):
+        bad = next(k for k in case if not isinstance(k, str))
+        raise CaseError(f"field {show(bad)}: expected field names as text")
     c = _merge(DEFAULTS, case)
     c["name"] = name
+    # a case that leaves out the scene's basics says which default it took
+    c["defaults_taken"] = [f"{k}: {DEFAULTS[k]!r}" if not isinstance(DEFAULTS[k], dict) else
+                           f"{k}: " + ", ".join(f"{kk} {vv!r}" for kk, vv in DEFAULTS[k].items())
+                           for k in ("dimension", "wall") if k not in case]
+    if not isinstance(c["description"], str) or len(c["description"]) > TEXT_MAX:
+        raise CaseError(f"field 'description' = {show(c['description'])}: expected text of at most {TEXT_MAX} "
+                        "characters")
 
-    if c["dimension"] not in (2, 3) or isinstance(c["dimension"], bool):
-        raise CaseError(f"field 'dimension' = {c['dimension']!r}: expected 2 or 3")
+    if type(c["dimension"]) is not int or c["dimension"] not in (2, 3):
+        raise CaseError(f"field 'dimension' = {show(c['dimension'])}: expected 2 or 3 (an integer)")
     _num(c, "gravity_m_s2", allow_zero=True)
     _num(c, "fluid.density_kg_m3")
     _num(c, "fluid.kinematic_viscosity_m2_s", allow_none=True)
@@ -256,6 +468,11 @@ def validate(case: dict) -> dict:
     if (r / dx) ** c["dimension"] * math.pi > 5e6:
         raise CaseError(f"field 'resolution.spacing_m' = {dx!r}: more than 5 million droplet particles; "
                         "expected a coarser spacing for this machine")
+    if c["droplet"]["oxide_layer"] and c["droplet"]["oxide_thickness_over_spacing"] * dx >= 0.5 * r:
+        raise CaseError(f"field 'droplet.oxide_thickness_over_spacing' = "
+                        f"{c['droplet']['oxide_thickness_over_spacing']!r}: the skin "
+                        f"({c['droplet']['oxide_thickness_over_spacing'] * dx:g} m) must be thinner than half the "
+                        f"radius ({0.5 * r:g} m), or no liquid is left inside")
 
     if c["sph"]["style"] not in STYLES:
         raise CaseError(f"field 'sph.style' = {c['sph']['style']!r}: expected one of {', '.join(STYLES)}")
@@ -300,6 +517,9 @@ def validate(case: dict) -> dict:
                             "for a rough substrate")
         _num(c, "substrate.Ra_m")
         _num(c, "substrate.wavelength_m")
+        if sub["Ra_m"] > r:
+            raise CaseError(f"field 'substrate.Ra_m' = {sub['Ra_m']!r}: expected at most the droplet radius "
+                            f"({r:g} m)")
         if sub["wavelength_m"] < 4 * dx:
             raise CaseError(f"field 'substrate.wavelength_m' = {sub['wavelength_m']!r}: expected at least "
                             f"4 particle spacings ({4 * dx:g} m) so the profile is resolved")
@@ -345,9 +565,12 @@ def validate(case: dict) -> dict:
         raise CaseError(f"field 'time.force_dt' = {c['time']['force_dt']!r}: expected true or false")
     snaps = c["time"]["snapshot_ms"]
     # times past time.end_s are allowed (a shortened run keeps its case's list); figures skip them
-    if not isinstance(snaps, list) or not snaps or not all(
-            isinstance(s, (int, float)) and not isinstance(s, bool) and s >= 0 for s in snaps):
-        raise CaseError(f"field 'time.snapshot_ms' = {snaps!r}: expected a non-empty list of times in ms (>= 0)")
+    lo, hi, _ = PLAUSIBLE["time.snapshot_ms"]
+    if not isinstance(snaps, list) or not snaps or len(snaps) > 100 or not all(
+            isinstance(s, (int, float)) and not isinstance(s, bool) and abs(s) < 1e300 and lo <= s <= hi
+            for s in snaps):
+        raise CaseError(f"field 'time.snapshot_ms' = {show(snaps)}: expected a list of 1 to 100 times in ms "
+                        f"({lo:g} to {hi:g})")
     c["time"]["snapshot_ms"] = [float(s) for s in snaps]
     if c["time"]["output_every_s"] > c["time"]["end_s"]:
         raise CaseError(f"field 'time.output_every_s' = {c['time']['output_every_s']!r}: expected at most "
@@ -355,6 +578,10 @@ def validate(case: dict) -> dict:
 
     _num(c, "domain.half_width_m")
     _num(c, "domain.height_m")
+    for key in ("half_width_m", "height_m"):
+        if c["domain"][key] > MAX_DOMAIN_OVER_RADIUS * r:
+            raise CaseError(f"field 'domain.{key}' = {c['domain'][key]!r}: expected at most "
+                            f"{MAX_DOMAIN_OVER_RADIUS:g} droplet radii ({MAX_DOMAIN_OVER_RADIUS * r:g} m)")
     if c["droplet"]["collision"]:
         # the pair's outer edges are 2R + dx/2 from its centre: keep half a radius beyond them
         reach = 2.5 * r + 0.5 * dx + abs(c["droplet"]["center_x_m"])
@@ -378,7 +605,13 @@ def validate(case: dict) -> dict:
         c["thermal"] = validate_thermal(c["thermal"], c)
     c["more_droplets"] = validate_more_droplets(c["more_droplets"], c)
     if not isinstance(c["paper"], dict):
-        raise CaseError(f"field 'paper' = {c['paper']!r}: expected a mapping of reference values")
+        raise CaseError(f"field 'paper' = {show(c['paper'])}: expected a mapping of reference values")
+    for k, v in c["paper"].items():
+        if not isinstance(k, str) or not NAME_RE.match(k) or len(k) > NAME_MAX:
+            raise CaseError(f"field 'paper.{k}': expected a field name of letters, digits, '.', '_' or '-'")
+        if not _reference_value(v):
+            raise CaseError(f"field 'paper.{k}' = {show(v)}: expected a finite number, a text of at most {TEXT_MAX} "
+                            "characters, or a list of them")
     return c
 
 
@@ -415,14 +648,17 @@ def validate_thermal(raw: Any, case: dict) -> dict:
     if case["sph"]["style"] != "wcsph":
         raise CaseError(f"field 'sph.style' = {case['sph']['style']!r} with a thermal section: solidification "
                         "needs sph.style: wcsph (the plugin)")
+    if not isinstance(t["material"], str) or len(t["material"]) > TEXT_MAX:
+        raise CaseError(f"field 'thermal.material' = {show(t['material'])}: expected text of at most {TEXT_MAX} "
+                        "characters")
     if not isinstance(t["stop_when_solid"], bool):
         raise CaseError(f"field 'thermal.stop_when_solid' = {t['stop_when_solid']!r}: expected true or false")
     return t
 
 
 def validate_more_droplets(raw: Any, case: dict) -> list[dict]:
-    if not isinstance(raw, list):
-        raise CaseError(f"field 'more_droplets' = {raw!r}: expected a list of droplets")
+    if not isinstance(raw, list) or len(raw) > 100:
+        raise CaseError(f"field 'more_droplets' = {show(raw)}: expected a list of at most 100 droplets")
     out, last = [], 0.0
     R, W = case["droplet"]["radius_m"], case["domain"]["half_width_m"]
     for k, d in enumerate(raw):
@@ -431,9 +667,9 @@ def validate_more_droplets(raw: Any, case: dict) -> list[dict]:
             raise CaseError(f"field '{where}' = {d!r}: expected a mapping of center_x_m, release_s, bottom_height_m")
         holder = {"d": {"center_x_m": d.get("center_x_m", 0.0), "release_s": d.get("release_s"),
                         "bottom_height_m": d.get("bottom_height_m")}}
-        _num(holder, "d.center_x_m", positive=False)
-        _num(holder, "d.release_s")
-        _num(holder, "d.bottom_height_m")
+        _num(holder, "d.center_x_m", positive=False, table_key="more_droplets.center_x_m")
+        _num(holder, "d.release_s", table_key="more_droplets.release_s")
+        _num(holder, "d.bottom_height_m", table_key="more_droplets.bottom_height_m")
         e = holder["d"]
         if e["release_s"] < last:
             raise CaseError(f"field '{where}.release_s' = {e['release_s']!r}: expected at least the previous "
@@ -452,35 +688,124 @@ def validate_more_droplets(raw: Any, case: dict) -> list[dict]:
     return out
 
 
+def _parse_yaml(text: str, what: str) -> Any:
+    try:
+        return yaml.load(text, Loader=_Loader)
+    except yaml.YAMLError as exc:
+        raise CaseError(f"{what} is not valid YAML: {exc}") from None
+    except RecursionError:
+        raise CaseError(f"{what}: YAML nested too deep; expected a case file's fields and their sub-fields") from None
+
+
+_KEY_RE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+
+
 def set_override(raw: dict, assignment: str) -> None:
     """Apply a ``dotted.key=value`` override (value parsed as YAML) to a raw case mapping."""
-    if "=" not in assignment:
-        raise CaseError(f"override {assignment!r}: expected the form field.sub=value")
+    if not isinstance(assignment, str) or "=" not in assignment:
+        raise CaseError(f"override {show(assignment)}: expected the form field.sub=value")
     key, text = assignment.split("=", 1)
-    try:
-        value = yaml.load(text, Loader=_Loader)
-    except yaml.YAMLError as exc:
-        raise CaseError(f"override {assignment!r}: the value is not valid YAML ({exc})") from None
-    node = raw
     parts = key.strip().split(".")
+    if len(parts) > MAX_DEPTH or not all(_KEY_RE.match(p) for p in parts):
+        raise CaseError(f"override {show(assignment)}: expected a dotted field name such as resolution.spacing_m "
+                        "before '='")
+    if len(text) > 10000:
+        raise CaseError(f"override {show(assignment)}: the value is longer than 10000 characters")
+    value = _parse_yaml(text, f"override {show(assignment)}: the value")
+    node = raw
     for p in parts[:-1]:
         node = node.setdefault(p, {})
         if not isinstance(node, dict):
-            raise CaseError(f"override {assignment!r}: '{p}' is not a mapping")
+            raise CaseError(f"override {show(assignment)}: '{p}' is not a mapping")
     node[parts[-1]] = value
+
+
+def read_case_text(path: str | Path) -> str:
+    """A case file's text: a regular file of at most MAX_CASE_BYTES, UTF-8, without NUL bytes."""
+    shown = show(str(path))
+    if "\0" in str(path):
+        raise CaseError(f"case file {shown}: expected a path without NUL bytes")
+    path = Path(path)
+    try:
+        if not path.is_file():
+            raise CaseError(f"case file {shown} does not exist or is not a file: expected a YAML file such as "
+                            "inputs/case1.yaml")
+        with path.open("rb") as f:
+            data = f.read(MAX_CASE_BYTES + 1)
+    except OSError as exc:
+        raise CaseError(f"case file {shown} cannot be read: {exc.strerror or exc}") from None
+    if len(data) > MAX_CASE_BYTES:
+        raise CaseError(f"case file {shown} is larger than {MAX_CASE_BYTES // 1024} KiB: expected a case file")
+    if data.startswith(b"\xef\xbb\xbf"):
+        data = data[3:]
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise CaseError(f"case file {shown} is not UTF-8 text (byte {exc.start}: {data[exc.start:exc.start + 1]!r}): "
+                        "expected a YAML file saved as UTF-8") from None
+    if "\0" in text:
+        raise CaseError(f"case file {shown} holds a NUL byte: expected a YAML text file")
+    return text
 
 
 def load(path: str | Path, overrides: list[str] | None = None) -> dict:
     """Load, override and validate a case file."""
-    path = Path(path)
-    if not path.is_file():
-        raise CaseError(f"case file {str(path)!r} does not exist: expected a YAML file such as inputs/case1.yaml")
-    try:
-        raw = yaml.load(path.read_text(), Loader=_Loader)
-    except yaml.YAMLError as exc:
-        raise CaseError(f"case file {str(path)!r} is not valid YAML: {exc}") from None
+    shown = show(str(path))
+    raw = _parse_yaml(read_case_text(path), f"case file {shown}")
     if not isinstance(raw, dict):
-        raise CaseError(f"case file {str(path)!r}: expected a mapping of fields at the top level")
+        raise CaseError(f"case file {shown}: expected a mapping of fields at the top level")
     for ov in overrides or []:
         set_override(raw, ov)
     return validate(raw)
+
+
+def check_derived(case: dict, derived: dict) -> None:
+    """Checks that need the derived physics (physics.derive): the Mach number of the impact."""
+    v0, c = derived["impact_velocity_m_s"], derived["sound_speed_m_s"]
+    if c > 0 and v0 / c > MAX_MACH:
+        given = case["sph"]["sound_speed_m_s"]
+        field = "sph.sound_speed_m_s" if given != "auto" else "sph.density_variation_target"
+        raise CaseError(f"field '{field}' = {show(case['sph'][field.split('.')[1]])}: the sound speed {c:g} m/s "
+                        f"makes the impact's Mach number V0/c = {v0 / c:.3g} (V0 = {v0:g} m/s); expected at most "
+                        f"{MAX_MACH:g} (weakly compressible SPH)")
+
+
+def estimate_size(case: dict, derived: dict) -> dict:
+    """Particles (droplets and substrate), steps, frames and bytes of output a case will make."""
+    dim, r, dx = case["dimension"], case["droplet"]["radius_m"], case["resolution"]["spacing_m"]
+    per_droplet = math.pi * (r / dx) ** 2 if dim == 2 else 4.0 / 3.0 * math.pi * (r / dx) ** 3
+    droplets = (2 if case["droplet"]["collision"] else 1) + len(case["more_droplets"])
+    ds, thick = derived["wall"]["particle_spacing_m"], derived["wall"]["thickness_m"]
+    across = 2 * case["domain"]["half_width_m"] / ds
+    substrate = (thick / ds + 1) * across ** (dim - 1)
+    if case["substrate"]["kind"] == "rough":  # the profile's slopes lengthen the surface line
+        substrate *= 1 + 4 * case["substrate"]["Ra_m"] / case["substrate"]["wavelength_m"]
+    particles = per_droplet * droplets + substrate
+    steps = float(derived["steps"])
+    frames = steps / max(1, derived["dump_every_steps"]) + 1
+    return {"particles": particles, "steps": steps, "frames": frames,
+            "output_bytes": frames * particles * BYTES_PER_PARTICLE_FRAME}
+
+
+#: the command-line option that raises each size limit
+SIZE_OPTIONS = {"particles": "--max-particles", "steps": "--max-steps", "frames": "--max-frames",
+                "output_bytes": "--max-output-gb"}
+
+
+def check_size(case: dict, derived: dict, limits: dict | None = None) -> dict:
+    """Refuse a run larger than ``limits`` (default SIZE_LIMITS); return the estimate."""
+    lim = {**SIZE_LIMITS, **(limits or {})}
+    est = estimate_size(case, derived)
+    what = {"particles": ("particles (droplets and substrate)", "resolution.spacing_m, "
+                          "wall.particle_spacing_over_spacing or the domain"),
+            "steps": ("time steps", "time.end_s or time.dt_s"),
+            "frames": ("dumped frames", "time.output_every_s"),
+            "output_bytes": ("bytes of output (dump and VTU)", "time.output_every_s or the resolution")}
+    for key in ("particles", "steps", "frames", "output_bytes"):
+        if est[key] > lim[key]:
+            label, fields = what[key]
+            shown = (f"{est[key] / 1e9:.3g} GB" if key == "output_bytes" else f"{est[key]:.3g}")
+            limit = (f"{lim[key] / 1e9:g} GB" if key == "output_bytes" else f"{lim[key]:g}")
+            raise CaseError(f"run size: about {shown} {label}, more than the limit of {limit}; expected a smaller "
+                            f"run (change {fields}) or raise the limit with {SIZE_OPTIONS[key]}")
+    return est

@@ -7,6 +7,7 @@ roughness without a rough substrate.
 from __future__ import annotations
 
 import itertools
+import re
 from pathlib import Path
 
 import jinja2
@@ -16,14 +17,42 @@ from . import __version__
 from .resources import templates_dir
 
 
+#: characters LAMMPS reads as syntax in an input line: continuation (&), variables ($),
+#: quotes, comments (#), and the braces of ${name}; free text in a deck never holds them
+LAMMPS_SIGNIFICANT = frozenset('&$"\'#{}\\`')
+#: free text in a comment line: at most this long
+COMMENT_MAX = 200
+_SAFE_WORD = re.compile(r"^[A-Za-z0-9._/+:=@%,-]+$")
+
+
+def comment_text(value) -> str:
+    """Free text made safe for a comment line: line breaks, control characters and LAMMPS-significant
+    characters become spaces, runs of spaces one, cut to COMMENT_MAX characters."""
+    text = "".join(ch if ch.isprintable() and ch not in LAMMPS_SIGNIFICANT else " " for ch in str(value))
+    text = " ".join(text.split())
+    return text if len(text) <= COMMENT_MAX else text[:COMMENT_MAX - 4] + " ..."
+
+
+def safe_word(value, what: str) -> str:
+    """A single deck word (a path the deck reads): only characters LAMMPS takes literally."""
+    text = str(value)
+    if not _SAFE_WORD.match(text):
+        from .config import CaseError, show
+        raise CaseError(f"{what} = {show(text)}: expected a path of letters, digits and ._/+:=@%,- only "
+                        "(a LAMMPS deck reads spaces, quotes, $, & and # as syntax)")
+    return text
+
+
 def _env() -> jinja2.Environment:
-    return jinja2.Environment(
+    env = jinja2.Environment(
         loader=jinja2.FileSystemLoader(str(templates_dir())),
         undefined=jinja2.StrictUndefined,
         trim_blocks=True,
         lstrip_blocks=True,
         keep_trailing_newline=True,
     )
+    env.filters["comment"] = comment_text
+    return env
 
 
 def sph_pair(case: dict, derived: dict, boundary_types: list[int] | None = None,
@@ -162,7 +191,7 @@ def context(case: dict, derived: dict, scene_info: dict, types: dict[str, int], 
         "body_force": body_force or (case["gravity_m_s2"], (0.0, -1.0, 0.0) if case["dimension"] == 2
                                      else (0.0, 0.0, -1.0)),
         "vertical": "xyz"[case["dimension"] - 1],
-        "plugin_path": str(plugin_library) if plugin_library else None,
+        "plugin_path": safe_word(plugin_library, "plugin library path") if plugin_library else None,
         "thermal": thermal,
         "stages": stages or [{"upto": derived["steps"], "insert": []}],
         "neighbor_skin": 0.5 * case["resolution"]["spacing_m"],

@@ -1,25 +1,28 @@
-"""Prepare a run folder, run LAMMPS under MPI, read how the run ended, postprocess.
+"""Prepare a run folder, run LAMMPS under MPI and supervise it, read how the run ended.
 
-A run folder ``runs/<case>/<timestamp>/`` is never replaced: a second run in the same
-second gets a suffix, and ``runs/<case>/latest`` points at the newest.
+Run folders, their files, state and links are :mod:`sphsplat.rundir`'s.  LAMMPS runs in its
+own process group under this process: SIGINT (Ctrl-C) and SIGTERM to the driver stop it
+(status ``interrupted``, its output kept); if the driver itself is killed, LAMMPS is sent
+SIGTERM (the kernel's parent-death signal), so no run goes on unsupervised.  While it runs, a
+progress line shows the simulated time against the end time (:class:`Progress`).
 """
 
 from __future__ import annotations
 
+import ctypes
 import json
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
+import threading
 import time
-from datetime import datetime
 from pathlib import Path
 
-from . import geometry, physics, plugin, render
-
-FILES = {"data": "particles.data", "dump": "dump.lammpstrj", "deck": "deck.lmp", "log": "log.lammps",
-         "screen": "lammps.out"}
+from . import geometry, physics, plugin, render, rundir
+from .rundir import FILES, new_run_dir, point_latest  # noqa: F401  (their home is rundir)
 
 HALT_RE = re.compile(r"Fix halt condition for fix-id (\S+) met on step (\d+) with value (\S+)")
 #: fix sph/watchdog's diagnosis: key=value fields (docs/styles/fix_sph_watchdog.md)
@@ -41,50 +44,31 @@ DIAGNOSES = {
     "watch_substrate": "fluid particles passed through the substrate: stiffen the wall (wall.D_m2_s2) or "
                        "reduce dt",
 }
+#: after SIGINT/SIGTERM, LAMMPS gets this long to stop before it is killed
+STOP_GRACE_S = 10.0
 
 
 def venv_bin() -> Path:
     return Path(sys.executable).parent
 
 
-def new_run_dir(root: Path, name: str) -> Path:
-    base = root / name
-    base.mkdir(parents=True, exist_ok=True)
-    stamp = datetime.now().strftime("%Y%m%d-%H%M%S")
-    for k in range(1000):
-        cand = base / (stamp if k == 0 else f"{stamp}-{k}")
-        try:
-            cand.mkdir()
-        except FileExistsError:
-            continue
-        return cand
-    raise RuntimeError(f"could not create a new run folder under {base}")
-
-
-def point_latest(run_dir: Path) -> None:
-    link = run_dir.parent / "latest"
-    tmp = run_dir.parent / f".latest-{os.getpid()}"
-    if tmp.is_symlink() or tmp.exists():
-        tmp.unlink()
-    tmp.symlink_to(run_dir.name)
-    os.replace(tmp, link)
-
-
-def prepare(case: dict, case_file: str, run_dir: Path, plugin_library: Path | None = None) -> dict:
-    """Write particles.data, deck.lmp and case.json into run_dir; return the resolved case.
+def plan(case: dict, case_file: str, plugin_library: Path | None = None) -> dict:
+    """Everything a run folder will hold, computed in memory (nothing is written): the checks of
+    the scene (e.g. room above the droplet) happen here, before a folder is made.
     ``plugin_library``: the plugin the deck loads (default: where ``sphsplat.plugin.build`` puts it)."""
     derived = physics.derive(case)
     scene = geometry.build_scene(case, derived)
     types = geometry.type_map(case)
     masses = {t: derived["particle_mass_kg"] for t in types.values()}
     masses[types["substrate"]] = derived["substrate_particle_mass_kg"]
-    geometry.write_data(scene, run_dir / FILES["data"], case["fluid"]["density_kg_m3"], masses, len(types))
-    stages, droplets = insertion_stages(case, derived, scene, types, masses, run_dir)
+    data = [(FILES["data"], scene)]
+    stages, droplets, later = insertion_stages(case, derived, scene, types, masses)
+    data += later
     if case["sph"]["style"] == "wcsph" and plugin_library is None:
         plugin_library = plugin.library()  # where the build step puts it; rendering builds nothing
     ctx = render.context(case, derived, scene.info, types, FILES, case_file, plugin_library, thermal=derived["thermal"],
                          stages=stages)
-    (run_dir / FILES["deck"]).write_text(render.render_deck(ctx))
+    deck = render.render_deck(ctx)
     resolved = {
         **case,
         "case_file": case_file,
@@ -107,26 +91,43 @@ def prepare(case: dict, case_file: str, run_dir: Path, plugin_library: Path | No
     }
     if droplets:
         resolved["droplets"] = droplets
-    (run_dir / "case.json").write_text(json.dumps(resolved, indent=2))
-    return resolved
+    return {"data": data, "deck": deck, "resolved": resolved, "rho0": case["fluid"]["density_kg_m3"],
+            "masses": masses, "ntypes": len(types)}
 
 
-def insertion_stages(case: dict, derived: dict, scene, types: dict, masses: dict, run_dir: Path):
-    """The deck's run stages: one per droplet inserted during the run (its data file written
-    here), and the atom-id ranges of every droplet (LAMMPS's read_data add append numbers new
-    atoms after the largest id present)."""
+def write(p: dict, run_dir: Path) -> dict:
+    """Write a :func:`plan` into run_dir: particles.data (and each inserted droplet's), deck.lmp,
+    case.json; return the resolved case."""
+    for name, scene in p["data"]:
+        geometry.write_data(scene, run_dir / name, p["rho0"], p["masses"], p["ntypes"])
+    (run_dir / FILES["deck"]).write_text(p["deck"])
+    (run_dir / FILES["case"]).write_text(json.dumps(p["resolved"], indent=2))
+    return p["resolved"]
+
+
+def prepare(case: dict, case_file: str, run_dir: Path, plugin_library: Path | None = None) -> dict:
+    """Write particles.data, deck.lmp and case.json into run_dir; return the resolved case.
+    ``plugin_library``: the plugin the deck loads (default: where ``sphsplat.plugin.build`` puts it)."""
+    return write(plan(case, case_file, plugin_library), run_dir)
+
+
+def insertion_stages(case: dict, derived: dict, scene, types: dict, masses: dict):
+    """The deck's run stages: one per droplet inserted during the run, and the atom-id ranges
+    of every droplet (LAMMPS's read_data add append numbers new atoms after the largest id
+    present); and (file name, scene) of each inserted droplet's data file."""
     dt, steps = derived["dt_s"], derived["steps"]
     n1 = scene.info["droplet_particles"]
     if not case["more_droplets"]:
-        return [{"upto": steps, "insert": []}], []
+        return [{"upto": steps, "insert": []}], [], []
     droplets = [{"id": 1, "center_m": scene.info["droplet_center_m"], "release_time_s": 0.0,
                  "first_atom_id": 1, "last_atom_id": n1}]
     stages, n_atoms, n_fluid = [], len(scene.types), n1  # stage: run up to `upto`, then insert
+    later = []
     top = scene.info["substrate_top_m"]
     for k, spec in enumerate(case["more_droplets"], start=2):
         drop = geometry.later_droplet(case, derived, spec, top, scene.box)
         name = f"droplet_{k}.data"
-        geometry.write_data(drop, run_dir / name, case["fluid"]["density_kg_m3"], masses, len(types))
+        later.append((name, drop))
         n = len(drop.types)
         release_step = max(1, int(round(spec["release_s"] / dt)))
         if not stages or stages[-1]["upto"] != release_step:  # droplets released together share a stage
@@ -139,7 +140,7 @@ def insertion_stages(case: dict, derived: dict, scene, types: dict, masses: dict
     stages.append({"upto": steps, "after": []})
     # the deck inserts a stage's droplets before running the next stage
     return ([{"upto": st["upto"], "insert": stages[i - 1]["after"] if i else []} for i, st in enumerate(stages)],
-            droplets)
+            droplets, later)
 
 
 def lammps_command(np_: int, deck: str = FILES["deck"]) -> list[str]:
@@ -173,12 +174,60 @@ def read_ending(run_dir: Path, returncode: int) -> dict:
         return {"status": f"failed: {what}", "diagnosis": f"step {step}: {fix} tripped with value {value}; "
                 f"{DIAGNOSES.get(fix, '')}", "failed_step": int(step)}
     err = re.search(r"^ERROR.*$", text, re.M)
+    cause = _environment_failure(run_dir, returncode, text)
+    if cause:
+        return {"status": f"failed: {cause[0]}", "diagnosis": cause[1]}
     if returncode != 0 or err:
         line = err.group(0) if err else f"LAMMPS exited with code {returncode} (see {FILES['log']})"
         return {"status": "failed: lammps error", "diagnosis": line}
     if "SPHSPLAT_END" not in text:
         return {"status": "failed: incomplete", "diagnosis": "the log ends before the run finished"}
     return {"status": "ok", "diagnosis": ""}
+
+
+def _signal_of(returncode: int) -> int | None:
+    """The signal that ended LAMMPS: a negative return code (Popen), 128+N (a shell) or 256-N
+    (MPICH's mpirun reports a rank killed by signal N so)."""
+    if returncode < 0:
+        return -returncode
+    for n in (returncode - 128, 256 - returncode):
+        if 0 < n < 65 and returncode > 128:
+            try:
+                signal.Signals(n)
+            except ValueError:
+                continue
+            return n
+    return None
+
+
+def _environment_failure(run_dir: Path, returncode: int, log_text: str) -> tuple[str, str] | None:
+    """A failure of the machine rather than of the simulation, named: no log, a file-size limit,
+    a full disk."""
+    screen = run_dir / FILES["screen"]
+    out = screen.read_text(errors="replace")[-20000:] if screen.exists() else ""
+    both = log_text[-20000:] + out
+    sig = _signal_of(returncode) if returncode else None
+    if sig == signal.SIGXFSZ or "File size limit exceeded" in both:
+        return ("file size limit", "a file outgrew the file-size limit (ulimit -f; SIGXFSZ): the dump is cut short; "
+                "raise the limit or write fewer frames (time.output_every_s)")
+    if "No space left on device" in both or (returncode != 0 and _disk_free(run_dir) < 1 << 20):
+        return ("disk full", f"the disk holding {run_dir} is full (No space left on device): free space or "
+                "write fewer frames (time.output_every_s)")
+    if returncode != 0 and not (run_dir / FILES["log"]).exists():
+        first = " ".join(out.split())[:200]
+        return ("no log", f"LAMMPS exited with code {returncode} before writing {FILES['log']}"
+                + (f"; {FILES['screen']}: {first}" if first else f"; {FILES['screen']} is empty"))
+    if sig in (signal.SIGKILL, signal.SIGTERM, signal.SIGINT):
+        return ("killed", f"LAMMPS was stopped by {signal.Signals(sig).name} (exit code {returncode}) from outside "
+                "the driver, e.g. out of memory or by the batch system")
+    return None
+
+
+def _disk_free(path: Path) -> int:
+    try:
+        return shutil.disk_usage(path).free
+    except OSError:
+        return 1 << 40
 
 
 NLOCAL_RE = re.compile(r"^Nlocal:\s+(\S+) ave\s+(\S+) max\s+(\S+) min", re.M)
@@ -203,19 +252,263 @@ def run_facts(resolved: dict) -> dict:
         "reference_length": resolved["numbers"]["reference_length"], "numbers": d["numbers"],
         "droplet_particles": resolved["scene"]["droplet_particles"],
         "sph_style": resolved["sph"]["style"], "wall_slip": resolved["wall"]["slip"],
+        "end_s": resolved["time"]["end_s"], "rho0_kg_m3": resolved["rho0_kg_m3"],
     }
 
 
-def run_lammps(run_dir: Path, np_: int, facts: dict | None = None) -> dict:
+# -- progress -----------------------------------------------------------------------------------
+
+#: a terminal's line is refreshed this often; a log (not a terminal) gets a line this often
+PROGRESS_TTY_S = 1.0
+PROGRESS_LOG_S = 4.0
+
+
+def _fmt_time(t_s: float) -> str:
+    return f"{t_s * 1e3:.4g} ms" if t_s < 1.0 else f"{t_s:.4g} s"
+
+
+def _fmt_left(s: float | None) -> str:
+    if s is None:
+        return "?"
+    if s < 90:
+        return f"{s:.0f} s"
+    if s < 5400:
+        return f"{s / 60:.0f} min"
+    return f"{s / 3600:.1f} h"
+
+
+class ThermoTail:
+    """The thermo rows of a growing log.lammps, read incrementally (what was appended since)."""
+
+    def __init__(self, path: Path):
+        self.path, self.offset, self.header, self.rest = path, 0, None, ""
+        self.first: dict | None = None
+        self.last: dict | None = None
+
+    def poll(self) -> dict | None:
+        try:
+            with open(self.path, "rb") as f:
+                f.seek(self.offset)
+                chunk = f.read(4 << 20)
+        except OSError:
+            return self.last
+        self.offset += len(chunk)
+        lines = (self.rest + chunk.decode("utf-8", "replace")).split("\n")
+        self.rest = lines.pop()  # a line still being written
+        for ln in lines:
+            tok = ln.split()
+            if tok and tok[0] == "Step" and "Time" in tok:
+                self.header = tok
+                continue
+            if self.header and len(tok) == len(self.header):
+                try:
+                    row = dict(zip(self.header, (float(t) for t in tok)))
+                except ValueError:
+                    continue
+                self.first = self.first or row
+                self.last = row
+        return self.last
+
+
+def figure(row: dict, rho0: float | None) -> str:
+    """The physical figure of a thermo row: solid fraction (solidifying runs) or the largest density
+    variation |rho/rho0 - 1| of the fluid."""
+    if "v_nsolid" in row and "v_nfluid" in row and row["v_nfluid"] + row["v_nsolid"] > 0:
+        return f"solid fraction {row['v_nsolid'] / (row['v_nfluid'] + row['v_nsolid']):.1%}"
+    if rho0 and "v_rhomax" in row and row.get("v_nfluid", 1) > 0:
+        dv = max(row["v_rhomax"] / rho0 - 1, 1 - row["v_rhomin"] / rho0)
+        return f"density |rho/rho0 - 1| now up to {dv:.2%}"
+    return ""
+
+
+def progress_line(row: dict | None, end_s: float, rate_steps: float | None, rate_time: float | None,
+                  rho0: float | None, state: str = "running") -> str:
+    """``state: t = 3.2 ms of 30 ms (10.7%), 1234 steps/s, 2 min left, <figure>``."""
+    if row is None:
+        return f"{state}: starting LAMMPS, t = 0 of {_fmt_time(end_s)} (0.0%)"
+    t = row.get("Time", 0.0)
+    pct = 100.0 * t / end_s if end_s > 0 else 0.0
+    parts = [f"{state}: t = {_fmt_time(t)} of {_fmt_time(end_s)} ({pct:.1f}%)", f"step {int(row['Step'])}"]
+    if rate_steps:
+        parts.append(f"{rate_steps:.0f} steps/s")
+    if state == "running":
+        left = (end_s - t) / rate_time if rate_time and rate_time > 0 and end_s > t else None
+        parts.append(f"{_fmt_left(left)} left")
+    fig = figure(row, rho0)
+    if fig:
+        parts.append(fig)
+    return ", ".join(parts)
+
+
+class Progress:
+    """Prints the progress line of a running LAMMPS: refreshed in place on a terminal, one
+    line every PROGRESS_LOG_S otherwise."""
+
+    def __init__(self, run_dir: Path, end_s: float, rho0: float | None, stream=None):
+        self.tail = ThermoTail(run_dir / FILES["log"])
+        self.end_s, self.rho0 = end_s, rho0
+        self.stream = stream or sys.stdout
+        try:
+            self.tty = self.stream.isatty()
+        except (AttributeError, ValueError):
+            self.tty = False
+        self.every = PROGRESS_TTY_S if self.tty else PROGRESS_LOG_S
+        self.t0 = time.monotonic()
+        self.next = 0.0
+        self.mark: tuple[float, float, float] | None = None  # (wall, step, time) of the rate's start
+        self.width = 0
+
+    def update(self, force: bool = False, state: str = "running") -> None:
+        now = time.monotonic()
+        if not force and now < self.next:
+            return
+        self.next = now + self.every
+        row = self.tail.poll()
+        rs = rt = None
+        if row is not None:
+            if self.mark is None:
+                self.mark = (now, row["Step"], row.get("Time", 0.0))
+            elif now > self.mark[0]:
+                dt = now - self.mark[0]
+                rs, rt = (row["Step"] - self.mark[1]) / dt, (row.get("Time", 0.0) - self.mark[2]) / dt
+        self.write(progress_line(row, self.end_s, rs, rt, self.rho0, state))
+
+    def write(self, line: str) -> None:
+        try:
+            if self.tty:
+                self.stream.write("\r" + line.ljust(self.width))
+                self.width = len(line)
+            else:
+                self.stream.write(line + "\n")
+            self.stream.flush()
+        except (OSError, ValueError):
+            pass
+
+    def close(self) -> None:
+        if self.tty and self.width:
+            self.write("")
+            self.stream.write("\r")
+            self.stream.flush()
+
+
+def describe(run_dir: Path) -> str:
+    """``sphsplat status``: the state of a run folder and its progress line (running or ended)."""
+    st = rundir.state(run_dir)
+    _, facts = rundir.read_status(run_dir)
+    end_s, rho0 = _end_and_rho0(run_dir, {})
+    tail = ThermoTail(run_dir / FILES["log"])
+    row = tail.poll()
+    rs = rt = None
+    try:
+        started = float(facts.get("started", "nan"))
+        ended = float(facts["ended"]) if "ended" in facts else (run_dir / FILES["log"]).stat().st_mtime
+        wall = ended - started
+    except (OSError, ValueError):
+        wall = float("nan")
+    if row is not None and tail.first is not None and wall > 0:
+        rs = (row["Step"] - tail.first["Step"]) / wall
+        rt = (row.get("Time", 0.0) - tail.first.get("Time", 0.0)) / wall
+    label = st or "unknown (no status file)"
+    line = progress_line(row, end_s, rs, rt, rho0, state=label)
+    if row is None and st != rundir.RUNNING:
+        line = f"{label}: no thermo output in {FILES['log']}"
+    return line
+
+
+# -- supervised LAMMPS ----------------------------------------------------------------------------
+
+def _end_and_rho0(run_dir: Path, facts: dict) -> tuple[float, float | None]:
+    """The end time and rest density of the run (from its facts, else its case.json)."""
+    end, rho0 = facts.get("end_s"), facts.get("rho0_kg_m3")
+    if end is None or rho0 is None:
+        try:
+            case = json.loads((run_dir / FILES["case"]).read_text())
+            if end is None:  # a case's end time; a scene made without a case file: its steps
+                d = case.get("derived") or {}
+                end = (case["time"]["end_s"] if "case_file" in case or "steps" not in d
+                       else d["steps"] * d["dt_s"])
+            rho0 = rho0 if rho0 is not None else case.get("rho0_kg_m3") or case["fluid"]["density_kg_m3"]
+        except (OSError, ValueError, KeyError, TypeError):
+            pass
+    return float(end or 0.0), (float(rho0) if rho0 else None)
+
+
+def _die_with_parent() -> None:  # runs in the child between fork and exec
+    try:
+        ctypes.CDLL(None, use_errno=True).prctl(1, int(signal.SIGTERM))  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
+
+
+def _killpg(proc: subprocess.Popen, sig: int) -> None:
+    try:
+        os.killpg(proc.pid, sig)
+    except (ProcessLookupError, PermissionError):
+        pass
+
+
+def run_lammps(run_dir: Path, np_: int, facts: dict | None = None, progress: bool = True) -> dict:
+    """Run the deck of ``run_dir`` under mpirun and supervise it: status file, progress line,
+    SIGINT/SIGTERM forwarded (then status ``interrupted``).  Returns what run_info.json holds."""
+    facts = facts or {}
     env = dict(os.environ, OMP_NUM_THREADS="1")
     cmd = lammps_command(np_)
+    status = rundir.start_status(run_dir)
+    stop: dict = {"signal": None, "at": None}
+    main = threading.current_thread() is threading.main_thread()
+    old = {}
     t0 = time.perf_counter()
     with open(run_dir / FILES["screen"], "w") as out:
-        proc = subprocess.run(cmd, cwd=run_dir, stdout=out, stderr=subprocess.STDOUT, env=env)
+        proc = subprocess.Popen(cmd, cwd=run_dir, stdout=out, stderr=subprocess.STDOUT, env=env,
+                                start_new_session=True, preexec_fn=_die_with_parent)
+
+        def on_signal(signum, _frame):
+            if stop["signal"] is None:
+                stop.update(signal=signum, at=time.monotonic())
+                _killpg(proc, signal.SIGTERM)
+            else:  # a second signal: no more waiting
+                _killpg(proc, signal.SIGKILL)
+
+        if main:
+            for sig in (signal.SIGINT, signal.SIGTERM):
+                old[sig] = signal.signal(sig, on_signal)
+        status["lammps_pid"] = proc.pid
+        rundir.write_status(run_dir, rundir.RUNNING, **status)
+        shown = Progress(run_dir, *_end_and_rho0(run_dir, facts)) if progress else None
+        try:
+            while True:
+                try:
+                    proc.wait(timeout=0.25)
+                    break
+                except subprocess.TimeoutExpired:
+                    pass
+                if stop["at"] is not None and time.monotonic() - stop["at"] > STOP_GRACE_S:
+                    _killpg(proc, signal.SIGKILL)
+                if shown and stop["signal"] is None:
+                    shown.update()
+        finally:
+            if proc.poll() is None:  # the driver is leaving for another reason: take LAMMPS along
+                _killpg(proc, signal.SIGKILL)
+                proc.wait()
+            if stop["signal"] is not None or proc.returncode:
+                _killpg(proc, signal.SIGKILL)  # any rank left behind in the group
+            if main:
+                for sig, handler in old.items():
+                    signal.signal(sig, handler)
+            if shown:
+                shown.update(force=True, state="stopped" if stop["signal"] is not None else "ended")
+                shown.close()
     wall = time.perf_counter() - t0
-    info = {"np": np_, "wall_time_s": wall, "returncode": proc.returncode, "command": " ".join(cmd), **(facts or {})}
-    info.update(read_ending(run_dir, proc.returncode))
+    info = {"np": np_, "wall_time_s": wall, "returncode": proc.returncode, "command": " ".join(cmd), **facts}
+    if stop["signal"] is not None:
+        name = signal.Signals(stop["signal"]).name
+        info.update({"status": rundir.INTERRUPTED, "signal": name,
+                     "diagnosis": f"stopped by {name}{' (Ctrl-C)' if stop['signal'] == signal.SIGINT else ''}; "
+                                  "the output so far is kept", "failed_step": None})
+    else:
+        info.update(read_ending(run_dir, proc.returncode))
     log = run_dir / FILES["log"]
     info["atoms_per_rank"] = atoms_per_rank(log.read_text(errors="replace")) if log.exists() else None
-    (run_dir / "run_info.json").write_text(json.dumps(info, indent=2))
+    (run_dir / FILES["run_info"]).write_text(json.dumps(info, indent=2))
+    rundir.write_status(run_dir, info["status"], **status, ended=f"{time.time():.3f}")
     return info

@@ -27,16 +27,19 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 import time
 import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
+from datetime import datetime
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from .. import rundir
 from . import metrics as m
 from . import parallel
 from .case import Case, load_case
@@ -44,11 +47,11 @@ from .dumps import DumpTrajectory, Frame, scan_dump
 from .logs import ThermoLog, read_thermo
 from .vtk import VtuSeriesWriter
 
-CASE_FILE = "case.json"
-DUMP_FILE = "dump.lammpstrj"
-LOG_FILE = "log.lammps"
-RUN_INFO_FILE = "run_info.json"
-METRICS_FILE = "metrics.json"
+CASE_FILE = rundir.FILES["case"]
+DUMP_FILE = rundir.FILES["dump"]
+LOG_FILE = rundir.FILES["log"]
+RUN_INFO_FILE = rundir.FILES["run_info"]
+METRICS_FILE = rundir.FILES["metrics"]
 SNAPSHOTS_PNG = "snapshots.png"
 SPREAD_PNG = "spread_radius.png"
 FRONT_PNG = "front_height.png"
@@ -59,7 +62,39 @@ APART_PNG = "liquid_oxide_apart.png"
 CROSS_SECTION_PNG = "cross_section_x0.png"
 QUARTER_CUT_PNG = "quarter_cut.png"
 OXIDE_HIST_PNG = "oxide_radial_histogram.png"
-VTK_DIR = "vtk"
+VTK_DIR = rundir.FILES["vtk"]
+#: the note analyze_run's dump reader leaves for a last frame cut mid-write
+_CUT_DUMP = "incomplete last frame"
+
+
+def run_state(run_dir: Path, run_info: Mapping[str, Any]) -> str:
+    """How the run ended, as far as the folder tells: its status file (a stale ``running`` whose
+    driver is gone reads ``killed``), else run_info's status (folders written before status
+    files), else ``unknown``.  Only ``ok`` is a successful run."""
+    st = rundir.state(run_dir)
+    if st is None:
+        st = run_info.get("status") if isinstance(run_info.get("status"), str) else None
+    return st or "unknown (no status file)"
+
+
+def fresh_output_dir(run_dir: Path, runs_root: Path | None = None) -> Path:
+    """Where an analysis writes: the run folder itself for its first record (no metrics.json yet,
+    writable); otherwise a fresh ``analysis-<timestamp>`` folder inside it, or, for a read-only run
+    folder, a fresh folder under ``runs_root/analyses/``."""
+    run_dir = Path(run_dir)
+    writable = os.access(run_dir, os.W_OK | os.X_OK)
+    if writable and not (run_dir / METRICS_FILE).exists():
+        return run_dir
+    if writable:
+        stamp = datetime.now().strftime("%Y%m%d-%H%M%S")
+        for k in range(1000):
+            cand = run_dir / f"{rundir.ANALYSIS_PREFIX}{stamp}{'' if k == 0 else f'-{k}'}"
+            try:
+                cand.mkdir()
+            except FileExistsError:
+                continue
+            return cand
+    return rundir.new_run_dir(Path(runs_root or "runs"), "analyses")
 
 #: Time at which the spread radius is compared with the paper.
 REFERENCE_TIME_S = 30e-3
@@ -558,7 +593,8 @@ def _draw_figures(run_dir: Path, case: Case, measured: Mapping[str, Any], snapsh
 
 
 def analyze_run(
-    run_dir: str | Path, run_info: Mapping[str, Any], comm: parallel.Comm | None = None
+    run_dir: str | Path, run_info: Mapping[str, Any], comm: parallel.Comm | None = None,
+    out_dir: str | Path | None = None,
 ) -> dict[str, Any]:
     """Analyze ``run_dir``; write metrics.json, snapshots.png, spread_radius.png, vtk/
     (and front_height.png for a solidifying run).
@@ -574,10 +610,15 @@ def analyze_run(
     figures and writes metrics.json, and every rank returns the metrics.
     ``postproc`` records the analysis itself: ``np`` (ranks), ``wall_time_s``
     and ``peak_rss_mb_per_rank`` (peak resident memory of each rank, MB).
+
+    ``out_dir`` (default: ``run_dir``) receives what is written; the run folder is only read.
+    ``status`` is :func:`run_state`'s (``ok`` only for a run that ended ok), and a run that
+    ended ok but whose dump is cut short is ``failed: dump cut short``.
     """
     start = time.perf_counter()
     comm = parallel.world() if comm is None else comm
     run_dir = Path(run_dir)
+    out_dir = run_dir if out_dir is None else Path(out_dir)
     case = load_case(run_dir / CASE_FILE)
     notes: list[str] = []
     measured: dict[str, Any] = {}
@@ -599,14 +640,14 @@ def analyze_run(
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         dump_metrics, snapshots, frame_warnings = _stream_dump(
-            run_dir / DUMP_FILE, case, run_dir / VTK_DIR, notes, comm)
+            run_dir / DUMP_FILE, case, out_dir / VTK_DIR, notes, comm)
 
     metrics = None
     if comm.rank == 0:
         measured.update(dump_metrics)
         notes.extend(str(w.message) for w in caught)
         notes.extend(frame_warnings)
-        _draw_figures(run_dir, case, measured, snapshots)
+        _draw_figures(out_dir, case, measured, snapshots)
         del snapshots
     peak_rss = comm.gather(round(parallel.peak_rss_mb(), 1))
     if comm.rank == 0:
@@ -620,8 +661,18 @@ def analyze_run(
         for key in sorted(set(metrics) & set(measured)):
             notes.append(f"run_info[{key!r}]={metrics[key]!r} replaced by the measured value")
         metrics.update(measured)
+        state = run_state(run_dir, run_info)
+        if state == rundir.OK and any(_CUT_DUMP in n for n in notes):
+            state = "failed: dump cut short"
+            metrics["diagnosis"] = ((metrics.get("diagnosis") or "") + " the dump's last frame is cut short "
+                                    "(a file-size limit, a full disk or a kill while writing)").strip()
+        if run_info.get("status") not in (None, state):
+            notes.append(f"status {state!r} (the run folder's), not run_info's {run_info.get('status')!r}")
+        metrics["status"] = state
+        if out_dir != run_dir:
+            metrics["analysis_of"] = str(run_dir)
         metrics = _json_safe(metrics)
-        (run_dir / METRICS_FILE).write_text(json.dumps(metrics, indent=2) + "\n", encoding="utf-8")
+        (out_dir / METRICS_FILE).write_text(json.dumps(metrics, indent=2) + "\n", encoding="utf-8")
     return comm.bcast(metrics)
 
 
@@ -634,6 +685,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument(
         "run_dir", type=Path, help="run folder holding case.json, dump.lammpstrj, log.lammps"
     )
+    parser.add_argument("--out", type=Path, default=None,
+                        help="write the analysis here (default: the run folder for its first analysis, "
+                             "else a fresh analysis-<timestamp> folder in it)")
     args = parser.parse_args(argv)
     comm = parallel.world()
     with parallel.abort_on_error(comm):
@@ -646,9 +700,14 @@ def main(argv: Sequence[str] | None = None) -> int:
                 raise ValueError(f"{info_path}: not valid JSON ({exc})") from exc
             if not isinstance(run_info, dict):
                 raise ValueError(f"{info_path}: expected a JSON object, got {type(run_info).__name__}")
-        metrics = analyze_run(args.run_dir, run_info, comm)
+        out_dir = None
+        if comm.rank == 0:
+            out_dir = args.out if args.out is not None else fresh_output_dir(args.run_dir)
+            out_dir.mkdir(parents=True, exist_ok=True)
+        out_dir = comm.bcast(out_dir)
+        metrics = analyze_run(args.run_dir, run_info, comm, out_dir)
     if comm.rank == 0:
-        print(f"wrote {args.run_dir / METRICS_FILE}: {metrics['frames']} frames, "
+        print(f"wrote {out_dir / METRICS_FILE}: {metrics['frames']} frames, "
               f"spread radius {metrics.get('spread_radius_final_mm')} mm at {metrics.get('last_time_ms')} ms"
               + (f" ({comm.size} MPI ranks)" if comm.size > 1 else ""))
         for note in metrics["notes"]:

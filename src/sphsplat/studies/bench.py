@@ -52,7 +52,7 @@ import time
 from datetime import datetime
 from pathlib import Path
 
-from .. import config, physics, runner
+from .. import config, physics, rundir, runner
 from ..render import sph_pair
 from ..resources import shipped_case
 from ..workflow import EXIT_INPUT, EXIT_RUN, plugin_library
@@ -180,10 +180,10 @@ def flow_facts(run_dir: Path) -> dict:
     from ..postproc.analyze import log_metrics
     from ..postproc.logs import read_thermo
 
-    log = run_dir / runner.FILES["log"]
+    log = run_dir / rundir.FILES["log"]
     if not log.exists():
         return {"max_density_variation": None, "lost_particles": None}
-    rho0 = json.loads((run_dir / "case.json").read_text())["rho0_kg_m3"]
+    rho0 = json.loads((run_dir / rundir.FILES["case"]).read_text())["rho0_kg_m3"]
     m = log_metrics(read_thermo(log), rho0)
     return {"max_density_variation": m["max_density_variation"], "lost_particles": m["lost_particles"]}
 
@@ -197,7 +197,7 @@ def run_repetition(run_dir: Path, np_: int, steps: int) -> dict:
     run_dir = run_dir.resolve()
     cmd, env = binary_command(np_)
     t0 = time.perf_counter()
-    proc = subprocess.run([sys.executable, "-S", "-c", WRAPPER, str(run_dir), str(run_dir / runner.FILES["screen"]),
+    proc = subprocess.run([sys.executable, "-S", "-c", WRAPPER, str(run_dir), str(run_dir / rundir.FILES["screen"]),
                            *cmd], env=env, capture_output=True, text=True)
     wall = time.perf_counter() - t0
     try:
@@ -205,7 +205,7 @@ def run_repetition(run_dir: Path, np_: int, steps: int) -> dict:
     except (IndexError, json.JSONDecodeError):
         child = {"returncode": proc.returncode, "maxrss_kb": None, "floor_kb": None}
         print(f"bench: the wrapper in {run_dir} failed:\n{proc.stderr}", file=sys.stderr)
-    log = run_dir / runner.FILES["log"]
+    log = run_dir / rundir.FILES["log"]
     rep = {"wall_time_s": wall, "returncode": child["returncode"], "command": " ".join(cmd),
            "peak_rss_mb": _mb(child["maxrss_kb"]), "rss_floor_mb": _mb(child["floor_kb"]),
            **runner.read_ending(run_dir, child["returncode"]),
@@ -491,7 +491,7 @@ def main(argv: list[str] | None = None) -> int:
                 d.mkdir(parents=True)
                 fluid["case5-3d"] = runner.prepare(case3d[0], str(SCENE_3D), d, plugin_library(case3d[0]))["scene"]["droplet_particles"]
                 folders3d[n, k] = d
-    shas = {_sha256(d / runner.FILES["data"]) for d in folders.values()}
+    shas = {_sha256(d / rundir.FILES["data"]) for d in folders.values()}
     if len(shas) != 1:
         raise RuntimeError(f"the variants' particles differ ({len(shas)} distinct particles.data files)")
 
@@ -526,7 +526,7 @@ def main(argv: list[str] | None = None) -> int:
     scene = Path(args.case).stem + (f" ({', '.join(args.overrides)})" if args.overrides else "")
     entries = [summarize(v, *cases[v], scene, fluid[v], n, args.steps, reps[v, n], args.reps) for v, n in keys]
     compare_to_stock(entries)
-    logs = (out / r["run_dir"] / runner.FILES["log"] for rs in reps.values() for r in rs)
+    logs = (out / r["run_dir"] / rundir.FILES["log"] for rs in reps.values() for r in rs)
     first_log = next((log for log in logs if log.exists()), None)
     case0, d0 = cases[DT_FROM]
     bench = {

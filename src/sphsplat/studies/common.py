@@ -7,7 +7,7 @@ import json
 import os
 from pathlib import Path
 
-from .. import config, physics, runner
+from .. import config, physics, rundir, runner
 from ..resources import shipped_case
 from ..workflow import run_case
 
@@ -23,8 +23,8 @@ def study_args(description: str, default_case: str, argv: list[str] | None) -> a
 
 
 def study_dir(runs_root: Path, name: str) -> Path:
-    d = runner.new_run_dir(runs_root, name)
-    runner.point_latest(d)
+    d = rundir.new_run_dir(runs_root, name)
+    rundir.point_latest(d)
     return d
 
 

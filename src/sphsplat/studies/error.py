@@ -48,7 +48,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import config, physics
+from .. import config, physics, rundir
 from ..resources import shipped_case
 from ..verify import problems as vp
 from ..workflow import run_case
@@ -255,7 +255,7 @@ def measure(p: PaperProblem, run_dir: Path) -> tuple[float | None, str]:
     from ..postproc.logs import read_thermo
 
     if p.measure == "solidification":
-        log = read_thermo(run_dir / "log.lammps")
+        log = read_thermo(run_dir / rundir.FILES["log"])
         t, nf = log.column("Time"), log.column("v_nfluid")
         done = np.flatnonzero(nf == 0)
         if not done.size:
@@ -265,15 +265,15 @@ def measure(p: PaperProblem, run_dir: Path) -> tuple[float | None, str]:
     from ..postproc.case import load_case
     from ..postproc.dumps import DumpTrajectory, scan_dump
 
-    case = load_case(run_dir / "case.json")
-    headers = scan_dump(run_dir / "dump.lammpstrj")
+    case = load_case(run_dir / rundir.FILES["case"])
+    headers = scan_dump(run_dir / rundir.FILES["dump"])
     times = np.array([h.time_s if h.time_s is not None else h.step * case.dt_s for h in headers])
     tq = p.at_s
     if not len(times) or times[-1] < tq * (1 - 1e-6):
         return None, f"the dump ends at {times[-1] * 1e3 if len(times) else 0:.3g} ms, before {tq * 1e3:g} ms"
     k = int(np.searchsorted(times, tq * (1 - 1e-9)))
     idx = [k] if abs(times[k] - tq) <= 1e-9 * tq or k == 0 else [k - 1, k]
-    with DumpTrajectory(run_dir / "dump.lammpstrj", case.dt_s, headers=headers, start=idx[0]) as traj:
+    with DumpTrajectory(run_dir / rundir.FILES["dump"], case.dt_s, headers=headers, start=idx[0]) as traj:
         r = [analyze_frame(traj.read(i), case).spread_radius_m * 1e3 for i in idx]
     if len(idx) == 1:
         return float(r[0]), ""
@@ -292,7 +292,7 @@ def run_paper(p: PaperProblem, setting: str, spacing_um: float, scratch: Path, n
     ok = info["status"] == "ok"
     value, why = measure(p, run_dir) if ok else (None, info.get("diagnosis", ""))
     steps, particles = derived["steps"], None
-    log = run_dir / "log.lammps"
+    log = run_dir / rundir.FILES["log"]
     if log.exists():
         th = read_thermo(log)
         if th.n_rows:

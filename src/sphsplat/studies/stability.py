@@ -39,7 +39,7 @@ from pathlib import Path
 
 import yaml
 
-from .. import config, physics
+from .. import config, physics, rundir
 from ..resources import shipped_case
 from ..workflow import EXIT_INPUT, EXIT_RUN
 from .common import markdown_table, study_dir, write_json
@@ -269,7 +269,7 @@ def _from_log(run_dir: Path, rho0: float) -> dict:
     from ..postproc.analyze import log_metrics
     from ..postproc.logs import read_thermo
 
-    log = run_dir / "log.lammps"
+    log = run_dir / rundir.FILES["log"]
     if not log.exists():
         return {}
     try:
@@ -294,10 +294,11 @@ def run_case(spec: Case, case_file: str, base: list[str], root: Path, np_: int, 
         error = (err.strip().splitlines() or [f"exit code {rc}"])[-1]
     total = time.perf_counter() - t0
     folder = root / spec.name
-    run_dir = (folder / "latest").resolve() if (folder / "latest").exists() else None
+    # the newest attempt (latest is the newest that ended ok: a caught case never is)
+    run_dir = (folder / rundir.LAST).resolve() if (folder / rundir.LAST).exists() else None
     m: dict = {}
     if run_dir is not None:
-        for f in ("metrics.json", "run_info.json"):
+        for f in (rundir.FILES["metrics"], rundir.FILES["run_info"]):
             if (run_dir / f).exists():
                 m = json.loads((run_dir / f).read_text())
                 break

@@ -23,6 +23,7 @@ from pathlib import Path
 import MDAnalysis as mda
 import numpy as np
 
+from .. import rundir
 from ..postproc.dumps import iter_frames
 from .scenes import VerifyScene, lattice, layer_over_wall, run_scene, steps_for
 
@@ -308,7 +309,7 @@ def poiseuille(level: int, runs_root: Path, kernel: str = "cubic", dt_factor: fl
     name = "poiseuille" if viscosity == "morris" else f"poiseuille_{viscosity}"
     run_dir, info = run_scene(s, runs_root)
     errs = []
-    for fr in iter_frames(run_dir / "dump.lammpstrj", dt_s=s.dt):
+    for fr in iter_frames(run_dir / rundir.FILES["dump"], dt_s=s.dt):
         t = fr.time_s
         target = [T for T in POIS_TIMES + (POIS_STEADY_T,) if abs(t - T) < 0.5 * POIS_DUMP_S]
         if not target:
@@ -385,7 +386,7 @@ def elliptical_drop(level: int, runs_root: Path, kernel: str = "cubic", dt_facto
     """Semi-major axis from the second moment: a uniform ellipse has <y^2> = b^2 / 4."""
     s = _ellipse_scene(level, kernel, dt_factor, style)
     run_dir, info = run_scene(s, runs_root)
-    frames = list(iter_frames(run_dir / "dump.lammpstrj", dt_s=s.dt))
+    frames = list(iter_frames(run_dir / rundir.FILES["dump"], dt_s=s.dt))
     a_ex, b_ex = ellipse_exact()
     if info["status"] != "ok" or abs(frames[-1].time_s - ELL_T) > 0.5 * s.dt:
         return [_with_facts(_result("elliptical_drop", level, None, ELL_TOL, info["wall_time_s"],
@@ -543,7 +544,7 @@ def hydrostatic(level: int, runs_root: Path) -> list[Result]:
         body_force=(HYD_G, (0.0, -1.0, 0.0)), sph=_sph("cubic", delta=0.1),
     )
     run_dir, info = run_scene(s, runs_root)
-    frames = list(iter_frames(run_dir / "dump.lammpstrj", dt_s=s.dt))
+    frames = list(iter_frames(run_dir / rundir.FILES["dump"], dt_s=s.dt))
     if info["status"] != "ok" or not frames or abs(frames[-1].time_s - HYD_T) > 0.5 * s.dt:
         return [_result("hydrostatic", level, None, HYD_TOL, info["wall_time_s"], f"run {info['status']}", dx)]
     fr = frames[-1]

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import config, geometry, physics, plugin, render, runner
+from .. import config, geometry, physics, plugin, render, rundir, runner
 
 
 @dataclass
@@ -81,26 +81,26 @@ def derived_for(s: VerifyScene) -> dict:
 
 def run_scene(s: VerifyScene, runs_root: Path, np_: int = 1) -> tuple[Path, dict]:
     """Write and run one verification scene; returns (run folder, run info)."""
-    run_dir = runner.new_run_dir(runs_root, s.name)
+    run_dir = rundir.new_run_dir(runs_root, s.name)
     case = base_case(s.name, s.dimension, s.spacing, s.rho0, s.sph)
     case["limits"].update(s.limits)
     d = derived_for(s)
     masses = {t: d["particle_mass_kg"] for t in s.types_of.values()}
     scene = geometry.Scene(s.positions, s.types, s.velocities, np.zeros((2, 2)), np.zeros(3), s.box, {},
                            esph=s.esph, cv=s.cv)
-    geometry.write_data(scene, run_dir / runner.FILES["data"], s.rho0, masses, len(s.types_of))
+    geometry.write_data(scene, run_dir / rundir.FILES["data"], s.rho0, masses, len(s.types_of))
     info = {"droplet_particles": int(np.count_nonzero(s.types != s.types_of.get("substrate", -1))),
             "liquid_particles": int(np.count_nonzero(s.types == s.types_of["liquid"])),
             "oxide_particles": 0,
             "substrate_particles": int(np.count_nonzero(s.types == s.types_of.get("substrate", -1)))}
     lib = plugin.build() if case["sph"]["style"] == "wcsph" else None
-    ctx = render.context(case, d, info, s.types_of, runner.FILES, f"sphsplat.verify ({s.name})", lib,
+    ctx = render.context(case, d, info, s.types_of, rundir.FILES, f"sphsplat.verify ({s.name})", lib,
                          boundary=s.boundary, body_force=s.body_force, thermal=s.thermal)
     deck = render.render_deck(ctx)
     if s.extra_deck:
         deck = deck.replace("\nrun ", "\n" + s.extra_deck.rstrip() + "\n\nrun ", 1)
-    (run_dir / runner.FILES["deck"]).write_text(deck)
-    (run_dir / "case.json").write_text(json.dumps({**case, "derived": d, "scene": info, "types": s.types_of,
+    (run_dir / rundir.FILES["deck"]).write_text(deck)
+    (run_dir / rundir.FILES["case"]).write_text(json.dumps({**case, "derived": d, "scene": info, "types": s.types_of,
                                                    "dt_s": s.dt}, indent=2))
     return run_dir, runner.run_lammps(run_dir, np_)
 
