@@ -20,11 +20,14 @@ def sets(items):
 
 
 def run_cli(tmp_path, case_path, extra, np_=1):
-    return cli.main(["run", str(case_path("case1")), "--np", str(np_), "--runs-dir", str(tmp_path)] + sets(extra))
+    # runs with --set go to a name of their own unless --name is given
+    return cli.main(["run", str(case_path("case1")), "--np", str(np_), "--runs-dir", str(tmp_path), "--name", "case1"]
+                    + sets(extra))
 
 
-def latest(tmp_path, name="case1"):
-    d = tmp_path / name / "latest"
+def latest(tmp_path, name="case1", link="latest"):
+    """The newest successful run (latest) or the newest attempt (last) and its metrics."""
+    d = tmp_path / name / link
     return d, json.loads((d / "metrics.json").read_text())
 
 
@@ -49,7 +52,8 @@ def test_case1_coarse_is_stable_and_conserves_mass(tmp_path, case_path):
 def test_forced_large_dt_is_caught_and_output_kept(tmp_path, case_path):
     rc = run_cli(tmp_path, case_path, COARSE + ["time.dt_s=4.0e-5", "time.force_dt=true"])
     assert rc == cli.EXIT_RUN
-    d, m = latest(tmp_path)
+    assert not (tmp_path / "case1" / "latest").exists()  # latest: successful runs only
+    d, m = latest(tmp_path, link="last")
     assert m["status"].startswith("failed: ") and m["status"] != "failed: lammps error"
     assert "step" in m["diagnosis"]
     # fix sph/watchdog names the atom and where it was (docs/styles/fix_sph_watchdog.md)
@@ -79,7 +83,7 @@ def test_stock_baseline_runs(tmp_path, case_path):
 
 
 def test_case3_coarse_solidifies_without_losing_particles(tmp_path, case_path):
-    rc = cli.main(["run", str(case_path("case3")), "--np", "1", "--runs-dir", str(tmp_path)]
+    rc = cli.main(["run", str(case_path("case3")), "--np", "1", "--runs-dir", str(tmp_path), "--name", "case3"]
                   + sets(["resolution.spacing_m=1.0e-4", "time.end_s=0.012", "time.output_every_s=1.0e-3"]))
     assert rc == 0
     d, m = latest(tmp_path, "case3")
@@ -94,7 +98,8 @@ def test_case3_coarse_solidifies_without_losing_particles(tmp_path, case_path):
 def test_droplet_inserted_during_the_run(tmp_path, case_path):
     extra = ["resolution.spacing_m=1.0e-4", "time.end_s=0.012", "time.output_every_s=1.0e-3",
              "more_droplets=[{center_x_m: 2.0e-3, release_s: 0.005, bottom_height_m: 8.0e-4}]"]
-    rc = cli.main(["run", str(case_path("case4")), "--np", "2", "--runs-dir", str(tmp_path)] + sets(extra))
+    rc = cli.main(["run", str(case_path("case4")), "--np", "2", "--runs-dir", str(tmp_path), "--name", "case4"]
+                  + sets(extra))
     assert rc == 0
     d, m = latest(tmp_path, "case4")
     case = json.loads((d / "case.json").read_text())
@@ -121,7 +126,8 @@ SMALL_3D = ["droplet.radius_m=5.0e-4", "domain.half_width_m=1.5e-3", "domain.hei
 def test_3d_smoke_run_is_stable_and_the_same_on_two_ranks(tmp_path, case_path):
     out = {}
     for np_ in (1, 2):
-        rc = cli.main(["run", str(case_path("case5")), "--np", str(np_), "--runs-dir", str(tmp_path / f"np{np_}")]
+        rc = cli.main(["run", str(case_path("case5")), "--np", str(np_), "--runs-dir", str(tmp_path / f"np{np_}"),
+                       "--name", "case5"]
                       + sets(SMALL_3D))
         assert rc == 0
         d, m = latest(tmp_path / f"np{np_}", "case5")

@@ -124,14 +124,22 @@ def check_run_folder(run_dir: Path) -> None:
 
 
 def _analyze(args) -> int:
-    from .postproc.analyze import analyze_run, fresh_output_dir
+    """Analyse into a staging folder; on success it becomes the run's first record (no
+    metrics.json yet) or a fresh analysis-<timestamp> folder beside it; on failure it is removed,
+    so a failed analysis leaves nothing.  A read-only run folder is analysed into
+    RUNS/analyses/<timestamp>."""
+    import shutil
+    import tempfile
+    from datetime import datetime
+
+    from .postproc.analyze import analyze_run
 
     run_dir = Path(args.run_dir)
     check_run_folder(run_dir)
-    if args.out is not None:
-        rundir.check_runs_root(Path(args.out))
-    else:
-        rundir.check_runs_root(Path(args.runs_dir))
+    root = Path(args.out if args.out is not None else args.runs_dir)
+    writable = args.out is None and os.access(run_dir, os.W_OK | os.X_OK)
+    if not writable:
+        rundir.check_runs_root(root)
     info: dict = {}
     info_file = run_dir / rundir.FILES["run_info"]
     try:
@@ -140,16 +148,40 @@ def _analyze(args) -> int:
     except (OSError, ValueError):
         print(f"sphsplat: note: {info_file} is unreadable; the run's state comes from its status file",
               file=sys.stderr)
+    first = writable and not (run_dir / rundir.FILES["metrics"]).exists()
     try:
-        if args.out is not None:
-            out = rundir.new_run_dir(Path(args.out), "analyses")
-        else:
-            out = fresh_output_dir(run_dir, Path(args.runs_dir))
-        m = analyze_run(run_dir, info, out_dir=out)
-    except (ValueError, OSError, IndexError, KeyError, TypeError, MemoryError, EOFError, RuntimeError) as exc:
+        staging = (Path(tempfile.mkdtemp(prefix=".analysis-", dir=run_dir)) if writable
+                   else rundir.new_run_dir(root, "analyses"))
+    except OSError as exc:
+        raise rundir.RunDirError(f"cannot write an analysis of {run_dir}: {exc.strerror or exc}") from None
+    staging.chmod(0o755)
+    try:
+        m = analyze_run(run_dir, info, out_dir=staging)
+    except (ValueError, OSError, IndexError, KeyError, TypeError, MemoryError, EOFError, RuntimeError,
+            OverflowError, ZeroDivisionError) as exc:
+        shutil.rmtree(staging, ignore_errors=True)
         what = str(exc) or type(exc).__name__
         print(f"sphsplat: analysis of {run_dir} failed: {config.clip(what, 300)}", file=sys.stderr)
         return EXIT_RUN
+    except BaseException:
+        shutil.rmtree(staging, ignore_errors=True)
+        raise
+    out = staging
+    if writable:
+        names = [q.name for q in staging.iterdir()]
+        if first and not any((run_dir / n).exists() for n in names):
+            for n in names:
+                os.replace(staging / n, run_dir / n)
+            staging.rmdir()
+            out = run_dir
+        else:
+            stamp = datetime.now().strftime("%Y%m%d-%H%M%S")
+            for k in range(1000):
+                cand = run_dir / f"{rundir.ANALYSIS_PREFIX}{stamp}{'' if k == 0 else f'-{k}'}"
+                if not cand.exists():
+                    os.rename(staging, cand)
+                    out = cand
+                    break
     print(_summary(out, m))
     if m.get("status") != rundir.OK:
         print(f"sphsplat: the run did not end ok ({m.get('status')})", file=sys.stderr)

@@ -327,7 +327,7 @@ MAX_DOMAIN_OVER_RADIUS = 1000.0
 
 #: Default bounds on the size of a run (the command line's --max-* options raise them).
 #: particles: droplet and substrate; output: the dump and the analysis's VTU copy.
-SIZE_LIMITS = {"particles": 5.0e6, "steps": 1.0e8, "frames": 2.0e4, "output_bytes": 2.0e10}
+SIZE_LIMITS = {"particles": 5.0e6, "steps": 1.0e8, "frames": 2.0e4, "output_bytes": 5.0e10}
 #: bytes per particle per dumped frame (id type x y z vx vy vz rho: 9 numbers as text, plus the
 #: VTU copy of the analysis)
 BYTES_PER_PARTICLE_FRAME = 200
@@ -711,7 +711,10 @@ def set_override(raw: dict, assignment: str) -> None:
                         "before '='")
     if len(text) > 10000:
         raise CaseError(f"override {show(assignment)}: the value is longer than 10000 characters")
-    value = _parse_yaml(text, f"override {show(assignment)}: the value")
+    try:
+        value = _parse_yaml(text, f"override {show(assignment)}: the value")
+    except CaseError as exc:
+        raise CaseError(f"field '{key.strip()}' (--set): {exc}") from None
     node = raw
     for p in parts[:-1]:
         node = node.setdefault(p, {})
@@ -800,7 +803,7 @@ def check_size(case: dict, derived: dict, limits: dict | None = None) -> dict:
                           "wall.particle_spacing_over_spacing or the domain"),
             "steps": ("time steps", "time.end_s or time.dt_s"),
             "frames": ("dumped frames", "time.output_every_s"),
-            "output_bytes": ("bytes of output (dump and VTU)", "time.output_every_s or the resolution")}
+            "output_bytes": ("of output (dump and VTU)", "time.output_every_s or the resolution")}
     for key in ("particles", "steps", "frames", "output_bytes"):
         if est[key] > lim[key]:
             label, fields = what[key]

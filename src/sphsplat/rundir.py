@@ -101,7 +101,8 @@ def new_run_dir(root: Path, name: str) -> Path:
                 continue
             return cand
     except OSError as exc:
-        raise RunDirError(f"cannot create a run folder under {str(base)!r}: {exc.strerror or exc}") from None
+        raise RunDirError(f"option --runs-dir = {str(root)!r}: cannot create a run folder under {str(base)!r} "
+                          f"({exc.strerror or exc})") from None
     raise RunDirError(f"could not create a new run folder under {base}")
 
 

@@ -669,8 +669,6 @@ def analyze_run(
         if run_info.get("status") not in (None, state):
             notes.append(f"status {state!r} (the run folder's), not run_info's {run_info.get('status')!r}")
         metrics["status"] = state
-        if out_dir != run_dir:
-            metrics["analysis_of"] = str(run_dir)
         metrics = _json_safe(metrics)
         (out_dir / METRICS_FILE).write_text(json.dumps(metrics, indent=2) + "\n", encoding="utf-8")
     return comm.bcast(metrics)
