@@ -359,18 +359,19 @@ class Progress:
         self.width = 0
 
     def update(self, force: bool = False, state: str = "running") -> None:
+        """Read what the log gained (every call: the rate starts at the first row seen) and print
+        the line when it is due (or ``force``)."""
         now = time.monotonic()
+        row = self.tail.poll()
+        if row is not None and self.mark is None:
+            self.mark = (now, row["Step"], row.get("Time", 0.0))
         if not force and now < self.next:
             return
         self.next = now + self.every
-        row = self.tail.poll()
         rs = rt = None
-        if row is not None:
-            if self.mark is None:
-                self.mark = (now, row["Step"], row.get("Time", 0.0))
-            elif now > self.mark[0]:
-                dt = now - self.mark[0]
-                rs, rt = (row["Step"] - self.mark[1]) / dt, (row.get("Time", 0.0) - self.mark[2]) / dt
+        if row is not None and now > self.mark[0] and row["Step"] > self.mark[1]:
+            dt = now - self.mark[0]
+            rs, rt = (row["Step"] - self.mark[1]) / dt, (row.get("Time", 0.0) - self.mark[2]) / dt
         self.write(progress_line(row, self.end_s, rs, rt, self.rho0, state))
 
     def write(self, line: str) -> None:
