@@ -73,10 +73,35 @@ def _load(args) -> tuple[dict, dict]:
             raise config.CaseError(f"option {config.SIZE_OPTIONS[key]} = {value!r}: expected a positive number")
     est = config.check_size(case, derived, limits)
     case["size_estimate"] = {k: float(f"{v:.3g}") for k, v in est.items()}
+    _check_room(Path(args.runs_dir), est)
     for note in case.get("defaults_taken") or []:
         print(f"sphsplat: note: the case has no '{note.split(':')[0]}' section; took the default ({note})",
               file=sys.stderr)
     return case, derived
+
+
+def _check_room(runs_root: Path, est: dict) -> None:
+    """The machine can hold the run's output: the dump under this shell's file-size limit
+    (refused: LAMMPS would die of SIGXFSZ), the output on the disk (a warning: others use it too)."""
+    import resource
+    import shutil
+
+    dump = est["output_bytes"] / 2  # the estimate counts the dump and the analysis's VTU copy
+    soft, _ = resource.getrlimit(resource.RLIMIT_FSIZE)
+    if soft != resource.RLIM_INFINITY and dump > soft:
+        raise config.CaseError(f"run size: the dump would reach about {dump / 1e6:.3g} MB, beyond this shell's "
+                               f"file-size limit ({soft / 1e6:.3g} MB, ulimit -f); expected a higher limit or fewer "
+                               "frames (time.output_every_s)")
+    where = runs_root.absolute()
+    while not where.exists() and where != where.parent:
+        where = where.parent
+    try:
+        free = shutil.disk_usage(where).free
+    except OSError:
+        return
+    if est["output_bytes"] > free:
+        print(f"sphsplat: note: the run may write about {est['output_bytes'] / 1e9:.3g} GB; {where} has "
+              f"{free / 1e9:.3g} GB free", file=sys.stderr)
 
 
 def _summary(run_dir: Path, m: dict) -> str:
