@@ -31,7 +31,8 @@ ENUMS = {
     "substrate.profile": config.PROFILES,
 }
 BOOLS = ["droplet.oxide_layer", "droplet.collision", "time.adapt_dt", "time.force_dt", "thermal.stop_when_solid"]
-NUMERIC = [f for f in config.PLAUSIBLE if not f.startswith(("more_droplets.", "substrate.")) and f != "time.snapshot_ms"]
+NUMERIC = [f for f in config.PLAUSIBLE
+           if not f.startswith(("more_droplets.", "substrate.")) and f != "time.snapshot_ms"]
 #: fields that also take null or 'auto' (never generated here)
 SPECIAL = {"sph.sound_speed_m_s": "auto", "time.dt_s": "auto", "wall.D_m2_s2": "auto"}
 

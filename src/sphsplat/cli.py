@@ -140,8 +140,9 @@ def check_run_folder(run_dir: Path) -> None:
         if not (run_dir / rundir.FILES["case"]).is_file():
             runs = sorted(p.name for p in run_dir.iterdir() if (p / rundir.FILES["case"]).is_file())[:3]
             if runs or (run_dir / rundir.LAST).is_symlink() or (run_dir / rundir.LATEST).is_symlink():
+                example = rundir.LATEST if (run_dir / rundir.LATEST).exists() else (runs or [rundir.LAST])[-1]
                 raise config.CaseError(f"run folder {shown} is a case's folder of runs: expected one of its runs, "
-                                       f"e.g. {run_dir / (rundir.LATEST if (run_dir / rundir.LATEST).exists() else (runs or [rundir.LAST])[-1])}")
+                                       f"e.g. {run_dir / example}")
             raise config.CaseError(f"run folder {shown} has no {rundir.FILES['case']}: expected a run folder made by "
                                    "sphsplat run or render")
     except OSError as exc:

@@ -15,7 +15,6 @@ from typing import Any
 
 import yaml
 
-
 #: a message is one line of at most this many characters (a hostile value cannot flood the screen)
 MESSAGE_LIMIT = 400
 
@@ -56,7 +55,7 @@ TEXT_MAX = 500
 
 def check_name(name: Any, where: str = "name") -> str:
     """A case or run name: letters, digits, '.', '_', '-' (not first), at most NAME_MAX characters."""
-    label = f"option --name" if where == "--name" else f"field '{where}'"
+    label = "option --name" if where == "--name" else f"field '{where}'"
     if not isinstance(name, str) or not NAME_RE.match(name) or len(name) > NAME_MAX:
         raise CaseError(f"{label} = {show(name)}: expected a name of 1 to {NAME_MAX} letters, digits, '.', '_' "
                         "or '-', starting with a letter or digit (it names a folder under the runs folder)")
@@ -103,7 +102,8 @@ class _Loader(yaml.SafeLoader):
             try:
                 hash(key)
             except TypeError:
-                raise CaseError(f"YAML key at line {key_node.start_mark.line + 1}: expected a plain field name") from None
+                raise CaseError(f"YAML key at line {key_node.start_mark.line + 1}: expected a plain field "
+                                "name") from None
             if key in seen:
                 raise CaseError(f"duplicate field {show(key)} at line {key_node.start_mark.line + 1} (first at line "
                                 f"{seen[key] + 1}): expected each field once")

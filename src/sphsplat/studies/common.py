@@ -7,7 +7,7 @@ import json
 import os
 from pathlib import Path
 
-from .. import config, physics, rundir, runner
+from .. import config, physics, rundir
 from ..resources import shipped_case
 from ..workflow import run_case
 
