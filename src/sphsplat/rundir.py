@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import os
 import socket
+import tempfile
 import time
 from datetime import datetime
 from pathlib import Path
@@ -46,27 +47,38 @@ class RunDirError(ValueError):
     """A runs folder or a run folder cannot be used; the message says which and why."""
 
 
+def _probe(folder: Path) -> bool:
+    """Whether a folder can be made in ``folder`` (tried, and removed at once: the permission bits
+    do not tell for every user or file system)."""
+    try:
+        os.rmdir(tempfile.mkdtemp(prefix=".sphsplat-probe-", dir=folder))
+    except OSError:
+        return False
+    return True
+
+
 def check_runs_root(root: Path) -> None:
-    """Refuse a runs folder that cannot hold run folders, without creating anything."""
+    """Refuse a runs folder that cannot hold run folders, leaving nothing behind."""
     root = Path(root)
+    shown = repr(str(root))
     if "\0" in str(root):
-        raise RunDirError(f"option --runs-dir = {str(root)!r}: expected a folder path without NUL bytes")
+        raise RunDirError(f"option --runs-dir = {shown}: expected a folder path without NUL bytes")
     try:
         if root.exists() or root.is_symlink():
             if not root.is_dir():
-                raise RunDirError(f"option --runs-dir = {str(root)!r}: exists and is not a folder; "
+                raise RunDirError(f"option --runs-dir = {shown}: exists and is not a folder; "
                                   "expected a folder (or a path that can be created)")
-            if not os.access(root, os.W_OK | os.X_OK):
-                raise RunDirError(f"option --runs-dir = {str(root)!r}: the folder is not writable")
+            if not _probe(root):
+                raise RunDirError(f"option --runs-dir = {shown}: the folder is not writable")
             return
         parent = root.absolute().parent
-        while not parent.exists():
+        while not parent.exists() and parent != parent.parent:
             parent = parent.parent
-        if not parent.is_dir() or not os.access(parent, os.W_OK | os.X_OK):
-            raise RunDirError(f"option --runs-dir = {str(root)!r}: cannot be created ({parent} is not a "
+        if not parent.is_dir() or not _probe(parent):
+            raise RunDirError(f"option --runs-dir = {shown}: cannot be created ({parent} is not a "
                               "writable folder)")
     except OSError as exc:
-        raise RunDirError(f"option --runs-dir = {str(root)!r}: cannot be used ({exc.strerror or exc})") from None
+        raise RunDirError(f"option --runs-dir = {shown}: cannot be used ({exc.strerror or exc})") from None
 
 
 def _inside(path: Path, root: Path) -> bool:
