@@ -269,6 +269,10 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("sphsplat: interrupted (Ctrl-C)", file=sys.stderr)
         return EXIT_SIGNAL_BASE + signal.SIGINT
+    except OSError as exc:  # the machine, not the input: a full disk, a file-size limit, a lost folder
+        where = f" ({exc.filename})" if getattr(exc, "filename", None) else ""
+        print(f"sphsplat: error: {config.clip(exc.strerror or str(exc), 300)}{where}", file=sys.stderr)
+        return EXIT_RUN
     print(_summary(run_dir, m))
     if m.get("status") == rundir.INTERRUPTED:
         sig = getattr(signal, str(m.get("signal")), signal.SIGINT)
