@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial import cKDTree
 
-from .. import geometry, physics, plugin, render, runner
+from .. import geometry, physics, plugin, render, rundir, runner
 from ..postproc.dumps import iter_frames
 from .problems import Result, _measured, _sph
 from .scenes import base_case, lattice
@@ -80,11 +80,11 @@ def _write_data(path: Path, pos: np.ndarray, types: np.ndarray, rho: np.ndarray,
 
 def _run(name: str, case: dict, wall: dict, pos, types, rho, box, boundary: str, body_force, dx, h, c, nu,
          dt, steps, dump_every, runs_root: Path) -> tuple[Path, dict]:
-    run_dir = runner.new_run_dir(runs_root, name)
+    run_dir = rundir.new_run_dir(runs_root, name)
     rho0 = case["fluid"]["density_kg_m3"]
     types_of = {"liquid": 1, "substrate": 2}
     masses = {1: rho0 * dx ** 2, 2: rho0 * wall["particle_spacing_m"] ** 2}  # the cases' substrate mass
-    _write_data(run_dir / runner.FILES["data"], pos, types, rho, box, masses)
+    _write_data(run_dir / rundir.FILES["data"], pos, types, rho, box, masses)
     d = {"steps": steps, "dt_s": dt, "dump_every_steps": dump_every, "dt_limits_s": {"given": dt},
          "dt_binding": "given", "dt_source": "verification scene", "smoothing_length_m": h,
          "kernel_support_m": 2.0 * h, "sound_speed_m_s": c, "kinematic_viscosity_m2_s": nu,
@@ -93,10 +93,10 @@ def _run(name: str, case: dict, wall: dict, pos, types, rho, box, boundary: str,
     n_liquid = int(np.count_nonzero(types == 1))
     info = {"droplet_particles": n_liquid, "liquid_particles": n_liquid,
             "oxide_particles": 0, "substrate_particles": int(np.count_nonzero(types == 2))}
-    ctx = render.context(case, d, info, types_of, runner.FILES, f"sphsplat.verify ({name})", plugin.build(),
+    ctx = render.context(case, d, info, types_of, rundir.FILES, f"sphsplat.verify ({name})", plugin.build(),
                          boundary=boundary, body_force=body_force)
-    (run_dir / runner.FILES["deck"]).write_text(render.render_deck(ctx))
-    (run_dir / "case.json").write_text(json.dumps({**case, "derived": d, "scene": info, "types": types_of,
+    (run_dir / rundir.FILES["deck"]).write_text(render.render_deck(ctx))
+    (run_dir / rundir.FILES["case"]).write_text(json.dumps({**case, "derived": d, "scene": info, "types": types_of,
                                                    "dt_s": dt}, indent=2))
     return run_dir, runner.run_lammps(run_dir, 1)
 
@@ -151,7 +151,7 @@ def film(level: int, runs_root: Path) -> list[Result]:
     g = math.hypot(F, FILM_G)
     run_dir, info = _run(case["name"], case, wall, pos, types, rho, box, "p f p", (g, (F / g, -FILM_G / g, 0.0)),
                          dx, h, c, FILM_NU, dt, steps, per, runs_root)
-    frames = list(iter_frames(run_dir / "dump.lammpstrj", dt_s=dt))
+    frames = list(iter_frames(run_dir / rundir.FILES["dump"], dt_s=dt))
     if info["status"] != "ok" or not frames:
         return [_measured(n, level, None, info["wall_time_s"], f"run {info['status']}", dx)
                 for n in ("wall_film_plane", "wall_film_passed")]
@@ -226,7 +226,7 @@ def tank(level: int, runs_root: Path) -> list[Result]:
     case, wall, pos, types, rho, box, dx, h, c, dt, steps, per, y_s = tank_scene(level)
     run_dir, info = _run(case["name"], case, wall, pos, types, rho, box, "f f p", (TANK_G, (0.0, -1.0, 0.0)),
                          dx, h, c, TANK_NU, dt, steps, per, runs_root)
-    frames = list(iter_frames(run_dir / "dump.lammpstrj", dt_s=dt))
+    frames = list(iter_frames(run_dir / rundir.FILES["dump"], dt_s=dt))
     names = ("wall_tank_pressure", "wall_tank_rest", "wall_tank_wall_speed", "wall_tank_passed")
     if info["status"] != "ok" or not frames:
         return [_measured(n, level, None, info["wall_time_s"], f"run {info['status']}", dx) for n in names]
