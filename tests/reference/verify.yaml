@@ -156,6 +156,60 @@ tolerances:
       No liquid particle may pass a wall: any one, a count of 1 or more, fails; 0.5 sits
       between the only passing count, 0, and the first failing one.
 
+  # surface tension and wetting (src/sphsplat/verify/capillary.py, docs/surface-tension.md)
+  laplace_2d:
+    tolerance: 0.02
+    judged_at: 40
+    measure: >
+      |p - sigma/R| / (sigma/R), p = c^2 (rho - rho0) averaged over the particles within R/2
+      of the centroid and over the last quarter of the run, R = sqrt(sum V_i / pi)
+    source: >
+      Exact answer: Young-Laplace for a cylinder, p_inside - p_outside = sigma / R (one
+      principal curvature). Tolerance: 2% at 40 particles across the diameter, the bound
+      asked of the surface-tension model. make test runs 20 across against 2% x 40/20, the
+      bound carried to half the resolution at first order (observed order 0.9).
+  laplace_3d:
+    tolerance: 0.05
+    judged_at: 20
+    measure: >
+      |p - 2 sigma/R| / (2 sigma/R), as laplace_2d for a sphere, R = (3 sum V_i / (4 pi))^(1/3),
+      20 particles across the diameter (simple cubic lattice at the start)
+    source: >
+      Exact answer: Young-Laplace for a sphere, p_inside - p_outside = 2 sigma / R.
+      Tolerance: 5% at 20 particles across, the bound asked of the model in 3D.
+  square_drop_2d:
+    tolerance: 1.0
+    judged_at: null
+    measure: >
+      spread of the outer radius over 36 angular bins, (r_max - r_min) / dx, of a square drop
+      of the circle's area after 10 visco-capillary times mu R / sigma
+    source: >
+      Exact answer: a circle. Tolerance: one particle spacing, the resolution of an outline
+      drawn with particles (the square starts at 3.7 dx at 20 across, 7.3 dx at 40).
+  oscillating_drop_2d:
+    tolerance: 0.03
+    judged_at: 40
+    measure: >
+      |omega - omega_v| / omega_v, omega fitted to <x^2> - <y^2> over two periods,
+      omega_v = sqrt(omega0^2 - gamma^2) the viscous frequency with gamma = 2 n (n-1) nu / R^2
+    source: >
+      Exact answer: Rayleigh's capillary oscillation of a cylinder, omega0^2 = (n^3 - n) sigma
+      / (rho R^3) (Lamb 1932, Hydrodynamics, s. 275), mode n = 2, with the weak-damping rate
+      2 n (n-1) nu / R^2 of the potential-flow dissipation. Tolerance: 3% at 40 across.
+      make test runs 20 across against 3% x 40/20 (first order; the observed order is 2.2).
+  sessile_60deg_2d: &sessile
+    tolerance: 5.0
+    judged_at: 40
+    measure: >
+      |theta - theta_wall| in degrees, theta = 2 atan(H / a) from the cap height H and base
+      half-width a of the liquid on the no-slip substrate after 20 visco-capillary times
+    source: >
+      Exact answer: a drop at rest without gravity is a circular segment meeting the wall at
+      the static contact angle; for a segment tan(theta/2) = H / a. Tolerance: 5 degrees at
+      40 particles across, the bound asked of the wetting model.
+  sessile_90deg_2d: *sessile
+  sessile_120deg_2d: *sessile
+
 information:
   kernel_lattice_moments:
     target: 1.0e-3

@@ -73,7 +73,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import config, physics, runner
+from .. import config, physics, rundir, runner
 from ..render import sph_pair
 from ..resources import shipped_case
 from ..workflow import EXIT_INPUT, EXIT_RUN, plugin_library
@@ -180,7 +180,7 @@ def parse_log(text: str) -> dict:
 # one repetition: a wrapper process per run, so RUSAGE_CHILDREN is this run's LAMMPS alone
 # ---------------------------------------------------------------------------------------------
 
-def binary_command(np_: int, deck: str = runner.FILES["deck"]) -> tuple[list[str], dict]:
+def binary_command(np_: int, deck: str = rundir.FILES["deck"]) -> tuple[list[str], dict]:
     """``runner.lammps_command`` with the venv's Python launcher replaced by the LAMMPS binary it
     starts, and the environment the launcher gives that binary (LD_LIBRARY_PATH with the wheel's
     MPI, LAMMPS_PLUGIN_PATH), which importing the launcher module sets up."""
@@ -219,11 +219,11 @@ def flow_facts(run_dir: Path, rho0: float | None = None) -> dict:
     from ..postproc.analyze import log_metrics
     from ..postproc.logs import read_thermo
 
-    log = run_dir / runner.FILES["log"]
+    log = run_dir / rundir.FILES["log"]
     if not log.exists():
         return {"max_density_variation": None, "lost_particles": None}
     if rho0 is None:
-        rho0 = json.loads((run_dir / "case.json").read_text())["rho0_kg_m3"]
+        rho0 = json.loads((run_dir / rundir.FILES["case"]).read_text())["rho0_kg_m3"]
     m = log_metrics(read_thermo(log), rho0)
     return {"max_density_variation": m["max_density_variation"], "lost_particles": m["lost_particles"]}
 
@@ -264,9 +264,9 @@ def run_repetition(run_dir: Path, np_: int, steps: int, rheo_run: dict | None = 
     """Run one prepared folder through the wrapper; its timing, memory, how it ended and the spread
     radius it reached.  ``rheo_run``: what :func:`.rheo.write_rheo_run` wrote (run rheo.lmp)."""
     run_dir = run_dir.resolve()
-    cmd, env = binary_command(np_, rheo.DECK if rheo_run else runner.FILES["deck"])
+    cmd, env = binary_command(np_, rheo.DECK if rheo_run else rundir.FILES["deck"])
     t0 = time.perf_counter()
-    proc = subprocess.run([sys.executable, "-S", "-c", WRAPPER, str(run_dir), str(run_dir / runner.FILES["screen"]),
+    proc = subprocess.run([sys.executable, "-S", "-c", WRAPPER, str(run_dir), str(run_dir / rundir.FILES["screen"]),
                            *cmd], env=env, capture_output=True, text=True)
     wall = time.perf_counter() - t0
     try:
@@ -274,7 +274,7 @@ def run_repetition(run_dir: Path, np_: int, steps: int, rheo_run: dict | None = 
     except (IndexError, json.JSONDecodeError):
         child = {"returncode": proc.returncode, "maxrss_kb": None, "floor_kb": None}
         print(f"bench: the wrapper in {run_dir} failed:\n{proc.stderr}", file=sys.stderr)
-    log = run_dir / runner.FILES["log"]
+    log = run_dir / rundir.FILES["log"]
     rep = {"wall_time_s": wall, "returncode": child["returncode"], "command": " ".join(cmd),
            "peak_rss_mb": _mb(child["maxrss_kb"]), "rss_floor_mb": _mb(child["floor_kb"]),
            **runner.read_ending(run_dir, child["returncode"]),
@@ -705,7 +705,7 @@ def main(argv: list[str] | None = None) -> int:
         j.prepare(out / "2d", args.reps)
     for j in jobs3d:
         j.prepare(out / "3d", args.reps_rheo_3d if j.rheo else args.reps)
-    shas = {_sha256(d / runner.FILES["data"]) for j in jobs2d for d in j.folders}
+    shas = {_sha256(d / rundir.FILES["data"]) for j in jobs2d for d in j.folders}
     if len(shas) != 1:
         raise RuntimeError(f"the variants' particles differ ({len(shas)} distinct particles.data files)")
 
@@ -740,8 +740,8 @@ def main(argv: list[str] | None = None) -> int:
             for e in acc_entries:
                 e["error"] = None
 
-    first_log = next((d / runner.FILES["log"] for j in jobs2d for d in j.folders
-                      if (d / runner.FILES["log"]).exists()), None)
+    first_log = next((d / rundir.FILES["log"] for j in jobs2d for d in j.folders
+                      if (d / rundir.FILES["log"]).exists()), None)
     case0, d0 = cases[DT_FROM]
     bench = {
         "created": datetime.now().isoformat(timespec="seconds"),

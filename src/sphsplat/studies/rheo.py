@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import runner
+from .. import rundir
 
 WALL_ROWS = 3
 #: the wall spans this many droplet radii either side of the impact axis
@@ -65,7 +65,7 @@ def read_sph_data(path: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[
 def write_rheo_run(run_dir: Path, resolved: dict, steps: int, dt: float, plugin_style: dict) -> dict:
     """Write rheo.data and rheo.lmp into a folder runner.prepare filled (its particles.data and
     case.json); return what the deck holds (atoms, fluid atoms, wall atoms)."""
-    types, pos, vel, box = read_sph_data(run_dir / runner.FILES["data"])
+    types, pos, vel, box = read_sph_data(run_dir / rundir.FILES["data"])
     sub = resolved["types"]["substrate"]
     fluid = types != sub
     dim = resolved["dimension"]
@@ -128,7 +128,7 @@ def write_rheo_run(run_dir: Path, resolved: dict, steps: int, dt: float, plugin_
     cut_r, dt_r = cut / L, dt / T
     gvec = "0 -1 0" if dim == 2 else "0 0 -1"
     skin = resolved.get("neighbor_skin_m") or 0.5 * dx
-    deck = f"""# LAMMPS RHEO deck of the sphsplat scene in {runner.FILES['data']} (sphsplat.studies.rheo)
+    deck = f"""# LAMMPS RHEO deck of the sphsplat scene in {rundir.FILES['data']} (sphsplat.studies.rheo)
 # reduced units: length dx = {L!r} m, time dx/c = {T!r} s, mass rho0 dx^{dim} = {M!r} kg{"/m" if dim == 2 else ""}
 units           lj
 dimension       {dim}
