@@ -80,7 +80,7 @@ def test_forced_unstable_case4_deck_is_caught_by_the_watchdog(tmp_path, case_pat
     dt = physics.derive(config.load(case_path("case4"), OVER_SPLAT))["dt_s"]
     rc = run(tmp_path, case_path, OVER_SPLAT + [f"time.dt_s={4 * dt:.16e}", "time.force_dt=true"], "unstable")
     assert rc == cli.EXIT_RUN
-    d = tmp_path / "unstable" / "latest"
+    d = tmp_path / "unstable" / "last"  # latest: successful runs only
     m = json.loads((d / "metrics.json").read_text())
     w = m["watchdog"]
     assert m["status"] == f"failed: {w['quantity']}" and int(w["atom"]) > 0
