@@ -1,15 +1,18 @@
-"""sph/wcsph's fused loop (fastpath yes, the default) against its general loop (fastpath no).
+"""sph/wcsph/opt (the fused, vectorised loop) against sph/wcsph (the reference loops).
 
 The two evaluate the same equations in a different order of operations, so they agree to
 round-off.  The scene exercises everything the fused loop handles: two fluid types (liquid
 and oxide, one set of constants), boundary particles (Adami no-slip, going through the
 general pair code from inside the fused loop), heat conduction (on and off: without it, the fused
-loop runs the hand-vectorised two-lane loops), delta-SPH, the virial on
-thermo steps (the fused loop's ev_tally variant), 2D and 3D, each kernel (cubic, Lucy,
-Wendland C2), and neighbour-list rebuilds.  The fused loop runs either on its own Verlet
-sub-list (the default: pairs within the support + a fifth of the neighbour skin, rebuilt when a
-particle has moved half that) or, with subskin 0, on LAMMPS's list filtered every step; both
-are checked, and the sub-list must have been rebuilt between LAMMPS's builds.
+loop runs its vector-lane loops), delta-SPH, the virial on thermo steps (the fused loop's
+ev_tally variant), 2D and 3D, each kernel (cubic, Lucy, Wendland C2), and neighbour-list
+rebuilds.  The fused loop runs either on its own Verlet sub-list (the default: pairs within the
+support + a fifth of the neighbour skin, rebuilt when a particle has moved half that) or, with
+subskin 0, on LAMMPS's list filtered every step; both are checked, and the sub-list must have
+been rebuilt between LAMMPS's builds.  Every term is compared after 300 steps: the forces,
+drho and desph of the last step, the positions, velocities, densities and enthalpies they
+gave, and the pressure (the virial) of every thermo step.  The bounds are in
+tests/reference/opt_vs_reference.yaml with the round-off they were set from.
 """
 import re
 
@@ -19,11 +22,17 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 from sphsplat import plugin
 from sphsplat.postproc.logs import read_thermo
 
 pytestmark = pytest.mark.lammps
+
+#: the agreement bounds of the two styles, and the round-off they were set from
+TOL = yaml.safe_load((Path(__file__).parent / "reference" / "opt_vs_reference.yaml").read_text())["tolerance"]
+#: pair style of each style name the tests use
+STYLES = {"opt": "sph/wcsph/opt", "reference": "sph/wcsph"}
 
 DX, RHO, C, MU, CV, K = 1e-4, 1000.0, 5.0, 1e-3, 500.0, 20.0
 
@@ -79,22 +88,23 @@ def _wall_coeff(wall_mu) -> str:
 WALL_D, WALL_R0 = (0.5 * C) ** 2, 1.2 * DX
 
 
-def _pair_lines(dim, kernel, fastpath, extra, coeff, wall, wall_args=None) -> str:
-    """sph/wcsph alone; or with eq. 13 as LAMMPS mie/cut under hybrid/overlay (wall="mie"); or
-    with eq. 13 as sph/wcsph's own wall keyword (wall="fold")"""
-    settings = f"{kernel} delta 0.1 boundary 3 fastpath {fastpath} {extra}"
+def _pair_lines(dim, kernel, style, extra, coeff, wall, wall_args=None) -> str:
+    """the style alone; or with eq. 13 as LAMMPS mie/cut under hybrid/overlay (wall="mie"); or
+    with eq. 13 as the style's own wall keyword (wall="fold")"""
+    settings = f"{kernel} delta 0.1 boundary 3 {extra}"
+    ps = STYLES[style]
     if wall is None:
-        return f"pair_style sph/wcsph {settings}\npair_coeff * * {coeff}"
+        return f"pair_style {ps} {settings}\npair_coeff * * {coeff}"
     if wall == "fold":
-        return (f"pair_style sph/wcsph {settings}\npair_coeff * * {coeff}\n"
+        return (f"pair_style {ps} {settings}\npair_coeff * * {coeff}\n"
                 + "\n".join(f"pair_coeff {t} 3 {coeff} wall {wall_args or f'{WALL_D!r} {WALL_R0!r}'}" for t in (1, 2)))
     m = RHO * DX ** dim
     eps, sigma = m * WALL_D / 6.0, WALL_R0 * 3.0 ** (-1.0 / 8.0)    # as physics.mie_from_paper
-    return (f"pair_style hybrid/overlay sph/wcsph {settings} mie/cut {WALL_R0!r}\npair_coeff * * sph/wcsph {coeff}\n"
+    return (f"pair_style hybrid/overlay {ps} {settings} mie/cut {WALL_R0!r}\npair_coeff * * {ps} {coeff}\n"
             + "\n".join(f"pair_coeff {t} 3 mie/cut {eps!r} {sigma!r} 12 4 {WALL_R0!r}" for t in (1, 2)))
 
 
-def _write(tmp, dim, rows, box, fastpath, kernel="cubic", extra="", verlet=False, wall_mu=None, heat=True,
+def _write(tmp, dim, rows, box, style, kernel="cubic", extra="", verlet=False, wall_mu=None, heat=True,
            wall=None, wall_args=None):
     m = RHO * DX ** dim
     lines = ["fastpath scene", "", f"{len(rows)} atoms", "3 atom types", ""]
@@ -114,7 +124,7 @@ boundary p f p
 atom_modify map array sort 50 {h!r}
 read_data scene.data
 plugin load {plugin.build()}
-{_pair_lines(dim, kernel, fastpath, extra, coeff, wall, wall_args)}
+{_pair_lines(dim, kernel, style, extra, coeff, wall, wall_args)}
 {_wall_coeff(wall_mu)}
 neighbor {0.2 * DX!r} bin
 neigh_modify every 1 delay 0 check yes
@@ -124,10 +134,10 @@ timestep 2e-6
 thermo_style custom step press
 thermo_modify format float %.15g
 thermo 10
-compute r all property/atom rho esph
+compute r all property/atom rho esph drho desph
 run 300
 write_dump all custom out.txt id x y z vx vy vz modify sort id format float %.17g
-write_dump all custom out2.txt id c_r[1] c_r[2] modify sort id format float %.17g
+write_dump all custom out2.txt id c_r[1] c_r[2] fx fy fz c_r[3] c_r[4] modify sort id format float %.17g
 """)
     lmp = Path(sys.executable).parent / "lmp"
     subprocess.run([str(lmp), "-in", "in.scene", "-log", "log.scene", "-screen", "none"], cwd=tmp, check=True)
@@ -140,81 +150,93 @@ write_dump all custom out2.txt id c_r[1] c_r[2] modify sort id format float %.17
 def _builds(tmp):
     """(sub-list builds, LAMMPS neighbour-list builds) from the run's log"""
     log = (tmp / "log.scene").read_text()
-    sub = re.search(r"sph/wcsph: sub-list skin \S+ m, built (\d+) times", log)
+    sub = re.search(r"sph/wcsph/opt: sub-list skin \S+ m, built (\d+) times", log)
     neigh = re.search(r"Neighbor list builds = (\d+)", log)
     return (int(sub.group(1)) if sub else 0), int(neigh.group(1))
+
+
+def _agree(a, b, x0):
+    """the two runs (state, extra, pressure) of one scene agree to round-off on every term;
+    the particles moved, and every compared quantity is not trivially 0"""
+    (sa, ea, pa), (sb, eb, pb) = a, b
+    assert sa.shape == sb.shape and len(pa) == len(pb) == 31
+    assert np.max(np.abs(sa[:, 1:4] - x0)) > 0.05 * DX
+    scale = {  # what each bound is relative to
+        "position": DX, "velocity": 0.2, "density": RHO, "enthalpy": CV * 1000.0,
+        "force": np.max(np.abs(eb[:, 3:6])), "drho": np.max(np.abs(eb[:, 6])), "desph": np.max(np.abs(eb[:, 7])),
+    }
+    diff = {
+        "position": np.max(np.abs(sa[:, 1:4] - sb[:, 1:4])), "velocity": np.max(np.abs(sa[:, 4:7] - sb[:, 4:7])),
+        "density": np.max(np.abs(ea[:, 1] - eb[:, 1])), "enthalpy": np.max(np.abs(ea[:, 2] - eb[:, 2])),
+        "force": np.max(np.abs(ea[:, 3:6] - eb[:, 3:6])), "drho": np.max(np.abs(ea[:, 6] - eb[:, 6])),
+        "desph": np.max(np.abs(ea[:, 7] - eb[:, 7])),
+    }
+    for k, d in diff.items():
+        if k == "desph" and scale[k] == 0.0:  # no heat conduction: no desph in either style
+            assert d == 0.0
+            continue
+        assert scale[k] > 0.0, k
+        assert d <= TOL[k] * scale[k], (k, d / scale[k], TOL[k])
+    assert np.max(np.abs(pb)) > 0.0
+    assert np.allclose(pa, pb, rtol=TOL["pressure"], atol=TOL["pressure"] * np.max(np.abs(pb)))
+    return {k: d / scale[k] for k, d in diff.items() if scale[k] > 0.0}
 
 
 @pytest.mark.parametrize("heat", [True, False], ids=["heat", "noheat"])
 @pytest.mark.parametrize("sublist", ["default", "subskin 0"])
 @pytest.mark.parametrize("kernel", ["cubic", "lucy", "wendland"])
 @pytest.mark.parametrize("dim", [2, 3])
-def test_fused_loop_matches_general_loop(tmp_path, dim, kernel, sublist, heat):
-    """without heat conduction the fused loop runs the two-lane SSE2 loops (x86-64); with it,
-    the compiler-vectorised loop"""
+def test_opt_matches_reference(tmp_path, dim, kernel, sublist, heat):
+    """without heat conduction the fused loop runs its vector-lane loops; with it, the
+    compiler-vectorised (omp simd) loop"""
     rows, box = _scene(dim, np.random.default_rng(7))
     out = {}
-    for fp in ("yes", "no"):
-        d = tmp_path / fp
+    for style in STYLES:
+        d = tmp_path / style
         d.mkdir()
-        out[fp] = _write(d, dim, rows, box, fp, kernel, "" if sublist == "default" else sublist, heat=heat)
-    sub, neigh = _builds(tmp_path / "yes")
+        extra = "" if sublist == "default" or style == "reference" else sublist
+        out[style] = _write(d, dim, rows, box, style, kernel, extra, heat=heat)
+    sub, neigh = _builds(tmp_path / "opt")
     if sublist == "default":
         assert sub > 2 * neigh, (sub, neigh)    # measured: 69 against 13 (2D), 83-87 against 17 (3D)
     else:
         assert sub == 0
-    (sa, ea, pa), (sb, eb, pb) = out["yes"], out["no"]
-    assert sa.shape == sb.shape and len(pa) == len(pb) == 31
-    # the particles moved (the scene is not trivially at rest) ...
-    x0 = np.array([p for _, p, _, _ in rows])
-    assert np.max(np.abs(sa[:, 1:4] - x0)) > 0.05 * DX
-    # ... and both loops moved them the same way.  Round-off (1e-16 relative) grows over 300 steps;
-    # measured: 8e-15 spacings, 3e-15 m/s, 6e-13 kg/m^3, 1e-10 J/kg, 4e-14 of the pressure.  The
-    # bounds allow 1e3-1e5 times that, and a term dropped or mis-weighted moves them by O(1).
-    assert np.max(np.abs(sa[:, 1:4] - sb[:, 1:4])) < 1e-10 * DX
-    assert np.max(np.abs(sa[:, 4:7] - sb[:, 4:7])) < 1e-10 * 0.2
-    assert np.max(np.abs(ea[:, 1] - eb[:, 1])) < 1e-12 * RHO
-    assert np.max(np.abs(ea[:, 2] - eb[:, 2])) < 1e-11 * CV * 1000.0
-    assert np.allclose(pa, pb, rtol=1e-10, atol=1e-10 * np.max(np.abs(pb)))
-    assert np.max(np.abs(pb)) > 0.0
+    _agree(out["opt"], out["reference"], np.array([p for _, p, _, _ in rows]))
+    if not heat:
+        assert np.max(np.abs(out["reference"][1][:, 7])) == 0.0
 
 
 @pytest.mark.parametrize("dim", [2, 3])
-def test_fused_loop_takes_the_wall_pairs_own_constants(tmp_path, dim):
-    """the wall's viscosity 4 times the liquid's: the fused and the general loop still agree,
-    and the trajectory differs from the one with the liquid's viscosity at the wall"""
+def test_opt_takes_the_wall_pairs_own_constants(tmp_path, dim):
+    """the wall's viscosity 4 times the liquid's: the two styles still agree, and the
+    trajectory differs from the one with the liquid's viscosity at the wall"""
     rows, box = _scene(dim, np.random.default_rng(5))
     out = {}
-    for fp, mu in (("yes", 4 * MU), ("no", 4 * MU), ("same", None)):
-        d = tmp_path / fp
+    for name, style, mu in (("opt", "opt", 4 * MU), ("reference", "reference", 4 * MU), ("same", "opt", None)):
+        d = tmp_path / name
         d.mkdir()
-        out[fp] = _write(d, dim, rows, box, "no" if fp == "no" else "yes", wall_mu=mu)
-    (sa, _, _), (sb, _, _), (sc, _, _) = out["yes"], out["no"], out["same"]
-    assert np.max(np.abs(sa[:, 1:4] - sb[:, 1:4])) < 1e-10 * DX
-    assert np.max(np.abs(sa[:, 4:7] - sb[:, 4:7])) < 1e-10 * 0.2
+        out[name] = _write(d, dim, rows, box, style, wall_mu=mu)
+    _agree(out["opt"], out["reference"], np.array([p for _, p, _, _ in rows]))
     # the wall's viscosity acts: velocities near the wall differ by far more than round-off
-    assert np.max(np.abs(sa[:, 4:7] - sc[:, 4:7])) > 1e-4 * 0.2
+    assert np.max(np.abs(out["opt"][0][:, 4:7] - out["same"][0][:, 4:7])) > 1e-4 * 0.2
 
 
-@pytest.mark.parametrize("fastpath", ["yes", "no"])
+@pytest.mark.parametrize("style", ["opt", "reference"])
 @pytest.mark.parametrize("dim", [2, 3])
-def test_wall_keyword_is_mie_cut(tmp_path, dim, fastpath):
-    """sph/wcsph's own wall repulsion (pair_coeff ... wall D r0, eq. 13) against eq. 13 as LAMMPS
+def test_wall_keyword_is_mie_cut(tmp_path, dim, style):
+    """the style's own wall repulsion (pair_coeff ... wall D r0, eq. 13) against eq. 13 as LAMMPS
     mie/cut (12, 4) under hybrid/overlay, the form the stock decks use: the same forces, so the
-    same trajectories to round-off, in the fused and in the general loop; and without either
-    the particles move otherwise (the repulsion acts here)."""
+    same trajectories to round-off, in both styles; and without either the particles move
+    otherwise (the repulsion acts here)."""
     rows, box = _scene(dim, np.random.default_rng(11))
     out = {}
     for wall in ("mie", "fold", None):
         d = tmp_path / str(wall)
         d.mkdir()
-        out[wall] = _write(d, dim, rows, box, fastpath, heat=False, wall=wall)
-    (sa, _, pa), (sb, _, pb), (sc, _, _) = out["mie"], out["fold"], out[None]
-    # round-off over 300 steps, as in the fused-against-general test above
-    assert np.max(np.abs(sa[:, 1:4] - sb[:, 1:4])) < 1e-10 * DX
-    assert np.max(np.abs(sa[:, 4:7] - sb[:, 4:7])) < 1e-10 * 0.2
-    assert np.allclose(pa, pb, rtol=1e-10, atol=1e-10 * np.max(np.abs(pb)))    # the virial too
-    assert np.max(np.abs(sa[:, 4:7] - sc[:, 4:7])) > 1e-3 * 0.2
+        out[wall] = _write(d, dim, rows, box, style, heat=False, wall=wall)
+    # round-off over 300 steps, as in the opt-against-reference test above
+    _agree(out["mie"], out["fold"], np.array([p for _, p, _, _ in rows]))
+    assert np.max(np.abs(out["mie"][0][:, 4:7] - out[None][0][:, 4:7])) > 1e-3 * 0.2
 
 
 def test_wall_keyword_refuses_bad_input(tmp_path):
@@ -224,5 +246,5 @@ def test_wall_keyword_refuses_bad_input(tmp_path):
         d = tmp_path / str(k)
         d.mkdir()
         with pytest.raises(subprocess.CalledProcessError):
-            _write(d, 2, rows, box, "yes", heat=False, wall="fold", wall_args=bad)
+            _write(d, 2, rows, box, "opt", heat=False, wall="fold", wall_args=bad)
         assert "wall: expected D > 0 and r0 > 0" in (d / "log.scene").read_text()

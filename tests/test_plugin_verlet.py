@@ -85,7 +85,7 @@ def test_same_trajectory_as_fix_sph_with_gravity(tmp_path, dim):
     for verlet in (True, False):
         d = tmp_path / ("verlet" if verlet else "stock")
         d.mkdir()
-        out[verlet] = _write(d, dim, rows, box, "yes", verlet=verlet)
+        out[verlet] = _write(d, dim, rows, box, "opt", verlet=verlet)
     (sa, ea, pa), (sb, eb, pb) = out[True], out[False]
     x0 = np.array([p for _, p, _, _ in rows])
     assert np.max(np.abs(sa[:, 1:4] - x0)) > 0.05 * DX    # the particles moved

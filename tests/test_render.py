@@ -37,7 +37,17 @@ def test_shifting_and_cavitation_appear_only_when_asked(case_path, tmp_path):
                         "sph.kernel=wendland")
     cmds = "\n".join(commands(deck))
     assert re.search(r"^fix\s+shift fluid sph/shift 5e-05 beta 4.0$", cmds, re.M)
-    assert re.search(r"^pair_style .*sph/wcsph wendland .* cavitation 0.0", cmds, re.M)
+    assert re.search(r"^pair_style .*sph/wcsph/opt wendland .* cavitation 0.0", cmds, re.M)
+
+
+def test_sph_variant_picks_the_pair_style(case_path, tmp_path):
+    """sph/wcsph/opt (the fused loop) by default; sph.variant=reference: sph/wcsph's own loops"""
+    for variant, style in (("opt", "sph/wcsph/opt"), ("reference", "sph/wcsph")):
+        deck, _, _ = render(case_path, tmp_path / variant, "case1", f"sph.variant={variant}")
+        cmds = "\n".join(commands(deck))
+        assert re.search(rf"^pair_style\s+{style} cubic ", cmds, re.M), variant
+        # one pair style with the no-slip wall's eq. 13 folded in, either way
+        assert re.search(rf"^pair_coeff\s+1 3 .* wall ", cmds, re.M) and "mie/cut" not in cmds
 
 
 def test_case2_deck_has_its_rough_substrate(case_path, tmp_path):

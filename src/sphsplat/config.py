@@ -71,6 +71,9 @@ DEFAULTS: dict[str, Any] = {
         # wcsph: the plugin's sph/wcsph; stock: the SPH package's sph/taitwater/morris (Lucy);
         # stock-av: sph/taitwater with Monaghan viscosity standing in for the physical one
         "style": "wcsph",
+        # wcsph: opt (pair style sph/wcsph/opt, the fused vectorised loop) or reference (sph/wcsph,
+        # the reference loops it is tested against; the same forces to round-off, slower)
+        "variant": "opt",
         "kernel": "cubic",  # wcsph: cubic (the paper's B-spline, eq. 10), lucy or wendland (C2); all support 2h
         "eos": "linear",  # wcsph: linear p = c^2 (rho - rho0) or tait
         "viscosity": "morris",  # wcsph: morris (laminar) or tensor (the paper's eqs. 8-9)
@@ -150,6 +153,7 @@ THERMAL_DEFAULTS: dict[str, Any] = {
 REFERENCE_LENGTHS = ("h", "R", "D")
 STYLES = ("wcsph", "stock", "stock-av")
 KERNELS = ("cubic", "lucy", "wendland")
+VARIANTS = ("opt", "reference")
 EOS = ("linear", "tait")
 VISCOSITIES = ("morris", "tensor")
 DENSITIES = ("continuity", "summation")
@@ -259,6 +263,8 @@ def validate(case: dict) -> dict:
 
     if c["sph"]["style"] not in STYLES:
         raise CaseError(f"field 'sph.style' = {c['sph']['style']!r}: expected one of {', '.join(STYLES)}")
+    if c["sph"]["variant"] not in VARIANTS:
+        raise CaseError(f"field 'sph.variant' = {c['sph']['variant']!r}: expected one of {', '.join(VARIANTS)}")
     if c["sph"]["kernel"] not in KERNELS:
         raise CaseError(f"field 'sph.kernel' = {c['sph']['kernel']!r}: expected one of {', '.join(KERNELS)}")
     if c["sph"]["eos"] not in EOS:

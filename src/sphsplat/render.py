@@ -50,7 +50,8 @@ def sph_pair(case: dict, derived: dict, boundary_types: list[int] | None = None,
             settings += f" latent {thermal['latent_J_kg']!r} {thermal['T_melt_K']!r}"
         args = (f"{case['fluid']['density_kg_m3']!r} {derived['sound_speed_m_s']!r} "
                 f"{derived['dynamic_viscosity_Pa_s']!r} {derived['smoothing_length_m']!r}")
-        return "sph/wcsph", settings, args
+        # sph/wcsph/opt, the fused loop, unless the case asks for the reference loops
+        return ("sph/wcsph" if sph["variant"] == "reference" else "sph/wcsph/opt"), settings, args
     if style == "stock":
         args = (f"{case['fluid']['density_kg_m3']!r} {derived['sound_speed_m_s']!r} "
                 f"{derived['dynamic_viscosity_Pa_s']!r} {derived['kernel_support_m']!r}")
@@ -97,7 +98,7 @@ def interaction_table(case: dict, derived: dict, types: dict[str, int], thermal:
     # repulsion is its own (pair_coeff ... wall D r0): one pair style, no hybrid, whose
     # mie/cut loop ran over every fluid-wall pair of the neighbour list (5% of a no-slip
     # case 1 run); a free-slip wall is not an SPH boundary, so mie/cut stays under hybrid
-    fold = bool(walls) and noslip and style == "sph/wcsph"
+    fold = bool(walls) and noslip and style.startswith("sph/wcsph")
     w = derived["wall"]
     coeffs = []
     for a, b in itertools.combinations_with_replacement(sorted(fluid + walls), 2):

@@ -40,6 +40,7 @@ find_package(MPI REQUIRED COMPONENTS CXX)
 add_library(sphsplatplugin MODULE
   sphsplatplugin.cpp
   pair_sph_wcsph.cpp
+  pair_sph_wcsph_opt.cpp
   fix_sph_capture.cpp
   fix_sph_watchdog.cpp
   fix_sph_shift.cpp

@@ -134,7 +134,7 @@ void FixSPHShift::init()
 {
   if (!atom->rho_flag) error->all(FLERR, "fix sph/shift needs an atom style with rho (atom_style sph)");
   pair = dynamic_cast<PairSPHWCSPH *>(force->pair_match("sph/wcsph", 0));
-  if (!pair) error->all(FLERR, "fix sph/shift needs pair style sph/wcsph (alone or in hybrid/overlay)");
+  if (!pair) error->all(FLERR, "fix sph/shift needs pair style sph/wcsph or sph/wcsph/opt (alone or in hybrid/overlay)");
   int d;
   hsmooth = (double **) pair->extract("h", d);
   if (!hsmooth) error->all(FLERR, "fix sph/shift: pair sph/wcsph gave no smoothing lengths");
@@ -299,7 +299,7 @@ void FixSPHShift::accumulate_general()
       if (!(rsq < 4.0 * h * h) || rsq == 0.0) continue;    // also h = 0: not an SPH pair
       const double r = sqrt(rsq);
       double w, F;    // grad_i W_ij = F (x_i - x_j)
-      pr->kernel_wF(r, it, jt, w, F);
+      pr->kernel_pair(it, jt).wF(r, w, F);
       const double fr = w * iwi[jt];
       double frn;
       if (npow == 4) {
@@ -332,8 +332,8 @@ template <int KERNEL> void FixSPHShift::accumulate_uniform()
   double *wk = work[0];
   int it0 = 1;
   while (it0 < atom->ntypes && !(hsmooth[it0][it0] > 0.0)) it0++;
-  double ki, kd, a;
-  pair->kernel_consts(it0, it0, ki, kd, a);
+  const SPHSPLAT::Kernel::Fused kf(pair->kernel_pair(it0, it0));    // the kernel's constants, hoisted
+  const double ki = kf.qinv;
   const double iw = 1.0 / pair->kernel_w(spacing, uh);
   const double cutsq = 4.0 * uh * uh;
   const double rc = rcoef;
@@ -383,22 +383,8 @@ template <int KERNEL> void FixSPHShift::accumulate_uniform()
       const double dx = xi - xx[3 * j], dy = yi - xx[3 * j + 1], dz = zi - xx[3 * j + 2];
       const double r = sqrt(brsq[k]);
       const double q = r * ki;
-      double w, F;
-      if (KERNEL == PairSPHWCSPH::CUBIC) {
-        const double t = 2.0 - q;
-        const double u1 = 1.0 - q;
-        const double u = u1 > 0.0 ? u1 : 0.0;
-        w = a * (t * t * t - 4.0 * u * u * u) * (1.0 / 6.0);
-        F = kd * (2.0 * u * u - 0.5 * t * t) / r;
-      } else if (KERNEL == PairSPHWCSPH::WENDLAND) {
-        const double t = 1.0 - q;
-        w = a * t * t * t * t * (1.0 + 4.0 * q);
-        F = -kd * ki * t * t * t;
-      } else {
-        const double t = 1.0 - q;
-        w = a * (1.0 + 3.0 * q) * t * t * t;
-        F = -kd * ki * t * t;
-      }
+      const double w = SPHSPLAT::Kernel::fused_w<KERNEL>(q, kf);
+      const double F = SPHSPLAT::Kernel::fused_F<KERNEL>(q, r, kf);
       const double fr = w * iw;
       const double fr2 = fr * fr;
       const double frn = (n4 == 4) ? fr2 * fr2 : (n4 == 2 ? fr2 : (n4 == 1 ? fr : fr2 * fr2 * fr2));

@@ -10,6 +10,7 @@
 #include "fix_sph_shift.h"
 #include "fix_sph_verlet.h"
 #include "pair_sph_wcsph.h"
+#include "pair_sph_wcsph_opt.h"
 
 extern "C" {
 typedef void *(lammpsplugin_factory1)(void *);
@@ -39,6 +40,11 @@ using namespace LAMMPS_NS;
 static Pair *pair_sph_wcsph_creator(LAMMPS *lmp)
 {
   return new PairSPHWCSPH(lmp);
+}
+
+static Pair *pair_sph_wcsph_opt_creator(LAMMPS *lmp)
+{
+  return new PairSPHWCSPHOpt(lmp);
 }
 
 static Fix *fix_sph_capture_creator(LAMMPS *lmp, int argc, char **argv)
@@ -71,8 +77,14 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
 
   plugin.style = "pair";
   plugin.name = "sph/wcsph";
-  plugin.info = "sphsplat weakly compressible SPH pair style (cubic B-spline or Lucy)";
+  plugin.info = "sphsplat weakly compressible SPH pair style (reference loops)";
   plugin.creator.v1 = (lammpsplugin_factory1 *) &pair_sph_wcsph_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.style = "pair";
+  plugin.name = "sph/wcsph/opt";
+  plugin.info = "sphsplat weakly compressible SPH pair style (fused, vectorised loop)";
+  plugin.creator.v1 = (lammpsplugin_factory1 *) &pair_sph_wcsph_opt_creator;
   (*register_plugin)(&plugin, lmp);
 
   plugin.style = "fix";
