@@ -8,7 +8,7 @@ STAMP  := $(VENV)/.installed-$(shell cat pyproject.toml | cksum | cut -d' ' -f1)
 SPHSPLAT := $(VENV)/bin/sphsplat
 CASES  := case1 case2 case2_ra100 case3 case4 case5
 
-.PHONY: venv plugin test $(CASES) case6 study-length study-stability study-error bench verify clean-venv
+.PHONY: venv plugin test test-plugin-generic $(CASES) case6 study-length study-stability study-error bench verify clean-venv
 
 venv: $(STAMP)
 
@@ -33,6 +33,12 @@ case6: plugin
 
 test: plugin
 	$(VENV)/bin/python -m pytest -q
+
+# the plugin's generic build path (no vector lanes: sph/wcsph/opt's scalar omp simd loop only),
+# built into its own folder, against the reference style and the force references
+test-plugin-generic: venv
+	SPHSPLAT_SIMD_LANES=0 SPHSPLAT_PLUGIN_BUILD_DIR=$(VENV)/share/sphsplat/plugin-generic \
+	  $(VENV)/bin/python -m pytest -q tests/test_plugin_fastpath.py tests/test_plugin_forces.py
 
 # Case 1 with each reading of the paper's reference length (h, R, D): spread radius at 30 ms.
 study-length: plugin

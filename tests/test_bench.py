@@ -87,7 +87,7 @@ def test_bench_json_schema_and_consistency(tmp_path, monkeypatch):
     assert not (tmp_path / "lammps.out").exists()  # every file of a run stays in its folder
     # same particles, time step and steps for every variant; the stock support is the plugin's 2h
     assert len({(e["atoms"], e["fluid_atoms"], e["dt_s"], e["steps"], e["kernel_support_m"]) for e in entries}) == 1
-    assert {e["lammps_pair_style"] for e in entries} == {"sph/wcsph", "sph/taitwater/morris", "sph/taitwater"}
+    assert {e["lammps_pair_style"] for e in entries} == {"sph/wcsph/opt", "sph/taitwater/morris", "sph/taitwater"}
     for e in entries:
         if e["sph_style"] == "wcsph":
             assert set(e["speedup_vs_stock"]) == set(e["memory_ratio_vs_stock"]) == {"stock-lucy", "stock-av-lucy"}

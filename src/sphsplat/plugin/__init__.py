@@ -27,7 +27,7 @@ class PluginBuildError(RuntimeError):
 
 
 def build_dir() -> Path:
-    return Path(os.environ.get("SPHSPLAT_PLUGIN_BUILD_DIR", Path(sys.prefix) / "share" / "sphsplat" / "plugin"))
+    return Path(os.environ.get("SPHSPLAT_PLUGIN_BUILD_DIR", Path(sys.prefix) / "share" / "sphsplat" / "plugin")).absolute()
 
 
 def library() -> Path:
@@ -57,7 +57,8 @@ def stale() -> bool:
 
 def build(force: bool = False, quiet: bool = True, native: bool | None = None) -> Path:
     """Build the plugin if missing or out of date; return the library path.  ``native``:
-    compile for this machine's CPU (default: ``SPHSPLAT_NATIVE=1`` in the environment)."""
+    compile for this machine's CPU (default: ``SPHSPLAT_NATIVE=1`` in the environment);
+    ``SPHSPLAT_SIMD_LANES`` in the environment sets sph/wcsph/opt's vector width (0: none)."""
     lib = library()
     if not force and not stale():
         return lib
@@ -76,7 +77,9 @@ def build(force: bool = False, quiet: bool = True, native: bool | None = None) -
     steps = [
         [cmake, "-S", str(SOURCE_DIR), "-B", str(bdir), f"-DLAMMPS_INCLUDE_DIR={lammps_include_dir()}",
          f"-DMPI_CXX_COMPILER={mpicxx}", "-DCMAKE_BUILD_TYPE=Release",
-         f"-DSPHSPLAT_NATIVE={'ON' if native else 'OFF'}"],
+         f"-DSPHSPLAT_NATIVE={'ON' if native else 'OFF'}",
+         # sph/wcsph/opt's vector lanes: SPHSPLAT_SIMD_LANES=0 builds the generic (scalar) path
+         f"-DSPHSPLAT_SIMD_LANES={os.environ.get('SPHSPLAT_SIMD_LANES', '')}"],
         [cmake, "--build", str(bdir), "-j", str(os.cpu_count() or 1)],
     ]
     for cmd in steps:

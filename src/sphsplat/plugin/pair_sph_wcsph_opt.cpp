@@ -114,8 +114,7 @@ void PairSPHWCSPHOpt::init_style()
 
 void PairSPHWCSPHOpt::setup_step()
 {
-  fast = visc == VISC_MORRIS && density == DENSITY_CONTINUITY && alpha == 0.0 && tensile_eps == 0.0 &&
-      uniform_fluid();
+  fast = visc == VISC_MORRIS && density == DENSITY_CONTINUITY && alpha == 0.0 && tensile_eps == 0.0 && uniform_fluid();
   use_sub = fast && subskin > 0.0;
   if (use_sub) sub_update();
   wallF_valid = 0;
@@ -135,8 +134,8 @@ void PairSPHWCSPHOpt::eval_pairs()
 double PairSPHWCSPHOpt::memory_usage()
 {
   return PairSPHWCSPH::memory_usage() + (double) npairbuf * (sizeof(int) + PB_N * sizeof(double)) +
-      (double) (npackin + npackout) * sizeof(double) + (double) (2 * nsplit_i + nsplit_j) * sizeof(int) +
-      (double) (2 * nsub_i + nsub_j + 2 * nsph_max) * sizeof(int) + (double) (nsub_x + nsubw_F) * sizeof(double);
+         (double) (npackin + npackout) * sizeof(double) + (double) (2 * nsplit_i + nsplit_j) * sizeof(int) +
+         (double) (2 * nsub_i + nsub_j + 2 * nsph_max) * sizeof(int) + (double) (nsub_x + nsubw_F) * sizeof(double);
 }
 
 /* Adami et al. (2012): the velocity a boundary particle shows the fluid, as sph/wcsph computes it */
@@ -323,7 +322,9 @@ bool PairSPHWCSPHOpt::uniform_fluid()
   const int nt = atom->ntypes;
   // fluid types: not boundary, with coefficients of this style (under hybrid, a type the
   // style is not set for never appears in its neighbour list)
-  auto set = [&](int a, int b) { return setflag[std::min(a, b)][std::max(a, b)] != 0; };
+  auto set = [&](int a, int b) {
+    return setflag[std::min(a, b)][std::max(a, b)] != 0;
+  };
   int first = 0;
   for (int t = 1; t <= nt && !first; t++)
     if (!isbnd[t] && set(t, t)) first = t;
@@ -333,9 +334,8 @@ bool PairSPHWCSPHOpt::uniform_fluid()
     for (int b = 1; b <= nt; b++) {
       if (isbnd[b] || !set(a, b)) continue;
       if (cutsq[a][b] != cutsq[first][first] || kp[a][b].qinv != kp[first][first].qinv ||
-          kp[a][b].dn != kp[first][first].dn || mu2[a][b] != mu2[first][first] ||
-          eta2[a][b] != eta2[first][first] || dcoef[a][b] != dcoef[first][first] ||
-          kcond[a][b] != kcond[first][first])
+          kp[a][b].dn != kp[first][first].dn || mu2[a][b] != mu2[first][first] || eta2[a][b] != eta2[first][first] ||
+          dcoef[a][b] != dcoef[first][first] || kcond[a][b] != kcond[first][first])
         return false;
     }
   }
@@ -509,10 +509,13 @@ void PairSPHWCSPHOpt::sub_build()
    value of every lane by itself (bench scene: 12% slower).  The last pairs of an i run with
    its last j in the unused lanes; the buffers have room for their results, and nothing reads
    them.  The arithmetic is that of the scalar loop in eval_fast, term by term.
-   SPHSPLAT_SIMD_LANES: W (2 or 4); 0 runs the scalar loop (#pragma omp simd) everywhere. */
+   SPHSPLAT_SIMD_LANES: W (2 or 4; by default 4 where the target has AVX, 2 otherwise); 0 runs
+   the scalar loop (#pragma omp simd) everywhere, as a compiler without these extensions does. */
 
 #ifndef SPHSPLAT_SIMD_LANES
-#if defined(__clang__) || (defined(__GNUC__) && __GNUC__ >= 12)
+#if (defined(__clang__) || (defined(__GNUC__) && __GNUC__ >= 12)) && defined(__AVX__)
+#define SPHSPLAT_SIMD_LANES 4
+#elif defined(__clang__) || (defined(__GNUC__) && __GNUC__ >= 12)
 #define SPHSPLAT_SIMD_LANES 2
 #else
 #define SPHSPLAT_SIMD_LANES 0
@@ -574,9 +577,8 @@ template <int W, int PI> inline void rows_of(const double *pk, const int *bj, in
 }
 
 // brsq, bdx, bdy (bdz) of n pairs, clamped at rsq_min as the scalar loop
-template <int W, int DIM>
-void distances_v(int n, const int *bj, const double *pk, const double *xi, double rsq_min, double *brsq,
-                 double *bdx, double *bdy, double *bdz)
+template <int W, int DIM> inline void distances_v(int n, const int *bj, const double *pk, const double *xi,
+                                                  double rsq_min, double *brsq, double *bdx, double *bdy, double *bdz)
 {
   constexpr int PI = (DIM == 2) ? 8 : 16;
   const vec<W> xi2 = bcast<W>(xi[0]), yi2 = bcast<W>(xi[1]), zi2 = bcast<W>(DIM == 3 ? xi[2] : 0.0);
@@ -605,10 +607,10 @@ struct PairI {    // what the pairs of one i share
   double vi[3], crhoi, pr2i, Vi, mi, mu2Vi, eta2;
 };
 
-template <int W, int DIM, int KERNEL>
-void pairs_v(int n, const int *bj, const double *pk, const double *brsq, const double *bdx, const double *bdy,
-             const double *bdz, const PairI &c, const K::Fused &kc, double *bfx, double *bfy, double *bfz,
-             double *bdr, double *bdi)
+template <int W, int DIM, int KERNEL> void pairs_v(int n, const int *bj, const double *pk, const double *brsq,
+                                                   const double *bdx, const double *bdy, const double *bdz,
+                                                   const PairI &c, const K::Fused &kc, double *bfx, double *bfy,
+                                                   double *bfz, double *bdr, double *bdi)
 {
   constexpr int PI = (DIM == 2) ? 8 : 16;
   constexpr int P2 = 2 * DIM;    // p/rho^2 m/rho, then c_rho m
@@ -669,9 +671,9 @@ void pairs_v(int n, const int *bj, const double *pk, const double *brsq, const d
 /* j's shares of the pairs of one i (packout rows: fx fy [fz] drho de), and i's sums; j >= jend
    (a ghost without newton) gets nothing.  (fx, fy) of a pair is one two-value vector, and in
    3D so is (-fz, drho), whatever the lane width. */
-template <int DIM>
-void scatter_v(int n, const int *bj, double *po, const double *bfx, const double *bfy, const double *bfz,
-               const double *bdr, const double *bdi, int jend, double *fi, double &drhoi)
+template <int DIM> void scatter_v(int n, const int *bj, double *po, const double *bfx, const double *bfy,
+                                  const double *bfz, const double *bdr, const double *bdi, int jend, double *fi,
+                                  double &drhoi)
 {
   typedef vec<2> v2;
   constexpr int PO = (DIM == 2) ? 4 : 8;

@@ -28,7 +28,7 @@ class PairSPHWCSPHOpt : public PairSPHWCSPH {
   void compute_wall_velocity() override;
   void eval_pairs() override;
 
-  int fast;               // this step runs the fused loop (the settings and the types allow it)
+  int fast;    // this step runs the fused loop (the settings and the types allow it)
   // per-i pair buffers of the fused loop: j (pass 1, without a sub-list), then PB_N doubles per pair
   enum { PB_DX = 0, PB_DY, PB_DZ, PB_RSQ, PB_FX, PB_FY, PB_FZ, PB_DRHO, PB_DRHOI, PB_DE, PB_FPAIR, PB_N };
   int npairbuf;
@@ -38,7 +38,7 @@ class PairSPHWCSPHOpt : public PairSPHWCSPH {
   // per-atom inputs and outputs of the fused loop, packed (one cache line per atom in 2D)
   size_t npackin, npackout;
   double *packin, *packout;
-  bigint pack_ncalls;     // the neighbour build whose atom order the packed masses follow
+  bigint pack_ncalls;    // the neighbour build whose atom order the packed masses follow
   bool grow_pack(int n, int in_stride, int out_stride);    // true: reallocated
   // the neighbour list split into fluid-fluid and boundary pairs, redone after each build
   int nsplit_i;
@@ -47,32 +47,32 @@ class PairSPHWCSPHOpt : public PairSPHWCSPH {
   bigint split_ncalls;
   int **split_list_ptr;
   int split_inum;
-  int split_maxff;        // most fluid-fluid pairs of one i
+  int split_maxff;    // most fluid-fluid pairs of one i
   void split_list();
   void split_refresh();    // split_list() if the neighbour list was rebuilt since
   // the fused loop's own Verlet sub-list: the fluid-fluid pairs within support + subskin,
   // filtered from the split list and redone only when a particle has moved subskin/2 since
   // (complete by the triangle inequality, LAMMPS's list being complete within the support)
-  double subskin;         // metres (init_style: subskin_set x the neighbour skin); 0: off
-  double subskin_set;     // keyword subskin: a fraction of the neighbour skin
+  double subskin;        // metres (init_style: subskin_set x the neighbour skin); 0: off
+  double subskin_set;    // keyword subskin: a fraction of the neighbour skin
   int nsub_i;
   bigint nsub_j, nsub_x;
-  int *sub_off, *sub_j;   // CSR: the fluid-fluid pairs, then (from subw_off) those with a boundary
+  int *sub_off, *sub_j;    // CSR: the fluid-fluid pairs, then (from subw_off) those with a boundary
   int *subw_off;
-  double *sub_x;          // positions at the sub-lists' build, 3 per atom
-  double *subw_F;         // (dW/dr)/r of each boundary sub-list pair, from the wall-velocity pass
+  double *sub_x;     // positions at the sub-lists' build, 3 per atom
+  double *subw_F;    // (dW/dr)/r of each boundary sub-list pair, from the wall-velocity pass
   bigint nsubw_F;
-  int wallF_valid;        // subw_F holds this step's values
-  int use_sub;            // this step's fused loop runs on the sub-lists
-  int sub_valid;          // 0: redo the sub-list at the next step (a split, a new run)
-  bigint nsub_builds;     // sub-list builds in this run (printed by finish(), read by a test)
-  void sub_update();      // rebuild the sub-lists if stale or a particle moved subskin/2
+  int wallF_valid;       // subw_F holds this step's values
+  int use_sub;           // this step's fused loop runs on the sub-lists
+  int sub_valid;         // 0: redo the sub-list at the next step (a split, a new run)
+  bigint nsub_builds;    // sub-list builds in this run (printed by finish(), read by a test)
+  void sub_update();     // rebuild the sub-lists if stale or a particle moved subskin/2
   void sub_build();
   // the local and ghost atoms of this style's types, redone after each neighbour build
   int nsph_run, nfl_run, nbd_run, nsph_max;
-  int *sph_run;           // runs [start, end) of consecutive such atoms
-  int *fl_run;            // the same for its fluid atoms (not boundary, not frozen)
-  int *bd_run;            // and for its boundary and frozen atoms
+  int *sph_run;    // runs [start, end) of consecutive such atoms
+  int *fl_run;     // the same for its fluid atoms (not boundary, not frozen)
+  int *bd_run;     // and for its boundary and frozen atoms
   template <class F> static void each_in_runs(const int *run, int nrun, F &&f)
   {
     for (int r = 0; r < nrun; r++)

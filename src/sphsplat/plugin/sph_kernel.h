@@ -145,7 +145,8 @@ struct Fused {
   }
 };
 
-// (x)_+: the form that compiles to one max, for a double or a compiler vector of doubles
+// (x)_+ for a double or a compiler vector of doubles (in a vectorised loop of doubles, the form
+// that compiles to one max)
 template <class T> inline T pos(T x)
 {
   return x < T{} ? T{} : x;
