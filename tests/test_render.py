@@ -47,7 +47,7 @@ def test_sph_variant_picks_the_pair_style(case_path, tmp_path):
         cmds = "\n".join(commands(deck))
         assert re.search(rf"^pair_style\s+{style} cubic ", cmds, re.M), variant
         # one pair style with the no-slip wall's eq. 13 folded in, either way
-        assert re.search(rf"^pair_coeff\s+1 3 .* wall ", cmds, re.M) and "mie/cut" not in cmds
+        assert re.search(r"^pair_coeff\s+1 3 .* wall ", cmds, re.M) and "mie/cut" not in cmds
 
 
 def test_case2_deck_has_its_rough_substrate(case_path, tmp_path):

@@ -195,7 +195,7 @@ def main(argv=None) -> int:
             doc[stage] = {"pressure": float(g["pressure"]), "f": [[float(v) for v in row] for row in g["f"]],
                           "drho": [float(v) for v in g["drho"]], "desph": [float(v) for v in g["desph"]]}
         (HERE / f"{name}.yaml").write_text(
-            f"# written by tests/reference/regen_forces.py; do not edit by hand\n"
+            "# written by tests/reference/regen_forces.py; do not edit by hand\n"
             + yaml.safe_dump(doc, sort_keys=False, default_flow_style=None, width=200))
         print(f"wrote {HERE / (name + '.yaml')}: {len(atoms)} atoms")
     return 0

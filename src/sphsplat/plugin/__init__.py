@@ -27,7 +27,8 @@ class PluginBuildError(RuntimeError):
 
 
 def build_dir() -> Path:
-    return Path(os.environ.get("SPHSPLAT_PLUGIN_BUILD_DIR", Path(sys.prefix) / "share" / "sphsplat" / "plugin")).absolute()
+    default = Path(sys.prefix) / "share" / "sphsplat" / "plugin"
+    return Path(os.environ.get("SPHSPLAT_PLUGIN_BUILD_DIR", default)).absolute()
 
 
 def library() -> Path:
