@@ -635,7 +635,7 @@ void PairSPHWCSPH::eval_general()
       const int jtype = type[j];
       const double dx = xi - x[j][0], dy = yi - x[j][1], dz = zi - x[j][2];
       const double rsq = dx * dx + dy * dy + dz * dz;
-      if (rsq >= cutsq[itype][jtype] || rsq == 0.0) continue;
+      if (!(rsq < cutsq[itype][jtype]) || rsq == 0.0) continue;    // (a NaN distance too: a pair with a NaN atom is not computed)
       const double fpair = general_pair(i, j, itype, jtype, dx, dy, dz, rsq, acc);
       if (evflag) ev_tally(i, j, nlocal, newton_pair, 0.0, 0.0, fpair, dx, dy, dz);
     }

@@ -812,7 +812,7 @@ template <int KERNEL, int DIM, int HEAT, int EVFLAG> void PairSPHWCSPHOpt::eval_
       const double dx = xi - xa[3 * j], dy = yi - xa[3 * j + 1];
       const double dz = (DIM == 3) ? zi - xa[3 * j + 2] : 0.0;
       const double rsq = dx * dx + dy * dy + dz * dz;
-      if (rsq >= cutsq[itype][jtype] || rsq == 0.0) continue;
+      if (!(rsq < cutsq[itype][jtype]) || rsq == 0.0) continue;    // (as sph/wcsph: not with a NaN distance)
       const int bi = isbnd[itype], bj2 = isbnd[jtype];
       if ((bi == WALL && bj2 == FLUID) || (bi == FLUID && bj2 == WALL)) {
         // fluid-wall, the no-slip substrate of the cases: only the viscous drag towards the
