@@ -91,7 +91,7 @@ def test_bench_json_schema_and_consistency(tmp_path, monkeypatch):
     sph, rheo_ = entries[:-1], entries[-1]
     # same particles, time step and steps for every variant; the stock support is the plugin's 2h
     assert len({(e["atoms"], e["fluid_atoms"], e["dt_s"], e["steps"], e["kernel_support_m"]) for e in sph}) == 1
-    assert {e["lammps_pair_style"] for e in sph} == {"sph/wcsph", "sph/taitwater/morris", "sph/taitwater"}
+    assert {e["lammps_pair_style"] for e in sph} == {"sph/wcsph/opt", "sph/taitwater/morris", "sph/taitwater"}
     # RHEO: the same droplet particles, dt, steps and support (its quintic kernel cut at 2h), its own wall
     assert (rheo_["fluid_atoms"], rheo_["dt_s"], rheo_["steps"]) == (sph[0]["fluid_atoms"], sph[0]["dt_s"], steps)
     assert rheo_["kernel_support_m"] == pytest.approx(sph[0]["kernel_support_m"])
