@@ -65,7 +65,7 @@ DEFAULTS: dict[str, Any] = {
     },
     "resolution": {
         "spacing_m": 5.0e-5,
-        "smoothing_length_over_spacing": 1.3,  # the paper: 1.0; 1.3 is needed for stability (README)
+        "smoothing_length_over_spacing": 1.3,  # the paper: 1.0; 1.3 is needed for stability (docs/physics.md)
     },
     "sph": {
         # wcsph: the plugin's sph/wcsph; stock: the SPH package's sph/taitwater/morris (Lucy);

@@ -133,7 +133,7 @@ def interaction_table(case: dict, derived: dict, types: dict[str, int], thermal:
 #: Dynamic load balancing of the droplet scenes (fix balance, shift style): checked every
 #: BALANCE_EVERY steps, cuts moved when the most loaded rank carries BALANCE_THRESHOLD times
 #: the average.  A fluid particle is weighted FLUID_WEIGHT times a substrate particle: the
-#: substrate is not integrated and has no substrate-substrate pairs (see README, Parallel runs).
+#: substrate is not integrated and has no substrate-substrate pairs (docs/performance.md, Parallel runs).
 BALANCE_EVERY = 1000
 BALANCE_THRESHOLD = 1.1
 FLUID_WEIGHT = 10.0

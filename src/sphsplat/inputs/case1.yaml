@@ -11,11 +11,11 @@ numbers:
   reference_length: R
 resolution:
   spacing_m: 5.0e-5                   # the paper's 2D spacing
-  smoothing_length_over_spacing: 1.3  # the paper uses 1.0 (8 neighbours in 2D): unstable, see README
+  smoothing_length_over_spacing: 1.3  # the paper uses 1.0 (8 neighbours in 2D): unstable, see docs/physics.md
 substrate:
   kind: smooth
 wall:
-  slip: no-slip   # see README: the free-slip reading of eq. 13 spreads the splat 3-4x past the paper
+  slip: no-slip   # see docs/validation.md: the free-slip reading of eq. 13 spreads the splat 3-4x past the paper
 time:
   end_s: 0.030
   output_every_s: 5.0e-4

@@ -11,9 +11,9 @@ numbers:
   reference_length: R
 resolution:
   spacing_m: 5.0e-5
-  smoothing_length_over_spacing: 1.3  # the paper uses 1.0 (8 neighbours in 2D): unstable, see README
+  smoothing_length_over_spacing: 1.3  # the paper uses 1.0 (8 neighbours in 2D): unstable, see docs/physics.md
 wall:
-  slip: no-slip   # see README: the free-slip reading of eq. 13 spreads the splat 3-4x past the paper
+  slip: no-slip   # see docs/validation.md: the free-slip reading of eq. 13 spreads the splat 3-4x past the paper
 substrate:
   kind: rough
   profile: square       # rectangular grooves: peak-to-valley 2 Ra

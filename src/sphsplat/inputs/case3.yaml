@@ -2,7 +2,7 @@
 # The paper gives no Ja, Pr or ks/kl.  Taken here: molten tin (a solder) on a substrate preheated
 # to 497 K, 8 K below tin's melting point, as in reflow soldering.  With these numbers eq. 6's
 # front needs about 0.1 s to cross a 0.5 mm splat, the order of the paper's 110 ms; a substrate
-# at room temperature would freeze the splat in a few ms (see the README).
+# at room temperature would freeze the splat in a few ms (see docs/validation.md).
 name: case3
 description: 2D tin droplet spreading and solidifying on a substrate 8 K below its melting point
 dimension: 2
@@ -15,7 +15,7 @@ numbers:
   reference_length: R
 resolution:
   spacing_m: 5.0e-5
-  smoothing_length_over_spacing: 1.3  # the paper uses 1.0 (8 neighbours in 2D): unstable, see README
+  smoothing_length_over_spacing: 1.3  # the paper uses 1.0 (8 neighbours in 2D): unstable, see docs/physics.md
 wall:
   slip: no-slip
 substrate:

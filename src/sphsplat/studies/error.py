@@ -86,8 +86,8 @@ STOCK_CANNOT = {
                     "carry no enthalpy model (fix sph/capture and the conduction of sph/wcsph are the plugin's)",
     "case1_r4ms": "case 1 has a no-slip substrate (config refuses wall.slip: no-slip with sph.style: stock); "
                   "on the only wall the stock styles have, free slip, the splat is a different problem "
-                  "(6.85 mm at 30 ms, README), and the stock style goes unstable on this scene after "
-                  "about 3,900 steps (README, bench)",
+                  "(6.85 mm at 30 ms, docs/validation.md), and the stock style goes unstable on this scene after "
+                  "about 3,900 steps (docs/performance.md, bench)",
     "case1_r30ms": "as case1_r4ms",
     "case3_small_cold": "solidification needs the plugin (fix sph/capture, frozen boundary particles) and a "
                         "no-slip wall; config refuses a thermal section with sph.style: stock",
@@ -201,7 +201,7 @@ PAPER = [
         "and the substrate at 293 K (Ja = 0.86, K = 3.1e-5 m^2/s); solidification time = the first thermo row "
         "(every <= 20 steps) with no liquid particle left",
         110.0, "paper Fig. 6: 110 ms, for a 1 mm droplet and thermal numbers the paper does not give; "
-               "not the same quantity (case 3 as in inputs/ takes 198 ms at 100 um and 211 ms at 50 um, README)",
+               "not the same quantity (case 3 as in inputs/ takes 198 ms at 100 um and 212 ms at 50 um, docs/validation.md)",
         measure="solidification"),
 ]
 PROBLEM_NAMES = [p.name for p in EXACT] + [p.name for p in PAPER]
@@ -592,7 +592,7 @@ def report(rows: list[dict], res: dict, args, total_s: float, out: Path, retimed
               "(its 12.5 um run alone takes about 18 minutes), case3_small_cold with all four plugin settings.", ""]
     v = variant_numbers()
     lines += [f"Case 3 variant (case3_small_cold): the paper's case 3 needs about 200 ms of simulated time to "
-              f"solidify (211 ms at 50 um, README), which at 12.5 um would take hours. Here the droplet has "
+              f"solidify (212 ms at 50 um, docs/validation.md), which at 12.5 um would take hours. Here the droplet has "
               f"R = {v['R_mm']:g} mm (Re = 10 and Fr = 0.2 with L = R as in case 3, so V0 = {v['V0']:.3g} m/s and "
               f"nu = {v['nu']:.3g} m^2/s) and lands on a substrate at {v['Ts']:g} K (room temperature) instead of "
               f"497 K: Ja = {v['Ja']:.3g} (case 3: {v['Ja3']:.3g}), eq. 6's K = {v['K']:.3g} m^2/s (case 3: "

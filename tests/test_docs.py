@@ -1,0 +1,96 @@
+"""The README and docs/ against the tree: links resolve (files and headings), every `make`
+target and `sphsplat` command the README names exists, and its example case is valid."""
+
+import re
+import shutil
+import subprocess
+
+import pytest
+import yaml
+
+from sphsplat import cli, config
+from conftest import REPO
+
+PAGES = [REPO / "README.md", *sorted((REPO / "docs").glob("*.md"))]
+LINK = re.compile(r"(?<!!)\[[^\]]*\]\(([^)\s]+)\)|!\[[^\]]*\]\(([^)\s]+)\)")
+README = (REPO / "README.md").read_text()
+
+
+def slug(heading: str) -> str:
+    """GitHub's anchor for a heading: lower case, punctuation dropped, spaces to hyphens."""
+    return re.sub(r"[^\w\- ]", "", heading.strip().lower()).replace(" ", "-")
+
+
+def anchors(path):
+    out = set()
+    in_code = False
+    for line in path.read_text().splitlines():
+        if line.startswith("```"):
+            in_code = not in_code
+        elif not in_code and (m := re.match(r"#{1,6}\s+(.*)", line)):
+            out.add(slug(m.group(1)))
+    return out
+
+
+def links():
+    for page in PAGES:
+        for m in LINK.finditer(page.read_text()):
+            target = m.group(1) or m.group(2)
+            if not re.match(r"[a-z]+:", target):
+                yield page, target
+
+
+def test_slug_matches_github():
+    assert slug("How the paper's Re and Fr are read") == "how-the-papers-re-and-fr-are-read"
+    assert slug("Paper case 3 (2D solidification, `make case3`)") == "paper-case-3-2d-solidification-make-case3"
+    assert slug("Paper cases 1 and 2 (2D spreading)") == "paper-cases-1-and-2-2d-spreading"
+
+
+@pytest.mark.parametrize("page, target", list(links()), ids=lambda v: getattr(v, "name", v))
+def test_link_resolves(page, target):
+    path, _, anchor = target.partition("#")
+    dest = (page.parent / path).resolve() if path else page
+    assert dest.exists(), f"{page.name}: link to missing {target}"
+    if anchor:
+        assert dest.is_file(), f"{page.name}: anchor on a folder: {target}"
+        assert anchor in anchors(dest), f"{page.name}: no heading #{anchor} in {dest.name}"
+
+
+def readme_make_targets():
+    named = set(re.findall(r"\bmake ([a-z][\w-]*)", README))
+    table = README.split("## Make targets", 1)[1].split("\n## ", 1)[0]
+    for row in table.splitlines()[2:]:
+        if row.startswith("|"):
+            first = row.split("|")[1]
+            named |= {t.removeprefix("make ") for t in re.findall(r"`([^`]+)`", first)}
+    return sorted(named)
+
+
+def test_readme_names_make_targets():
+    assert {"case2", "test", "docs", "verify"} <= set(readme_make_targets())
+
+
+@pytest.mark.skipif(shutil.which("make") is None, reason="needs make")
+def test_readme_make_targets_exist():
+    targets = readme_make_targets()
+    res = subprocess.run(["make", "-n", *targets], cwd=REPO, capture_output=True, text=True)
+    assert res.returncode == 0, f"make -n {' '.join(targets)}: {res.stderr}"
+
+
+def test_readme_sphsplat_commands_exist():
+    subs = set(re.findall(r"\bsphsplat (run|render|analyze|study-[a-z]+|bench)\b", README))
+    assert {"run", "render", "analyze"} <= subs
+    for sub in sorted(subs):
+        with pytest.raises(SystemExit) as exc:
+            cli.main([sub, "--help"])
+        assert exc.value.code == 0, sub
+
+
+def test_readme_example_case_is_valid():
+    block = re.search(r"```yaml\n(.*?)```", README, re.S).group(1)
+    case = config.validate(yaml.safe_load(block))
+    assert case["name"] == "my_drop"
+
+
+def test_readme_is_short():
+    assert len(README.splitlines()) <= 200
