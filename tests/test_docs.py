@@ -57,7 +57,10 @@ def test_link_resolves(page, target):
 
 
 def readme_make_targets():
-    named = set(re.findall(r"\bmake ([a-z][\w-]*)", README))
+    # `make X` in code spans and lines of code blocks (with or without NP=... before it)
+    code = "\n".join(re.findall(r"```\w*\n(.*?)```", README, re.S))
+    named = set(re.findall(r"`(?:[A-Z_]+=\S+ )?make ([a-z][\w-]*)", README))
+    named |= set(re.findall(r"^(?:[A-Z_]+=\S+ )?make ([a-z][\w-]*)", code, re.M))
     table = README.split("## Make targets", 1)[1].split("\n## ", 1)[0]
     for row in table.splitlines()[2:]:
         if row.startswith("|"):
