@@ -8,7 +8,7 @@ STAMP  := $(VENV)/.installed-$(shell cat pyproject.toml | cksum | cut -d' ' -f1)
 SPHSPLAT := $(VENV)/bin/sphsplat
 CASES  := case1 case2 case2_ra100 case3 case4 case5
 
-.PHONY: venv plugin test $(CASES) case6 study-length study-stability study-error bench verify docs clean-venv
+.PHONY: venv plugin test $(CASES) case6 study-length study-stability study-error bench verify clean-venv
 
 venv: $(STAMP)
 
@@ -65,6 +65,7 @@ verify: plugin
 	$(VENV)/bin/python -m sphsplat.verify
 
 # the case-file reference, generated from the schema (src/sphsplat/config.py, fielddocs.py)
+.PHONY: docs
 docs: venv
 	$(VENV)/bin/python -m sphsplat.casedoc
 

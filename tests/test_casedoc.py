@@ -11,8 +11,8 @@ import re
 import pytest
 import yaml
 
-from sphsplat import casedoc, config, fielddocs
 from conftest import REPO
+from sphsplat import casedoc, config, fielddocs
 
 FIELDS = dict(casedoc.fields())
 

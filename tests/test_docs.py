@@ -8,8 +8,8 @@ import subprocess
 import pytest
 import yaml
 
-from sphsplat import cli, config
 from conftest import REPO
+from sphsplat import cli, config
 
 PAGES = [REPO / "README.md", *sorted((REPO / "docs").glob("*.md"))]
 LINK = re.compile(r"(?<!!)\[[^\]]*\]\(([^)\s]+)\)|!\[[^\]]*\]\(([^)\s]+)\)")
