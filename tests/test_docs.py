@@ -97,3 +97,24 @@ def test_readme_example_case_is_valid():
 
 def test_readme_is_short():
     assert len(README.splitlines()) <= 200
+
+
+def test_physics_page_quotes_the_code_constants():
+    """docs/physics.md states the time-step limits and defaults; they must be the code's."""
+    from sphsplat import physics
+    text = (REPO / "docs" / "physics.md").read_text()
+    quoted = [
+        f"acoustic: {physics.CFL_ACOUSTIC:g} h/(c + V_max)",
+        f"viscous: {physics.CFL_VISCOUS:g} h²/ν",
+        f"body force: {physics.CFL_FORCE:g} √(h/g)",
+        f"wall: {physics.CFL_WALL:g}/ω",
+        f"{physics.CFL_THERMAL:g} h²/α_max",
+        f"`sph.delta`, {config.DEFAULTS['sph']['delta']:g})",
+        f"**h = {config.DEFAULTS['resolution']['smoothing_length_over_spacing']:g} dx**",
+        f"(`sph.density_variation_target`, {config.DEFAULTS['sph']['density_variation_target']:.0%})",
+        f"`limits.max_density_variation` ({config.DEFAULTS['limits']['max_density_variation']:.0%})",
+        "D = (c/2)²",
+    ]
+    missing = [q for q in quoted if q not in text]
+    assert not missing, f"docs/physics.md does not state the code's values: {missing}"
+    assert physics.wall_D_auto(10.0) == pytest.approx(25.0), "docs/physics.md states D = (c/2)²"
