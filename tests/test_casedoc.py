@@ -49,7 +49,8 @@ def test_walk_covers_defaults_and_thermal_defaults():
 
 
 def test_plausible_ranges_name_fields():
-    unknown = [k for k in getattr(config, "PLAUSIBLE", {}) if k not in FIELDS]
+    keys = {casedoc.plausible_key(f) for f in FIELDS}
+    unknown = [k for k in getattr(config, "PLAUSIBLE", {}) if k not in keys]
     assert not unknown, f"config.PLAUSIBLE names fields the reference does not have: {unknown}"
 
 

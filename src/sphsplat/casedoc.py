@@ -71,12 +71,22 @@ def _cell(text: str) -> str:
     return text.replace("|", "\\|").replace("\n", " ")
 
 
+def plausible_key(dotted: str) -> str:
+    """The key of a field in ``config.PLAUSIBLE``: an entry of a list is named without ``[]``
+    (``more_droplets.release_s`` applies to every inserted droplet)."""
+    return dotted.replace("[]", "")
+
+
+def _number(v: Any) -> str:
+    return f"{v:g}" if isinstance(v, float) else _value(v)
+
+
 def _plausible(dotted: str, table: dict) -> str:
-    entry = table.get(dotted)
+    entry = table.get(plausible_key(dotted))
     if entry is None:
-        return ""
+        return "–"
     low, high, *rest = entry
-    span = f"{_value(low)} – {_value(high)}"
+    span = f"{_number(low)} to {_number(high)}"
     return _cell(f"{span} ({rest[0]})" if rest and rest[0] else span)
 
 
@@ -115,8 +125,9 @@ def render() -> str:
     if plausible:
         lines += [
             "",
-            "A value outside its *plausible range* is accepted or refused as `config` decides; the",
-            "range and its reason are shown here as given there.",
+            "A number outside its *plausible range* (both ends allowed) is refused in the same way;",
+            "the range's reason is given beside it. For a list (`time.snapshot_ms`, `more_droplets`)",
+            "the range applies to each entry.",
         ]
     for section, title in fielddocs.SECTIONS.items():
         if not rows[section]:
