@@ -4,6 +4,7 @@ target and `sphsplat` command the README names exists, and its example case is v
 import re
 import shutil
 import subprocess
+from pathlib import Path
 
 import pytest
 import yaml
@@ -118,3 +119,20 @@ def test_physics_page_quotes_the_code_constants():
     missing = [q for q in quoted if q not in text]
     assert not missing, f"docs/physics.md does not state the code's values: {missing}"
     assert physics.wall_D_auto(10.0) == pytest.approx(25.0), "docs/physics.md states D = (c/2)²"
+
+
+def _modules_named():
+    text = "\n".join(p.read_text() for p in PAGES)
+    return sorted(set(re.findall(r"python -m (sphsplat[a-z_.]*)", text)))
+
+
+@pytest.mark.parametrize("module", _modules_named())
+def test_modules_named_in_docs_can_be_run(module):
+    """Each `python -m sphsplat...` the pages name exists and has a command-line entry."""
+    import importlib.util
+    spec = importlib.util.find_spec(module)
+    assert spec is not None, f"no module {module}"
+    if spec.submodule_search_locations:  # a package: needs __main__
+        assert importlib.util.find_spec(module + ".__main__") is not None, f"{module} has no __main__"
+    else:
+        assert 'if __name__ == "__main__":' in Path(spec.origin).read_text(), f"{module} has no main block"
