@@ -70,7 +70,7 @@ study-solidification: plugin
 # The stability matrix: case 1 variants (Re x Fr, thermal spray, a 77 K substrate up to Ja = 5,
 # sound speed, user dt at 0.5/1/2/4x the limit, 4x finer, released at rest, two droplets colliding),
 # each against its expectation (stable, caught by the watchdog, refused); runs/study-stability/<timestamp>/
-# {stability.json,report.md}; exit code 1 if a case ends otherwise.  13 minutes on 2 shared cores.
+# {stability.json,report.md}; exit code 1 if a case ends otherwise.  3.6 to 13 minutes on 2 cores (docs/performance.md).
 study-stability: plugin
 	$(VENV)/bin/python -m sphsplat.studies.stability --np $(NP)
 
