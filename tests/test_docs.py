@@ -82,7 +82,7 @@ def test_readme_make_targets_exist():
 
 
 def test_readme_sphsplat_commands_exist():
-    subs = set(re.findall(r"\bsphsplat (run|render|analyze|study-[a-z]+|bench)\b", README))
+    subs = set(re.findall(r"\bsphsplat (run|render|analyze|status|study-[a-z]+|bench)\b", README))
     assert {"run", "render", "analyze"} <= subs
     for sub in sorted(subs):
         with pytest.raises(SystemExit) as exc:
@@ -108,7 +108,8 @@ def test_physics_page_quotes_the_code_constants():
         f"acoustic: {physics.CFL_ACOUSTIC:g} h/(c + V_max)",
         f"viscous: {physics.CFL_VISCOUS:g} h²/ν",
         f"body force: {physics.CFL_FORCE:g} √(h/g)",
-        f"wall: {physics.CFL_WALL:g}/ω",
+        f"wall: {physics.CFL_WALL_PAPER:g}/ω (`wall.model: paper`)",
+        f"`wall.model: derived` resolves the wall at {physics.CFL_WALL:g}/ω",
         f"{physics.CFL_THERMAL:g} h²/α_max",
         f"`sph.delta`, {config.DEFAULTS['sph']['delta']:g})",
         f"**h = {config.DEFAULTS['resolution']['smoothing_length_over_spacing']:g} dx**",

@@ -49,8 +49,8 @@ REQUIRED = ("name", "thermal.T_melt_K", "thermal.latent_J_kg", "thermal.cp_J_kgK
 
 FIELDS: dict[str, FieldDoc] = {
     # ---- top level ----------------------------------------------------------------------
-    "name": FieldDoc("", "Short case name without spaces or slashes; the run folder is "
-                         "`runs/<name>/<timestamp>/`."),
+    "name": FieldDoc("", "Case name: 1 to 64 letters, digits, `.`, `_` or `-`, starting with a letter or "
+                         "a digit; runs go to `runs/<name>/<timestamp>/` (see [runs](runs.md))."),
     "description": FieldDoc("", "One line of free text, written at the head of the deck."),
     "dimension": FieldDoc("", "2 (x horizontal, y vertical; quantities per metre of depth) or 3 "
                               "(z vertical).", (2, 3)),
@@ -129,8 +129,12 @@ FIELDS: dict[str, FieldDoc] = {
     "wall.slip": FieldDoc("", "free: the paper's wall, repulsion only (free slip); no-slip: the "
                               "substrate particles also drag the liquid through the viscous term "
                               "(`sph.style: wcsph` only).", ("free", "no-slip")),
-    "wall.D_m2_s2": FieldDoc("m²/s²", "Strength D of the 12-4 wall repulsion (eq. 13), or `auto`: "
-                                      "(c/2)²."),
+    "wall.model": FieldDoc("", "What `wall.D_m2_s2: auto` means and how the wall limits the step: paper "
+                               "(D = (c/2)², the wall's oscillation sets dt) or derived (the stiffest D whose "
+                               "own limit stays above the acoustic one; see [numerics](numerics.md)).",
+                           ("paper", "derived")),
+    "wall.D_m2_s2": FieldDoc("m²/s²", "Strength D of the 12-4 wall repulsion (eq. 13), or `auto`: set by "
+                                      "`wall.model`."),
     "wall.r0_over_spacing": FieldDoc("", "Cut-off r0 of the wall repulsion in spacings."),
     "wall.particle_spacing_over_spacing": FieldDoc("", "Substrate particle spacing over dx; at most "
                                                        "`wall.r0_over_spacing`."),
