@@ -624,7 +624,6 @@ PROBLEMS: dict[str, Problem] = {
     "hydrostatic": Problem(hydrostatic, (10, 20, 40), (10,), ("hydrostatic", "hydrostatic_rest")),
 }
 
-
 def wall_film(level: int, runs_root: Path) -> list[Result]:
     """The production wall's no-slip plane (verify/wall.py: film)."""
     from . import wall
@@ -643,3 +642,8 @@ PROBLEMS.update({
     "wall_tank": Problem(wall_tank, (10, 20, 40), (10,),
                          ("wall_tank_pressure", "wall_tank_rest", "wall_tank_wall_speed", "wall_tank_passed")),
 })
+
+# surface tension and wetting (capillary.py): Laplace pressure, square and oscillating drops, sessile drops
+from . import capillary as _capillary  # noqa: E402  (capillary imports this module's helpers lazily)
+
+PROBLEMS.update(_capillary.problems(Problem))
