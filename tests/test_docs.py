@@ -111,6 +111,7 @@ def test_physics_page_quotes_the_code_constants():
         f"wall: {physics.CFL_WALL_PAPER:g}/ω (`wall.model: paper`)",
         f"`wall.model: derived` resolves the wall at {physics.CFL_WALL:g}/ω",
         f"{physics.CFL_THERMAL:g} h²/α_max",
+        f"capillary (with surface tension): {physics.CFL_CAPILLARY:g} √(ρh³/(2πσ))",
         f"`sph.delta`, {config.DEFAULTS['sph']['delta']:g})",
         f"**h = {config.DEFAULTS['resolution']['smoothing_length_over_spacing']:g} dx**",
         f"(`sph.density_variation_target`, {config.DEFAULTS['sph']['density_variation_target']:.0%})",

@@ -63,6 +63,9 @@ FIELDS: dict[str, FieldDoc] = {
                                              "tension the dynamics do not depend on it."),
     "fluid.kinematic_viscosity_m2_s": FieldDoc("m²/s", "Kinematic viscosity ν. Give either this or "
                                                        "`numbers.Re`, not both."),
+    "fluid.surface_tension_N_m": FieldDoc("N/m", "Surface tension σ (`fix sph/surface/tension`, "
+                                                 "`sph.style: wcsph` only); null: none. See "
+                                                 "[surface tension](surface-tension.md)."),
     # ---- droplet ------------------------------------------------------------------------
     "droplet.radius_m": FieldDoc("m", "Droplet radius R."),
     "droplet.velocity_m_s": FieldDoc("m/s", "Impact speed V0 (downwards). Give either this or "
@@ -133,6 +136,9 @@ FIELDS: dict[str, FieldDoc] = {
                                "(D = (c/2)², the wall's oscillation sets dt) or derived (the stiffest D whose "
                                "own limit stays above the acoustic one; see [numerics](numerics.md)).",
                            ("paper", "derived")),
+    "wall.contact_angle_deg": FieldDoc("°", "Static contact angle on the substrate, through the liquid, "
+                                            "strictly between 0 and 180; needs "
+                                            "`fluid.surface_tension_N_m`; null: none."),
     "wall.D_m2_s2": FieldDoc("m²/s²", "Strength D of the 12-4 wall repulsion (eq. 13), or `auto`: set by "
                                       "`wall.model`."),
     "wall.r0_over_spacing": FieldDoc("", "Cut-off r0 of the wall repulsion in spacings."),
