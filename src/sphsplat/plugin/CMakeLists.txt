@@ -25,6 +25,12 @@ check_cxx_compiler_flag("-fno-math-errno -fno-trapping-math" HAVE_NO_MATH_ERRNO)
 if(HAVE_NO_MATH_ERRNO)
   add_compile_options(-fno-math-errno -fno-trapping-math)
 endif()
+# the fused loop's vector lanes (pair_sph_wcsph_opt.cpp): empty = by the target (4 with AVX, else 2),
+# 0 = the scalar #pragma omp simd loop only (the generic path)
+set(SPHSPLAT_SIMD_LANES "" CACHE STRING "vector lanes of sph/wcsph/opt: 2, 4, 0 (none) or empty (by the target)")
+if(NOT SPHSPLAT_SIMD_LANES STREQUAL "")
+  add_compile_definitions(SPHSPLAT_SIMD_LANES=${SPHSPLAT_SIMD_LANES})
+endif()
 if(SPHSPLAT_NATIVE)
   check_cxx_compiler_flag(-march=native HAVE_MARCH_NATIVE)
   if(HAVE_MARCH_NATIVE)
@@ -40,6 +46,7 @@ find_package(MPI REQUIRED COMPONENTS CXX)
 add_library(sphsplatplugin MODULE
   sphsplatplugin.cpp
   pair_sph_wcsph.cpp
+  pair_sph_wcsph_opt.cpp
   fix_sph_capture.cpp
   fix_sph_watchdog.cpp
   fix_sph_shift.cpp
