@@ -98,6 +98,9 @@ FIELDS: dict[str, FieldDoc] = {
     "sph.style": FieldDoc("", "Pair style: `wcsph` (the plugin's `sph/wcsph`), `stock` (LAMMPS "
                               "`sph/taitwater/morris`, Lucy kernel) or `stock-av` (`sph/taitwater` "
                               "with Monaghan viscosity standing in for the physical one).", config.STYLES),
+    "sph.variant": FieldDoc("", "`wcsph`: opt (`sph/wcsph/opt`, the fused vectorised loop) or reference "
+                                "(`sph/wcsph`, the reference loops it is tested against: the same forces to "
+                                "round-off, slower).", config.VARIANTS),
     "sph.kernel": FieldDoc("", "`wcsph`: cubic (the paper's B-spline, eq. 10), lucy or wendland (C2); "
                                "all have support 2h.", config.KERNELS),
     "sph.eos": FieldDoc("", "`wcsph`: equation of state, linear p = c²(ρ − ρ0) or Tait.", config.EOS),
