@@ -64,8 +64,9 @@ test-plugin-generic: venv
 study-length: plugin
 	$(VENV)/bin/python -m sphsplat.studies.length --np $(NP)
 
-# The plugin's sph/wcsph against the stock SPH styles on the case 1 scene: atom-steps/s/core,
-# timer breakdown, peak RSS per rank; writes runs/bench/<timestamp>/bench.json and report.md.
+# The plugin's sph/wcsph against the stock SPH styles and LAMMPS RHEO on the case 1 (2D) and case 5
+# (3D) scenes: fluid-steps/s/core, peak RSS per rank, timer breakdown, the spread radius each reaches
+# and its error against the converged reference; runs/bench/<timestamp>/{bench.json,report.md}.
 bench: plugin
 	$(VENV)/bin/python -m sphsplat.studies.bench
 
@@ -82,7 +83,9 @@ study-stability: plugin
 
 # Error against wall time: the exact problems and paper cases 1 and 3 at 4 resolutions,
 # plugin cubic / Lucy and the stock styles, dt at 1x and 0.5x the limit; writes
-# runs/study-error/<timestamp>/{error_vs_runtime.csv,.json,.png,report.md} (under an hour on 2 cores)
+# runs/study-error/<timestamp>/{error_vs_runtime.csv,.json,.png,report.md} (under an hour on 2 cores).
+# The runs are Dask distributed tasks (local cores; --engine slurm for a cluster); a killed study goes on
+# with `.venv/bin/python -m sphsplat.studies.error --resume runs/study-error/<timestamp>`.
 study-error: plugin
 	$(VENV)/bin/python -m sphsplat.studies.error --np $(NP)
 
