@@ -97,7 +97,8 @@ def test_a_stopped_run_is_not_ok(runs, how):
     if how != "SIGKILL":
         assert json.loads((run / rundir.FILES["run_info"]).read_text())["status"] == "interrupted"
         lines = [ln for ln in out.splitlines() if ln.startswith(("running:", "stopped:"))]
-        assert lines[0].startswith("running: starting LAMMPS") and lines[-1].startswith("stopped: t = ")
+        # the first line comes at once: "starting LAMMPS", or the first thermo row if LAMMPS already wrote one
+        assert lines[0].startswith("running: ") and lines[-1].startswith("stopped: t = ")
         assert "of 500 ms" in lines[-1] and "steps/s" in lines[-1]
 
     st = subprocess.run([sys.executable, "-m", "sphsplat", "status", str(run)], capture_output=True, text=True)
