@@ -41,9 +41,8 @@ test: plugin
 test-fast: venv
 	$(VENV)/bin/python -m pytest -q -m "not lammps and not mpi"
 
-# ruff's lint rules (pyproject.toml [tool.ruff]); with LINT_FORMAT=1 also the formatter's check,
-# to become the default once the tree has been formatted with `ruff format` in one step
-LINT_FORMAT ?= 0
+# ruff's lint rules (pyproject.toml [tool.ruff]) and the formatter's check (LINT_FORMAT=0: rules only)
+LINT_FORMAT ?= 1
 lint: venv
 	$(VENV)/bin/ruff check
 ifeq ($(LINT_FORMAT),1)

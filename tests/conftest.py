@@ -12,6 +12,7 @@ INPUTS = inputs_dir()
 def case_path():
     def get(name: str) -> Path:
         return INPUTS / f"{name}.yaml"
+
     return get
 
 

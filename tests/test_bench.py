@@ -9,10 +9,28 @@ from sphsplat.cli import EXIT_RUN
 from sphsplat.studies import bench
 
 COARSE = ["resolution.spacing_m=1.0e-4", "domain.half_width_m=4.0e-3"]
-ENTRY_KEYS = {"scene", "style", "np", "atoms", "fluid_atoms", "steps", "dt_s", "atom_steps_per_s_per_core",
-              "fluid_atom_steps_per_s_per_core", "peak_rss_mb", "lammps_memory_mb", "timer", "repetitions",
-              "status", "lammps_pair_style", "max_density_variation", "fluid_steps_per_s_per_core", "spread_radius_m",
-              "wall", "physical_time_s"}
+ENTRY_KEYS = {
+    "scene",
+    "style",
+    "np",
+    "atoms",
+    "fluid_atoms",
+    "steps",
+    "dt_s",
+    "atom_steps_per_s_per_core",
+    "fluid_atom_steps_per_s_per_core",
+    "peak_rss_mb",
+    "lammps_memory_mb",
+    "timer",
+    "repetitions",
+    "status",
+    "lammps_pair_style",
+    "max_density_variation",
+    "fluid_steps_per_s_per_core",
+    "spread_radius_m",
+    "wall",
+    "physical_time_s",
+}
 
 LOG = """LAMMPS (22 Jul 2025 - Update 4)
 Per MPI rank memory allocation (min/avg/max) = 5.43 | 5.491 | 5.52 Mbytes
@@ -45,10 +63,20 @@ def test_parse_log_reads_loop_timer_and_memory():
     assert p["lammps_memory_mb"] == 5.52 and p["cpu_use_pct"] == 99.2 and p["neighbor_list_builds"] == 42
     assert p["lammps_version"] == "LAMMPS (22 Jul 2025 - Update 4)"
     assert list(p["timer"]) == list(bench.TIMER_SECTIONS)
-    assert p["timer"]["Pair"] == {"min_s": 1.3316, "avg_s": 1.3316, "max_s": 1.3316, "varavg_pct": 0.0,
-                                  "total_pct": 89.19}
-    assert p["timer"]["Other"] == {"min_s": None, "avg_s": 0.01551, "max_s": None, "varavg_pct": None,
-                                   "total_pct": 1.04}
+    assert p["timer"]["Pair"] == {
+        "min_s": 1.3316,
+        "avg_s": 1.3316,
+        "max_s": 1.3316,
+        "varavg_pct": 0.0,
+        "total_pct": 89.19,
+    }
+    assert p["timer"]["Other"] == {
+        "min_s": None,
+        "avg_s": 0.01551,
+        "max_s": None,
+        "varavg_pct": None,
+        "total_pct": 1.04,
+    }
 
 
 def test_parse_log_of_a_run_that_never_looped():
@@ -60,8 +88,26 @@ def test_parse_log_of_a_run_that_never_looped():
 def test_bench_json_schema_and_consistency(tmp_path, monkeypatch):
     steps = 200
     monkeypatch.chdir(tmp_path)  # a relative --runs-dir, as `make bench` gives
-    assert bench.main(["--steps", str(steps), "--reps", "1", "--np", "1", "--runs-dir", "runs", "--steps-3d", "20",
-                       "--accuracy-ms", "0.2"] + sets(COARSE)) == 0
+    assert (
+        bench.main(
+            [
+                "--steps",
+                str(steps),
+                "--reps",
+                "1",
+                "--np",
+                "1",
+                "--runs-dir",
+                "runs",
+                "--steps-3d",
+                "20",
+                "--accuracy-ms",
+                "0.2",
+            ]
+            + sets(COARSE)
+        )
+        == 0
+    )
     out = tmp_path / "runs" / "bench" / "latest"
     data = json.loads((out / "bench.json").read_text())
     assert (out / "report.md").exists()
@@ -111,16 +157,21 @@ def test_bench_json_schema_and_consistency(tmp_path, monkeypatch):
     assert max(radii) / min(radii) < 1.02 and 0.8e-3 < radii[0] < 1.1e-3
     # the 3D case 5 scene: the workflow's run at np 1 and 2 (parallel efficiency), the peers at np 1
     s3 = data["scene_3d"]
-    assert [(e["style"], e["np"]) for e in s3["entries"]] == [("wcsph-cubic-noslip", 1), ("wcsph-cubic-noslip", 2),
-                                                            ("wcsph-cubic", 1), ("stock-lucy", 1),
-                                                            (bench.RHEO_VARIANT, 1)]
+    assert [(e["style"], e["np"]) for e in s3["entries"]] == [
+        ("wcsph-cubic-noslip", 1),
+        ("wcsph-cubic-noslip", 2),
+        ("wcsph-cubic", 1),
+        ("stock-lucy", 1),
+        (bench.RHEO_VARIANT, 1),
+    ]
     for e in s3["entries"]:
         assert e["status"] == "ok" and e["steps"] == 20 and e["fluid_steps_per_s_per_core"] > 0
         assert 4000 < e["fluid_atoms"] < e["atoms"]
     assert len({e["fluid_atoms"] for e in s3["entries"]}) == 1
     eff = s3["parallel_efficiency"]
     assert eff["1"] == 1.0 and eff["2"] == pytest.approx(
-        s3["entries"][1]["fluid_steps_per_s_per_core"] / s3["entries"][0]["fluid_steps_per_s_per_core"])
+        s3["entries"][1]["fluid_steps_per_s_per_core"] / s3["entries"][0]["fluid_steps_per_s_per_core"]
+    )
     # error and cost: case 1 to 0.2 ms by each code; with overrides the 4 ms reference does not apply
     acc = data["accuracy"]
     assert [e["style"] for e in acc["entries"]] == [bench.DT_FROM, "stock-lucy", bench.RHEO_VARIANT]
@@ -132,9 +183,10 @@ def test_bench_json_schema_and_consistency(tmp_path, monkeypatch):
 
 @pytest.mark.lammps
 def test_a_watchdog_stop_is_recorded_as_a_failure_not_a_speed(tmp_path):
-    rc = bench.main(["--steps", "200", "--reps", "2", "--runs-dir", str(tmp_path), "--steps-3d", "0",
-                     "--accuracy-ms", "0"]
-                    + sets(COARSE + ["limits.max_density_variation=0.001"]))
+    rc = bench.main(
+        ["--steps", "200", "--reps", "2", "--runs-dir", str(tmp_path), "--steps-3d", "0", "--accuracy-ms", "0"]
+        + sets(COARSE + ["limits.max_density_variation=0.001"])
+    )
     assert rc == EXIT_RUN
     data = json.loads((tmp_path / "bench" / "latest" / "bench.json").read_text())
     for e in data["entries"]:

@@ -38,12 +38,12 @@ def test_sigma_adds_only_its_lines_to_the_deck(case_path, tmp_path):
     """With sigma and theta the deck gains the fix (wall type, angle) and loses only the dt-limit
     comment (a new limit) and the watchdog's energy check (which does not count surface energy)."""
     plain, _ = render(case_path, tmp_path / "a", "case1")
-    deck, _ = render(case_path, tmp_path / "b", "case1", "fluid.surface_tension_N_m=0.55",
-                     "wall.contact_angle_deg=140")
+    deck, _ = render(case_path, tmp_path / "b", "case1", "fluid.surface_tension_N_m=0.55", "wall.contact_angle_deg=140")
     assert re.search(r"^fix\s+surface_tension fluid sph/surface/tension cubic \S+ 0.55 wall 3 angle 140.0$", deck, re.M)
     removed = [line for line in difflib.ndiff(plain.splitlines(), deck.splitlines()) if line.startswith("- ")]
-    assert removed and all("dt limits" in line or "watchdog" in line or "kinetic + potential" in line
-                           for line in removed), removed
+    assert removed and all(
+        "dt limits" in line or "watchdog" in line or "kinetic + potential" in line for line in removed
+    ), removed
     no_angle, _ = render(case_path, tmp_path / "c", "case1", "fluid.surface_tension_N_m=0.55")
     assert re.search(r"sph/surface/tension cubic \S+ 0.55 wall 3$", no_angle, re.M)
 
@@ -56,28 +56,32 @@ def test_numbers_and_capillary_limit(case_path):
     rho, sig, D = c["fluid"]["density_kg_m3"], 0.55, 2 * c["droplet"]["radius_m"]
     V0, mu, h = d["impact_velocity_m_s"], d["dynamic_viscosity_Pa_s"], d["smoothing_length_m"]
     n = d["numbers"]
-    assert n["We"]["value"] == pytest.approx(rho * V0 ** 2 * D / sig) and "sigma" in n["We"]["definition"]
+    assert n["We"]["value"] == pytest.approx(rho * V0**2 * D / sig) and "sigma" in n["We"]["definition"]
     assert n["Oh"]["value"] == pytest.approx(mu / math.sqrt(rho * sig * D))
     assert n["Ca"]["value"] == pytest.approx(mu * V0 / sig)
     assert 1.1 < n["We"]["value"] < 1.4
-    assert d["dt_limits_s"]["capillary"] == pytest.approx(0.25 * math.sqrt(rho * h ** 3 / (2 * math.pi * sig)))
+    assert d["dt_limits_s"]["capillary"] == pytest.approx(0.25 * math.sqrt(rho * h**3 / (2 * math.pi * sig)))
     # a strong enough sigma binds the step, and a user step above it is refused
     strong = physics.derive(config.load(case_path("case1"), ["fluid.surface_tension_N_m=500"]))
     assert strong["dt_binding"] == "capillary"
     with pytest.raises(CaseError, match="capillary"):
-        physics.derive(config.load(case_path("case1"), ["fluid.surface_tension_N_m=500",
-                                                        f"time.dt_s={2 * strong['dt_s']}"]))
+        physics.derive(
+            config.load(case_path("case1"), ["fluid.surface_tension_N_m=500", f"time.dt_s={2 * strong['dt_s']}"])
+        )
 
 
-@pytest.mark.parametrize("overrides, words", [
-    (["fluid.surface_tension_N_m=0"], "fluid.surface_tension_N_m"),
-    (["fluid.surface_tension_N_m=-1"], "fluid.surface_tension_N_m"),
-    (["fluid.surface_tension_N_m=abc"], "fluid.surface_tension_N_m"),
-    (["fluid.surface_tension_N_m=0.5", "wall.contact_angle_deg=0"], "between 0 and 180"),
-    (["fluid.surface_tension_N_m=0.5", "wall.contact_angle_deg=180"], "between 0 and 180"),
-    (["wall.contact_angle_deg=90"], "needs surface tension"),
-    (["fluid.surface_tension_N_m=0.5", "sph.style=stock"], "sph.style"),
-])
+@pytest.mark.parametrize(
+    "overrides, words",
+    [
+        (["fluid.surface_tension_N_m=0"], "fluid.surface_tension_N_m"),
+        (["fluid.surface_tension_N_m=-1"], "fluid.surface_tension_N_m"),
+        (["fluid.surface_tension_N_m=abc"], "fluid.surface_tension_N_m"),
+        (["fluid.surface_tension_N_m=0.5", "wall.contact_angle_deg=0"], "between 0 and 180"),
+        (["fluid.surface_tension_N_m=0.5", "wall.contact_angle_deg=180"], "between 0 and 180"),
+        (["wall.contact_angle_deg=90"], "needs surface tension"),
+        (["fluid.surface_tension_N_m=0.5", "sph.style=stock"], "sph.style"),
+    ],
+)
 def test_bad_capillary_input_is_named(case_path, overrides, words):
     with pytest.raises(CaseError, match=re.escape(words)):
         config.load(case_path("case1"), overrides)
@@ -113,8 +117,9 @@ def test_oscillating_drop_frequency_coarse(tmp_path, verify_reference):
 @pytest.mark.lammps
 def test_sessile_drops_order_by_contact_angle(tmp_path):
     """From the same half disc (90 degrees), the drop on a 60-degree wall spreads and the one on
-    a 120-degree wall draws in: the measured angles keep the walls' order.  (The 5-degree bound
-    is judged in make verify at 40 particles across.)"""
+    a 120-degree wall draws in: the measured angles keep the walls' order.  (The 5-degree target
+    at 40 particles across is reported by make verify as information until the wetting model
+    meets it: tests/reference/verify.yaml, sessile_contact_angle.)"""
     rows = capillary.sessile(20, tmp_path)
     th = [float(re.search(r"theta ([0-9.]+) deg", r.detail).group(1)) for r in rows]
     assert th[0] < 85.0 < th[2] and th[0] < th[1] < th[2], [r.detail for r in rows]

@@ -14,8 +14,12 @@ from sphsplat.postproc.dumps import DumpTrajectory
 
 #: droplet 2 over the centre of splat 1 at 10 ms, when splat 1 is still about 1 mm high: released
 #: 0.8 mm above the bare substrate it would start inside splat 1
-OVER_SPLAT = ["resolution.spacing_m=1.0e-4", "time.end_s=0.014", "time.output_every_s=1.0e-3",
-              "more_droplets=[{center_x_m: 0.0, release_s: 0.010, bottom_height_m: 8.0e-4}]"]
+OVER_SPLAT = [
+    "resolution.spacing_m=1.0e-4",
+    "time.end_s=0.014",
+    "time.output_every_s=1.0e-3",
+    "more_droplets=[{center_x_m: 0.0, release_s: 0.010, bottom_height_m: 8.0e-4}]",
+]
 INSERT_RE = re.compile(r"^SPHSPLAT_INSERT droplet2 time (\S+) lift (\S+) top (\S+)$", re.M)
 
 
@@ -24,8 +28,9 @@ def sets(items):
 
 
 def run(tmp_path, case_path, extra, name):
-    return cli.main(["run", str(case_path("case4")), "--np", "1", "--runs-dir", str(tmp_path), "--name", name]
-                    + sets(extra))
+    return cli.main(
+        ["run", str(case_path("case4")), "--np", "1", "--runs-dir", str(tmp_path), "--name", name] + sets(extra)
+    )
 
 
 def read_positions(data_file):
@@ -77,6 +82,7 @@ def test_inserted_droplet_is_released_clear_of_the_earlier_splat(tmp_path, case_
 def test_forced_unstable_case4_deck_is_caught_by_the_watchdog(tmp_path, case_path):
     """The same deck at 4x its time-step limit: the watchdog stops it with a diagnosis."""
     from sphsplat import config, physics
+
     dt = physics.derive(config.load(case_path("case4"), OVER_SPLAT))["dt_s"]
     rc = run(tmp_path, case_path, OVER_SPLAT + [f"time.dt_s={4 * dt:.16e}", "time.force_dt=true"], "unstable")
     assert rc == cli.EXIT_RUN
@@ -88,8 +94,10 @@ def test_forced_unstable_case4_deck_is_caught_by_the_watchdog(tmp_path, case_pat
 
 
 def test_release_height_inside_the_kernel_support_is_refused(tmp_path, case_path, capsys):
-    extra = ["resolution.spacing_m=1.0e-4",
-             "more_droplets=[{center_x_m: 0.0, release_s: 0.010, bottom_height_m: 2.0e-4}]"]
+    extra = [
+        "resolution.spacing_m=1.0e-4",
+        "more_droplets=[{center_x_m: 0.0, release_s: 0.010, bottom_height_m: 2.0e-4}]",
+    ]
     assert run(tmp_path, case_path, extra, "low") == cli.EXIT_INPUT
     err = capsys.readouterr().err
     assert "more_droplets[0].bottom_height_m" in err and "kernel support" in err

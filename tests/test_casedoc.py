@@ -43,6 +43,7 @@ def test_walk_covers_defaults_and_thermal_defaults():
                 walk(v, f"{prefix}{k}.")
             else:
                 leaves.append(f"{prefix}{k}")
+
     walk(config.DEFAULTS)
     assert set(leaves) <= set(FIELDS)
     assert {f"thermal.{k}" for k in config.THERMAL_DEFAULTS} <= set(FIELDS)

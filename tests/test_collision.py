@@ -7,18 +7,29 @@ import pytest
 from sphsplat import config, geometry, physics
 from sphsplat.config import CaseError
 
-PAIR = ["resolution.spacing_m=1.0e-4", "droplet.collision=true", "gravity_m_s2=0.0", "numbers.Fr=null",
-        "droplet.velocity_m_s=0.25", "domain.height_m=1.0e-2"]
+PAIR = [
+    "resolution.spacing_m=1.0e-4",
+    "droplet.collision=true",
+    "gravity_m_s2=0.0",
+    "numbers.Fr=null",
+    "droplet.velocity_m_s=0.25",
+    "domain.height_m=1.0e-2",
+]
 
 
-@pytest.mark.parametrize("extra, words", [
-    (["droplet.collision=head-on"], ["droplet.collision", "'head-on'", "true", "false"]),
-    (["droplet.collision=1"], ["droplet.collision", "1", "true"]),
-    (["domain.half_width_m=2.0e-3"], ["domain.half_width_m", "0.002", "droplet.collision", "0.00255"]),
-    (["domain.height_m=3.0e-3"], ["domain.height_m", "0.003", "droplet.collision", "0.0033"]),
-    (["more_droplets=[{center_x_m: 0.0, release_s: 0.001, bottom_height_m: 8.0e-4}]"],
-     ["droplet.collision", "more_droplets"]),
-])
+@pytest.mark.parametrize(
+    "extra, words",
+    [
+        (["droplet.collision=head-on"], ["droplet.collision", "'head-on'", "true", "false"]),
+        (["droplet.collision=1"], ["droplet.collision", "1", "true"]),
+        (["domain.half_width_m=2.0e-3"], ["domain.half_width_m", "0.002", "droplet.collision", "0.00255"]),
+        (["domain.height_m=3.0e-3"], ["domain.height_m", "0.003", "droplet.collision", "0.0033"]),
+        (
+            ["more_droplets=[{center_x_m: 0.0, release_s: 0.001, bottom_height_m: 8.0e-4}]"],
+            ["droplet.collision", "more_droplets"],
+        ),
+    ],
+)
 def test_bad_collision_is_named(case_path, extra, words):
     with pytest.raises(CaseError) as err:
         config.load(case_path("case1"), PAIR + extra)

@@ -27,20 +27,23 @@ def test_paper_inputs_validate(case_path):
         assert c["numbers"]["reference_length"] == "R"
 
 
-@pytest.mark.parametrize("field, value, words", [
-    ("droplet__radius_m", -1.0, ["droplet.radius_m", "-1.0", "positive"]),
-    ("droplet__radius_m", "big", ["droplet.radius_m", "'big'", "positive number"]),
-    ("numbers__reference_length", "diameter", ["numbers.reference_length", "'diameter'", "h, R, D"]),
-    ("substrate__kind", "wavy", ["substrate.kind", "'wavy'", "smooth or rough"]),
-    ("sph__style", "magic", ["sph.style", "'magic'", "wcsph"]),
-    ("wall__slip", "sticky", ["wall.slip", "'sticky'", "no-slip"]),
-    ("dimension", 4, ["dimension", "4", "2 or 3"]),
-    ("resolution__spacing_m", 5e-4, ["resolution.spacing_m", "quarter"]),
-    ("time__snapshot_ms", "soon", ["time.snapshot_ms", "'soon'"]),
-    ("sph__kernel", "gauss", ["sph.kernel", "'gauss'", "wendland"]),
-    ("sph__shifting", -1.0, ["sph.shifting", "-1.0"]),
-    ("sph__cavitation_pressure_Pa", "none", ["sph.cavitation_pressure_Pa", "'none'"]),
-])
+@pytest.mark.parametrize(
+    "field, value, words",
+    [
+        ("droplet__radius_m", -1.0, ["droplet.radius_m", "-1.0", "positive"]),
+        ("droplet__radius_m", "big", ["droplet.radius_m", "'big'", "positive number"]),
+        ("numbers__reference_length", "diameter", ["numbers.reference_length", "'diameter'", "h, R, D"]),
+        ("substrate__kind", "wavy", ["substrate.kind", "'wavy'", "smooth or rough"]),
+        ("sph__style", "magic", ["sph.style", "'magic'", "wcsph"]),
+        ("wall__slip", "sticky", ["wall.slip", "'sticky'", "no-slip"]),
+        ("dimension", 4, ["dimension", "4", "2 or 3"]),
+        ("resolution__spacing_m", 5e-4, ["resolution.spacing_m", "quarter"]),
+        ("time__snapshot_ms", "soon", ["time.snapshot_ms", "'soon'"]),
+        ("sph__kernel", "gauss", ["sph.kernel", "'gauss'", "wendland"]),
+        ("sph__shifting", -1.0, ["sph.shifting", "-1.0"]),
+        ("sph__cavitation_pressure_Pa", "none", ["sph.cavitation_pressure_Pa", "'none'"]),
+    ],
+)
 def test_bad_field_is_named(case_path, tmp_path, field, value, words):
     with pytest.raises(CaseError) as err:
         load_with(case_path, tmp_path, **{field: value})
@@ -89,8 +92,15 @@ def test_3d_inputs_validate(case_path):
 
 def test_3d_refuses_a_rough_substrate(case_path):
     with pytest.raises(CaseError) as err:
-        config.load(case_path("case5"), ["substrate.kind=rough", "substrate.profile=square",
-                                         "substrate.Ra_m=6.25e-5", "substrate.wavelength_m=5e-4"])
+        config.load(
+            case_path("case5"),
+            [
+                "substrate.kind=rough",
+                "substrate.profile=square",
+                "substrate.Ra_m=6.25e-5",
+                "substrate.wavelength_m=5e-4",
+            ],
+        )
     assert "substrate.kind" in str(err.value) and "dimension 3" in str(err.value)
 
 

@@ -10,16 +10,22 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 #: product text: the package (code, templates, shipped cases, plugin sources), the docs, the Makefile
-PRODUCT = [p for p in (REPO / "src" / "sphsplat").rglob("*")
-           if p.is_file() and p.suffix in (".py", ".j2", ".yaml", ".cpp", ".h", ".txt", ".md")
-           and "__pycache__" not in p.parts]
+PRODUCT = [
+    p
+    for p in (REPO / "src" / "sphsplat").rglob("*")
+    if p.is_file() and p.suffix in (".py", ".j2", ".yaml", ".cpp", ".h", ".txt", ".md") and "__pycache__" not in p.parts
+]
 PRODUCT += sorted((REPO / "docs").rglob("*.md")) + [REPO / "Makefile", REPO / "tests" / "reference" / "verify.yaml"]
 TRACKER = re.compile(r"\bissues?\s*#?\d+|\bthe issue\b|\bissue's\b", re.I)
 
 
 def test_product_text_names_no_tracker_entries():
-    hits = [f"{p.relative_to(REPO)}:{i}: {line.strip()}" for p in PRODUCT
-            for i, line in enumerate(p.read_text(errors="replace").splitlines(), 1) if TRACKER.search(line)]
+    hits = [
+        f"{p.relative_to(REPO)}:{i}: {line.strip()}"
+        for p in PRODUCT
+        for i, line in enumerate(p.read_text(errors="replace").splitlines(), 1)
+        if TRACKER.search(line)
+    ]
     assert not hits, "product text should describe the product, not its issue tracker:\n" + "\n".join(hits)
 
 

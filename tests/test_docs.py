@@ -103,6 +103,7 @@ def test_readme_is_short():
 def test_physics_page_quotes_the_code_constants():
     """docs/physics.md states the time-step limits and defaults; they must be the code's."""
     from sphsplat import physics
+
     text = (REPO / "docs" / "physics.md").read_text()
     quoted = [
         f"acoustic: {physics.CFL_ACOUSTIC:g} h/(c + V_max)",
@@ -132,6 +133,7 @@ def _modules_named():
 def test_modules_named_in_docs_can_be_run(module):
     """Each `python -m sphsplat...` the pages name exists and has a command-line entry."""
     import importlib.util
+
     spec = importlib.util.find_spec(module)
     assert spec is not None, f"no module {module}"
     if spec.submodule_search_locations:  # a package: needs __main__

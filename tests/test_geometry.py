@@ -24,7 +24,7 @@ def test_droplet_is_a_disc_of_the_right_size(case_path):
     dx, R = 5e-5, 1e-3
     assert r.max() <= R * (1 + 1e-9)
     # lattice disc: the particle count approaches the disc area / dx^2 (Gauss circle error ~ perimeter)
-    assert abs(len(drop) - math.pi * R * R / dx ** 2) < 2 * math.pi * R / dx
+    assert abs(len(drop) - math.pi * R * R / dx**2) < 2 * math.pi * R / dx
     # no particle on the mirror axis (see geometry.droplet_particles)
     assert np.min(np.abs(drop[:, 0] - s.droplet_center[0])) == pytest.approx(dx / 2)
 
@@ -67,8 +67,9 @@ def test_substrate_particles_do_not_overlap(case_path, name):
 @pytest.mark.parametrize("ra", [6.25e-5, 1e-4])
 def test_generated_roughness_has_the_requested_Ra(case_path, profile, ra):
     """Issue requirement: the particle surface's measured Ra is within 2% of the request."""
-    c, d, s = scene_of(case_path, "case2", f"substrate.profile={profile}", f"substrate.Ra_m={ra}",
-                       "substrate.wavelength_m=4.0e-4")
+    c, d, s = scene_of(
+        case_path, "case2", f"substrate.profile={profile}", f"substrate.Ra_m={ra}", "substrate.wavelength_m=4.0e-4"
+    )
     assert measured_Ra(s.surface_polyline) == pytest.approx(ra, rel=0.02)
     assert s.info["measured_Ra_m"] == pytest.approx(ra, rel=0.02)
 
@@ -102,7 +103,7 @@ def test_3d_droplet_is_a_ball_off_the_axis_falling_along_z(case_path):
     dx, R = 1e-4, 1e-3
     assert np.linalg.norm(rel, axis=1).max() <= R * (1 + 1e-9)
     # lattice ball: the count approaches the volume / dx^3 within the surface shell (~ area / dx^2)
-    assert abs(len(drop) - 4 / 3 * math.pi * R ** 3 / dx ** 3) < 4 * math.pi * R ** 2 / dx ** 2
+    assert abs(len(drop) - 4 / 3 * math.pi * R**3 / dx**3) < 4 * math.pi * R**2 / dx**2
     # no particle on the vertical axis: offset by half a spacing in both horizontal directions
     assert np.min(np.abs(rel[:, 0])) == pytest.approx(dx / 2)
     assert np.min(np.abs(rel[:, 1])) == pytest.approx(dx / 2)
@@ -129,7 +130,7 @@ def test_3d_substrate_is_a_disc_under_the_droplet(case_path):
     layers = np.unique(np.round(wall[:, 2] / ds).astype(int))
     per_layer = len(wall) / len(layers)
     assert all(np.count_nonzero(np.round(wall[:, 2] / ds) == k) == per_layer for k in layers)
-    assert abs(per_layer - math.pi * (W - dx) ** 2 / ds ** 2) < 2 * math.pi * (W - dx) / ds
+    assert abs(per_layer - math.pi * (W - dx) ** 2 / ds**2) < 2 * math.pi * (W - dx) / ds
     # the substrate needs no more particles than the splat it carries: at most 2x the droplet's
     # at the paper's 3D spacing (100 um)
     assert dx == pytest.approx(1e-4) and len(wall) <= 2 * s.info["droplet_particles"]

@@ -22,10 +22,18 @@ def test_deck_matches_golden(case):
     assert golden.exists(), f"no golden deck {golden}: run `make golden`"
     want, got = golden.read_text(), golden_decks.render(case)
     if got != want:
-        diff = "".join(difflib.unified_diff(want.splitlines(True), got.splitlines(True),
-                                            f"{golden} (golden)", f"inputs/{case}.yaml (rendered now)", n=2))
-        pytest.fail(f"the deck of {case} differs from its golden deck; if intended, run `make golden`:\n{diff}",
-                    pytrace=False)
+        diff = "".join(
+            difflib.unified_diff(
+                want.splitlines(True),
+                got.splitlines(True),
+                f"{golden} (golden)",
+                f"inputs/{case}.yaml (rendered now)",
+                n=2,
+            )
+        )
+        pytest.fail(
+            f"the deck of {case} differs from its golden deck; if intended, run `make golden`:\n{diff}", pytrace=False
+        )
 
 
 def test_golden_decks_do_not_name_the_machine():

@@ -9,8 +9,7 @@ from sphsplat.postproc.logs import read_thermo
 
 pytestmark = pytest.mark.lammps
 
-COARSE = ["resolution.spacing_m=1.0e-4", "time.end_s=0.005", "time.output_every_s=5.0e-4",
-          "domain.half_width_m=4.0e-3"]
+COARSE = ["resolution.spacing_m=1.0e-4", "time.end_s=0.005", "time.output_every_s=5.0e-4", "domain.half_width_m=4.0e-3"]
 
 
 def sets(items):
@@ -19,8 +18,9 @@ def sets(items):
 
 def run_cli(tmp_path, case_path, extra, np_=1):
     # runs with --set go to a name of their own unless --name is given
-    return cli.main(["run", str(case_path("case1")), "--np", str(np_), "--runs-dir", str(tmp_path), "--name", "case1"]
-                    + sets(extra))
+    return cli.main(
+        ["run", str(case_path("case1")), "--np", str(np_), "--runs-dir", str(tmp_path), "--name", "case1"] + sets(extra)
+    )
 
 
 def latest(tmp_path, name="case1", link="latest"):
@@ -41,8 +41,15 @@ def test_case1_coarse_is_stable_and_conserves_mass(tmp_path, case_path):
     assert abs(m["volume_error"]) < 0.03
     # the droplet has started to spread within 5 ms (radius grows past R = 1 mm)
     assert m["spread_radius_mm"][-1][1] > 1.2
-    for f in ("deck.lmp", "case.json", "log.lammps", "dump.lammpstrj", "snapshots.png", "spread_radius.png",
-              "vtk/series.pvd"):
+    for f in (
+        "deck.lmp",
+        "case.json",
+        "log.lammps",
+        "dump.lammpstrj",
+        "snapshots.png",
+        "spread_radius.png",
+        "vtk/series.pvd",
+    ):
         assert (d / f).exists(), f
     assert m["dt_binding"] in m["dt_limits_s"] and m["numbers"]["Re_paper"]["value"] == pytest.approx(10)
 
@@ -72,8 +79,10 @@ def test_refused_dt_starts_nothing(tmp_path, case_path, capsys):
 
 def test_stock_baseline_runs(tmp_path, case_path):
     """The LAMMPS SPH package's own styles stay selectable as a baseline (no plugin loaded)."""
-    rc = cli.main(["run", str(case_path("case1")), "--np", "1", "--runs-dir", str(tmp_path), "--name", "stock"]
-                  + sets(COARSE + ["sph.style=stock", "wall.slip=free", "time.end_s=0.001"]))
+    rc = cli.main(
+        ["run", str(case_path("case1")), "--np", "1", "--runs-dir", str(tmp_path), "--name", "stock"]
+        + sets(COARSE + ["sph.style=stock", "wall.slip=free", "time.end_s=0.001"])
+    )
     d, m = latest(tmp_path, "stock")
     assert "sph/taitwater/morris" in (d / "deck.lmp").read_text()
     assert "plugin" not in (d / "deck.lmp").read_text().split("# ---- interactions")[1].split("neighbor")[0]
@@ -81,8 +90,10 @@ def test_stock_baseline_runs(tmp_path, case_path):
 
 
 def test_case3_coarse_solidifies_without_losing_particles(tmp_path, case_path):
-    rc = cli.main(["run", str(case_path("case3")), "--np", "1", "--runs-dir", str(tmp_path), "--name", "case3"]
-                  + sets(["resolution.spacing_m=1.0e-4", "time.end_s=0.012", "time.output_every_s=1.0e-3"]))
+    rc = cli.main(
+        ["run", str(case_path("case3")), "--np", "1", "--runs-dir", str(tmp_path), "--name", "case3"]
+        + sets(["resolution.spacing_m=1.0e-4", "time.end_s=0.012", "time.output_every_s=1.0e-3"])
+    )
     assert rc == 0
     d, m = latest(tmp_path, "case3")
     assert m["status"] == "ok" and m["lost_particles"] == 0 and m["penetrated"] == 0
@@ -94,10 +105,15 @@ def test_case3_coarse_solidifies_without_losing_particles(tmp_path, case_path):
 
 
 def test_droplet_inserted_during_the_run(tmp_path, case_path):
-    extra = ["resolution.spacing_m=1.0e-4", "time.end_s=0.012", "time.output_every_s=1.0e-3",
-             "more_droplets=[{center_x_m: 2.0e-3, release_s: 0.005, bottom_height_m: 8.0e-4}]"]
-    rc = cli.main(["run", str(case_path("case4")), "--np", "2", "--runs-dir", str(tmp_path), "--name", "case4"]
-                  + sets(extra))
+    extra = [
+        "resolution.spacing_m=1.0e-4",
+        "time.end_s=0.012",
+        "time.output_every_s=1.0e-3",
+        "more_droplets=[{center_x_m: 2.0e-3, release_s: 0.005, bottom_height_m: 8.0e-4}]",
+    ]
+    rc = cli.main(
+        ["run", str(case_path("case4")), "--np", "2", "--runs-dir", str(tmp_path), "--name", "case4"] + sets(extra)
+    )
     assert rc == 0
     d, m = latest(tmp_path, "case4")
     case = json.loads((d / "case.json").read_text())
@@ -109,24 +125,42 @@ def test_droplet_inserted_during_the_run(tmp_path, case_path):
 
 def test_atoms_per_rank_reads_the_last_nlocal_line():
     from sphsplat.runner import atoms_per_rank
-    text = ("Nlocal:           100 ave         120 max          80 min\n...\n"
-            "Nlocal:          1000 ave        1100 max         900 min\nHistogram: 1 0 1\n")
+
+    text = (
+        "Nlocal:           100 ave         120 max          80 min\n...\n"
+        "Nlocal:          1000 ave        1100 max         900 min\nHistogram: 1 0 1\n"
+    )
     got = atoms_per_rank(text)
     assert got == {"min": 900, "max": 1100, "ave": 1000.0, "max_over_ave": 1.1}
     assert atoms_per_rank("no such line") is None
 
 
 #: A reduced case 5: a 0.5 mm droplet (5 spacings across its radius) for 3 ms, through impact.
-SMALL_3D = ["droplet.radius_m=5.0e-4", "domain.half_width_m=1.5e-3", "domain.height_m=1.3e-3",
-            "time.end_s=0.003", "time.output_every_s=5.0e-4"]
+SMALL_3D = [
+    "droplet.radius_m=5.0e-4",
+    "domain.half_width_m=1.5e-3",
+    "domain.height_m=1.3e-3",
+    "time.end_s=0.003",
+    "time.output_every_s=5.0e-4",
+]
 
 
 def test_3d_smoke_run_is_stable_and_the_same_on_two_ranks(tmp_path, case_path):
     out = {}
     for np_ in (1, 2):
-        rc = cli.main(["run", str(case_path("case5")), "--np", str(np_), "--runs-dir", str(tmp_path / f"np{np_}"),
-                       "--name", "case5"]
-                      + sets(SMALL_3D))
+        rc = cli.main(
+            [
+                "run",
+                str(case_path("case5")),
+                "--np",
+                str(np_),
+                "--runs-dir",
+                str(tmp_path / f"np{np_}"),
+                "--name",
+                "case5",
+            ]
+            + sets(SMALL_3D)
+        )
         assert rc == 0
         d, m = latest(tmp_path / f"np{np_}", "case5")
         out[np_] = m

@@ -68,6 +68,7 @@ def test_dt_above_limit_is_refused_unless_forced(case_path):
 # The wall models: derived (default) keeps eq. 13's form with the softest D; paper keeps D = (c/2)^2
 # ---------------------------------------------------------------------------------------------
 
+
 def test_derived_D_holds_the_impact_pressure_with_the_least_stiffness():
     """D = a r0 / (x^13 - x^5), x = 1.257, holds a load a (per unit mass) where eq. 13's
     stiffness is least: any other D holding the same load is stiffer there, k = 18.3 a / r0."""

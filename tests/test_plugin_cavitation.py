@@ -23,19 +23,37 @@ def _run(tmp_path, name, **sph):
     vel = np.zeros_like(pos)
     vel[:, :2] = K * (pos[:, :2] - 0.5 * N * DX)
     box = ((-10 * DX, (N + 10) * DX), (-10 * DX, (N + 10) * DX), (-0.5 * DX, 0.5 * DX))
-    deck = (f"dump            cavcheck all custom {STEPS} cav.lammpstrj id c_rho\n"
-            "dump_modify     cavcheck sort id format float %.15g")
-    s = VerifyScene(name=name, dimension=2, spacing=DX, positions=pos, types=np.ones(len(pos), dtype=int),
-                    velocities=vel, box=box, boundary="f f p", types_of={"liquid": 1}, rho0=RHO,
-                    sound_speed=C, kinematic_viscosity=0.0, h=1.3 * DX, dt=1.0e-5, steps=STEPS,
-                    dump_every=STEPS, sph=_sph("cubic", **sph), extra_deck=deck,
-                    limits={"max_density_variation": 0.5})
+    deck = (
+        f"dump            cavcheck all custom {STEPS} cav.lammpstrj id c_rho\n"
+        "dump_modify     cavcheck sort id format float %.15g"
+    )
+    s = VerifyScene(
+        name=name,
+        dimension=2,
+        spacing=DX,
+        positions=pos,
+        types=np.ones(len(pos), dtype=int),
+        velocities=vel,
+        box=box,
+        boundary="f f p",
+        types_of={"liquid": 1},
+        rho0=RHO,
+        sound_speed=C,
+        kinematic_viscosity=0.0,
+        h=1.3 * DX,
+        dt=1.0e-5,
+        steps=STEPS,
+        dump_every=STEPS,
+        sph=_sph("cubic", **sph),
+        extra_deck=deck,
+        limits={"max_density_variation": 0.5},
+    )
     run_dir, info = run_scene(s, tmp_path)
     assert info["returncode"] == 0, (run_dir / "lammps.out").read_text()[-2000:]
     text = (run_dir / "deck.lmp").read_text()
     lines = (run_dir / "cav.lammpstrj").read_text().splitlines()
     last = max(i for i, line in enumerate(lines) if line.startswith("ITEM: ATOMS"))
-    return np.array([float(line.split()[1]) for line in lines[last + 1:]]), text
+    return np.array([float(line.split()[1]) for line in lines[last + 1 :]]), text
 
 
 def test_without_cavitation_the_stretched_patch_falls_below_rho0(tmp_path):
@@ -49,7 +67,7 @@ def test_without_cavitation_the_stretched_patch_falls_below_rho0(tmp_path):
 def test_cavitation_stops_the_density_at_the_floor(tmp_path, p_cav):
     rho, deck = _run(tmp_path, f"cav{p_cav:g}", cavitation_pressure_Pa=p_cav)
     assert f"cavitation {p_cav!r}" in deck
-    floor = RHO + p_cav / C ** 2  # the linear EOS's inverse at P
+    floor = RHO + p_cav / C**2  # the linear EOS's inverse at P
     # the floor is applied where the pressure is computed (mid-step); the integrator's half steps
     # after it move rho by at most one step's continuity change, 2 k rho dt (0.4 kg/m^3 here)
     assert rho.min() >= floor - 2 * K * RHO * 1.0e-5

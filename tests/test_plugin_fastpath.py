@@ -14,6 +14,7 @@ drho and desph of the last step, the positions, velocities, densities and enthal
 gave, and the pressure (the virial) of every thermo step.  The bounds are in
 tests/reference/opt_vs_reference.yaml with the round-off they were set from.
 """
+
 import re
 
 import subprocess
@@ -96,17 +97,31 @@ def _pair_lines(dim, kernel, style, extra, coeff, wall, wall_args=None) -> str:
     if wall is None:
         return f"pair_style {ps} {settings}\npair_coeff * * {coeff}"
     if wall == "fold":
-        return (f"pair_style {ps} {settings}\npair_coeff * * {coeff}\n"
-                + "\n".join(f"pair_coeff {t} 3 {coeff} wall {wall_args or f'{WALL_D!r} {WALL_R0!r}'}" for t in (1, 2)))
-    m = RHO * DX ** dim
-    eps, sigma = m * WALL_D / 6.0, WALL_R0 * 3.0 ** (-1.0 / 8.0)    # as physics.mie_from_paper
-    return (f"pair_style hybrid/overlay {ps} {settings} mie/cut {WALL_R0!r}\npair_coeff * * {ps} {coeff}\n"
-            + "\n".join(f"pair_coeff {t} 3 mie/cut {eps!r} {sigma!r} 12 4 {WALL_R0!r}" for t in (1, 2)))
+        return f"pair_style {ps} {settings}\npair_coeff * * {coeff}\n" + "\n".join(
+            f"pair_coeff {t} 3 {coeff} wall {wall_args or f'{WALL_D!r} {WALL_R0!r}'}" for t in (1, 2)
+        )
+    m = RHO * DX**dim
+    eps, sigma = m * WALL_D / 6.0, WALL_R0 * 3.0 ** (-1.0 / 8.0)  # as physics.mie_from_paper
+    return f"pair_style hybrid/overlay {ps} {settings} mie/cut {WALL_R0!r}\npair_coeff * * {ps} {coeff}\n" + "\n".join(
+        f"pair_coeff {t} 3 mie/cut {eps!r} {sigma!r} 12 4 {WALL_R0!r}" for t in (1, 2)
+    )
 
 
-def _write(tmp, dim, rows, box, style, kernel="cubic", extra="", verlet=False, wall_mu=None, heat=True,
-           wall=None, wall_args=None):
-    m = RHO * DX ** dim
+def _write(
+    tmp,
+    dim,
+    rows,
+    box,
+    style,
+    kernel="cubic",
+    extra="",
+    verlet=False,
+    wall_mu=None,
+    heat=True,
+    wall=None,
+    wall_args=None,
+):
+    m = RHO * DX**dim
     lines = ["fastpath scene", "", f"{len(rows)} atoms", "3 atom types", ""]
     lines += [f"{lo!r} {hi!r} {a}lo {a}hi" for (lo, hi), a in zip(box, "xyz")]
     lines += ["", "Masses", "", f"1 {m!r}", f"2 {m!r}", f"3 {m!r}", "", "Atoms # sph", ""]
@@ -116,7 +131,7 @@ def _write(tmp, dim, rows, box, style, kernel="cubic", extra="", verlet=False, w
     lines += [f"{k + 1} {float(v[0])!r} {float(v[1])!r} {float(v[2])!r}" for k, (_, _, v, _) in enumerate(rows)]
     (tmp / "scene.data").write_text("\n".join(lines) + "\n")
     h = 1.3 * DX
-    coeff = f"{RHO} {C} {MU} {h!r}" + (f" {K}" if heat else "")    # no conductivity: no heat
+    coeff = f"{RHO} {C} {MU} {h!r}" + (f" {K}" if heat else "")  # no conductivity: no heat
     (tmp / "in.scene").write_text(f"""units si
 dimension {dim}
 atom_style sph
@@ -162,13 +177,21 @@ def _agree(a, b, x0):
     assert sa.shape == sb.shape and len(pa) == len(pb) == 31
     assert np.max(np.abs(sa[:, 1:4] - x0)) > 0.05 * DX
     scale = {  # what each bound is relative to
-        "position": DX, "velocity": 0.2, "density": RHO, "enthalpy": CV * 1000.0,
-        "force": np.max(np.abs(eb[:, 3:6])), "drho": np.max(np.abs(eb[:, 6])), "desph": np.max(np.abs(eb[:, 7])),
+        "position": DX,
+        "velocity": 0.2,
+        "density": RHO,
+        "enthalpy": CV * 1000.0,
+        "force": np.max(np.abs(eb[:, 3:6])),
+        "drho": np.max(np.abs(eb[:, 6])),
+        "desph": np.max(np.abs(eb[:, 7])),
     }
     diff = {
-        "position": np.max(np.abs(sa[:, 1:4] - sb[:, 1:4])), "velocity": np.max(np.abs(sa[:, 4:7] - sb[:, 4:7])),
-        "density": np.max(np.abs(ea[:, 1] - eb[:, 1])), "enthalpy": np.max(np.abs(ea[:, 2] - eb[:, 2])),
-        "force": np.max(np.abs(ea[:, 3:6] - eb[:, 3:6])), "drho": np.max(np.abs(ea[:, 6] - eb[:, 6])),
+        "position": np.max(np.abs(sa[:, 1:4] - sb[:, 1:4])),
+        "velocity": np.max(np.abs(sa[:, 4:7] - sb[:, 4:7])),
+        "density": np.max(np.abs(ea[:, 1] - eb[:, 1])),
+        "enthalpy": np.max(np.abs(ea[:, 2] - eb[:, 2])),
+        "force": np.max(np.abs(ea[:, 3:6] - eb[:, 3:6])),
+        "drho": np.max(np.abs(ea[:, 6] - eb[:, 6])),
         "desph": np.max(np.abs(ea[:, 7] - eb[:, 7])),
     }
     for k, d in diff.items():
@@ -198,7 +221,7 @@ def test_opt_matches_reference(tmp_path, dim, kernel, sublist, heat):
         out[style] = _write(d, dim, rows, box, style, kernel, extra, heat=heat)
     sub, neigh = _builds(tmp_path / "opt")
     if sublist == "default":
-        assert sub > 2 * neigh, (sub, neigh)    # measured: 69 against 13 (2D), 83-87 against 17 (3D)
+        assert sub > 2 * neigh, (sub, neigh)  # measured: 69 against 13 (2D), 83-87 against 17 (3D)
     else:
         assert sub == 0
     _agree(out["opt"], out["reference"], np.array([p for _, p, _, _ in rows]))

@@ -3,6 +3,7 @@ tests/reference/regen_forces.py from sph/wcsph): the forces, drho and desph of e
 pressure (the virial) at step 0 and after a few steps of a 2D and a 3D scene, within the file's
 epsilon (its round-off rationale is in the file).  A drift in any force term fails here in seconds.
 """
+
 import sys
 from pathlib import Path
 

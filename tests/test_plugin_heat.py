@@ -37,8 +37,23 @@ def test_conduction_matches_erf_and_conserves_energy(tmp_path):
     X, Y = np.meshgrid((np.arange(NX) + 0.5) * DX, (np.arange(NY) + 0.5) * DX)
     X, Y = X.ravel().tolist(), Y.ravel().tolist()
     T0 = [T_HOT if x < L / 2 else T_COLD for x in X]
-    lines = ["heat strip", "", f"{len(X)} atoms", "1 atom types", "", f"0 {L!r} xlo xhi", f"0 {NY * DX!r} ylo yhi",
-             f"{-DX / 2!r} {DX / 2!r} zlo zhi", "", "Masses", "", f"1 {RHO * DX * DX!r}", "", "Atoms # sph", ""]
+    lines = [
+        "heat strip",
+        "",
+        f"{len(X)} atoms",
+        "1 atom types",
+        "",
+        f"0 {L!r} xlo xhi",
+        f"0 {NY * DX!r} ylo yhi",
+        f"{-DX / 2!r} {DX / 2!r} zlo zhi",
+        "",
+        "Masses",
+        "",
+        f"1 {RHO * DX * DX!r}",
+        "",
+        "Atoms # sph",
+        "",
+    ]
     lines += [f"{i + 1} 1 {RHO} {CV * T0[i]!r} {CV} {X[i]!r} {Y[i]!r} 0" for i in range(len(X))]
     (tmp_path / "h.data").write_text("\n".join(lines) + "\n")
     dt = 0.1 * h * h / alpha  # within the explicit diffusion limit 0.125 h^2 / alpha

@@ -27,12 +27,30 @@ def _scene(name: str, **shift) -> VerifyScene:
     vel[:, 0] = 1.0
     box = ((-5 * DX, (N + 10) * DX), (-5 * DX, (N + 5) * DX), (-0.5 * DX, 0.5 * DX))
     extra = " ".join(f"{k} {v}" for k, v in shift.items())
-    deck = (f"dump            shiftcheck all custom {STEPS} shift.lammpstrj id x y\n"
-            "dump_modify     shiftcheck sort id format float %.15g")
-    s = VerifyScene(name=name, dimension=2, spacing=DX, positions=pos, types=np.ones(len(pos), dtype=int),
-                    velocities=vel, box=box, boundary="f f p", types_of={"liquid": 1}, rho0=1000.0,
-                    sound_speed=10.0, kinematic_viscosity=0.0, h=1.3 * DX, dt=1.0e-5, steps=STEPS,
-                    dump_every=STEPS, sph=_sph("cubic", shifting=4.0), extra_deck=deck)
+    deck = (
+        f"dump            shiftcheck all custom {STEPS} shift.lammpstrj id x y\n"
+        "dump_modify     shiftcheck sort id format float %.15g"
+    )
+    s = VerifyScene(
+        name=name,
+        dimension=2,
+        spacing=DX,
+        positions=pos,
+        types=np.ones(len(pos), dtype=int),
+        velocities=vel,
+        box=box,
+        boundary="f f p",
+        types_of={"liquid": 1},
+        rho0=1000.0,
+        sound_speed=10.0,
+        kinematic_viscosity=0.0,
+        h=1.3 * DX,
+        dt=1.0e-5,
+        steps=STEPS,
+        dump_every=STEPS,
+        sph=_sph("cubic", shifting=4.0),
+        extra_deck=deck,
+    )
     s.shift_extra = extra
     return s
 
@@ -54,7 +72,7 @@ def _run(s: VerifyScene, tmp_path, np_=1):
     assert info["returncode"] == 0, (run_dir / "lammps.out").read_text()[-2000:]
     lines = (run_dir / "shift.lammpstrj").read_text().splitlines()
     last = max(i for i, line in enumerate(lines) if line.startswith("ITEM: ATOMS"))
-    xy = np.array([line.split()[1:3] for line in lines[last + 1:]], float)
+    xy = np.array([line.split()[1:3] for line in lines[last + 1 :]], float)
     return xy, run_dir
 
 
@@ -123,17 +141,35 @@ def test_shift_in_3d_orders_a_block_and_keeps_its_surface(tmp_path):
     vel = np.zeros_like(pos)
     vel[:, 0] = 1.0
     box = ((-5 * DX, (n + 8) * DX), (-5 * DX, (n + 5) * DX), (-5 * DX, (n + 5) * DX))
-    deck = (f"dump            shiftcheck all custom {steps} shift.lammpstrj id x y z\n"
-            "dump_modify     shiftcheck sort id format float %.15g")
-    s = VerifyScene(name="shift-block-3d", dimension=3, spacing=DX, positions=pos, types=np.ones(len(pos), dtype=int),
-                    velocities=vel, box=box, boundary="f f f", types_of={"liquid": 1}, rho0=1000.0,
-                    sound_speed=10.0, kinematic_viscosity=0.0, h=1.3 * DX, dt=1.0e-5, steps=steps,
-                    dump_every=steps, sph=_sph("cubic", shifting=4.0), extra_deck=deck)
+    deck = (
+        f"dump            shiftcheck all custom {steps} shift.lammpstrj id x y z\n"
+        "dump_modify     shiftcheck sort id format float %.15g"
+    )
+    s = VerifyScene(
+        name="shift-block-3d",
+        dimension=3,
+        spacing=DX,
+        positions=pos,
+        types=np.ones(len(pos), dtype=int),
+        velocities=vel,
+        box=box,
+        boundary="f f f",
+        types_of={"liquid": 1},
+        rho0=1000.0,
+        sound_speed=10.0,
+        kinematic_viscosity=0.0,
+        h=1.3 * DX,
+        dt=1.0e-5,
+        steps=steps,
+        dump_every=steps,
+        sph=_sph("cubic", shifting=4.0),
+        extra_deck=deck,
+    )
     run_dir, info = run_scene(s, tmp_path)
     assert info["returncode"] == 0, (run_dir / "lammps.out").read_text()[-2000:]
     lines = (run_dir / "shift.lammpstrj").read_text().splitlines()
     last = max(i for i, line in enumerate(lines) if line.startswith("ITEM: ATOMS"))
-    xyz = np.array([line.split()[1:4] for line in lines[last + 1:]], float)
+    xyz = np.array([line.split()[1:4] for line in lines[last + 1 :]], float)
 
     def nn(a):
         d = np.linalg.norm(a[:, None, :] - a[None, :, :], axis=2)

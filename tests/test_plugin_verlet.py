@@ -31,17 +31,32 @@ def _free_fall(tmp: Path, dim: int, steps: int, dt: float, fixline: str):
     if dim == 3:
         x0[:, 2] = [1e-3, 4e-3, 2e-3]
         v0[:, 2] = [0.05, -0.1, 0.2]
-    lines = ["free fall", "", f"{len(x0)} atoms", "1 atom types", "",
-             "-0.1 0.1 xlo xhi", "-0.1 0.1 ylo yhi",
-             ("-0.1 0.1" if dim == 3 else "-0.001 0.001") + " zlo zhi", "", "Masses", "", "1 1e-6", "",
-             "Atoms # sph", ""]
+    lines = [
+        "free fall",
+        "",
+        f"{len(x0)} atoms",
+        "1 atom types",
+        "",
+        "-0.1 0.1 xlo xhi",
+        "-0.1 0.1 ylo yhi",
+        ("-0.1 0.1" if dim == 3 else "-0.001 0.001") + " zlo zhi",
+        "",
+        "Masses",
+        "",
+        "1 1e-6",
+        "",
+        "Atoms # sph",
+        "",
+    ]
     lines += [f"{k + 1} 1 {RHO} 1234.5 500.0 {float(x)!r} {float(y)!r} {float(z)!r}" for k, (x, y, z) in enumerate(x0)]
-    lines += ["", "Velocities", ""] + [f"{k + 1} {float(a)!r} {float(b)!r} {float(c)!r}" for k, (a, b, c) in enumerate(v0)]
+    lines += ["", "Velocities", ""] + [
+        f"{k + 1} {float(a)!r} {float(b)!r} {float(c)!r}" for k, (a, b, c) in enumerate(v0)
+    ]
     (tmp / "ff.data").write_text("\n".join(lines) + "\n")
     (tmp / "in.ff").write_text(f"""units si
 dimension {dim}
 atom_style sph
-boundary f f {'f' if dim == 3 else 'p'}
+boundary f f {"f" if dim == 3 else "p"}
 atom_modify map array
 read_data ff.data
 plugin load {plugin.build()}
@@ -54,8 +69,9 @@ compute r all property/atom rho esph
 run {steps}
 write_dump all custom out.txt id x y z vx vy vz c_r[1] c_r[2] modify sort id format float %.17g
 """)
-    r = subprocess.run([str(LMP), "-in", "in.ff", "-log", "log.ff", "-screen", "none"], cwd=tmp,
-                       capture_output=True, text=True)
+    r = subprocess.run(
+        [str(LMP), "-in", "in.ff", "-log", "log.ff", "-screen", "none"], cwd=tmp, capture_output=True, text=True
+    )
     return r, x0, v0
 
 
@@ -88,7 +104,7 @@ def test_same_trajectory_as_fix_sph_with_gravity(tmp_path, dim):
         out[verlet] = _write(d, dim, rows, box, "opt", verlet=verlet)
     (sa, ea, pa), (sb, eb, pb) = out[True], out[False]
     x0 = np.array([p for _, p, _, _ in rows])
-    assert np.max(np.abs(sa[:, 1:4] - x0)) > 0.05 * DX    # the particles moved
+    assert np.max(np.abs(sa[:, 1:4] - x0)) > 0.05 * DX  # the particles moved
     # round-off grows over 300 steps (as between the fused and general pair loops, whose bounds
     # these are).  A term lost moves them far more: before PRE_FORCE was in the fix's mask,
     # setup_pre_force never ran, the first force evaluation saw vest = 0, and the positions
@@ -99,12 +115,15 @@ def test_same_trajectory_as_fix_sph_with_gravity(tmp_path, dim):
     assert np.allclose(pa, pb, rtol=1e-10, atol=1e-10 * np.max(np.abs(pb)))
 
 
-@pytest.mark.parametrize("fixline, message", [
-    ("fix 1 fluid sph/verlet gravity 9.81 0 0 1", "gravity has a z component (9.81); expected ux uy 0"),
-    ("fix 1 fluid sph/verlet gravity -1 0 -1 0", "gravity g = -1: expected a finite value >= 0"),
-    ("fix 1 fluid sph/verlet gravity 9.81 0 0 0", "the direction (ux uy uz) is zero"),
-    ("fix 1 fluid sph/verlet drag 1", "Unknown fix sph/verlet keyword drag: expected gravity"),
-])
+@pytest.mark.parametrize(
+    "fixline, message",
+    [
+        ("fix 1 fluid sph/verlet gravity 9.81 0 0 1", "gravity has a z component (9.81); expected ux uy 0"),
+        ("fix 1 fluid sph/verlet gravity -1 0 -1 0", "gravity g = -1: expected a finite value >= 0"),
+        ("fix 1 fluid sph/verlet gravity 9.81 0 0 0", "the direction (ux uy uz) is zero"),
+        ("fix 1 fluid sph/verlet drag 1", "Unknown fix sph/verlet keyword drag: expected gravity"),
+    ],
+)
 def test_bad_input_is_refused(tmp_path, fixline, message):
     r, _, _ = _free_fall(tmp_path, 2, 1, 1e-4, fixline)
     assert r.returncode != 0

@@ -45,14 +45,30 @@ def _run(tmp: Path, lib: Path, body: str, rows=None, vel=None, np_: int = 1, pro
     `run`, then write_dump, the end marker and the exit code; run it; return (rc, log text, lines)."""
     rows = rows or _block()
     m = RHO * DX * DX
-    lines = ["watchdog scene", "", f"{len(rows)} atoms", "2 atom types", "", f"0 {NX * DX!r} xlo xhi",
-             f"{-3 * DX!r} {30 * DX!r} ylo yhi", f"{-DX / 2!r} {DX / 2!r} zlo zhi", "", "Masses", "", f"1 {m!r}",
-             f"2 {m!r}", "", "Atoms # sph", ""]
+    lines = [
+        "watchdog scene",
+        "",
+        f"{len(rows)} atoms",
+        "2 atom types",
+        "",
+        f"0 {NX * DX!r} xlo xhi",
+        f"{-3 * DX!r} {30 * DX!r} ylo yhi",
+        f"{-DX / 2!r} {DX / 2!r} zlo zhi",
+        "",
+        "Masses",
+        "",
+        f"1 {m!r}",
+        f"2 {m!r}",
+        "",
+        "Atoms # sph",
+        "",
+    ]
     lines += [f"{k + 1} {t} {RHO} 0.0 1.0 {x!r} {y!r} 0" for k, (t, x, y) in enumerate(rows)]
     if vel:
         lines += ["", "Velocities", ""]
-        lines += [f"{k + 1} {vel.get(k + 1, (0.0, 0.0))[0]!r} {vel.get(k + 1, (0.0, 0.0))[1]!r} 0"
-                  for k in range(len(rows))]
+        lines += [
+            f"{k + 1} {vel.get(k + 1, (0.0, 0.0))[0]!r} {vel.get(k + 1, (0.0, 0.0))[1]!r} 0" for k in range(len(rows))
+        ]
     (tmp / "w.data").write_text("\n".join(lines) + "\n")
     (tmp / "in.w").write_text(f"""units si
 dimension 2
@@ -100,8 +116,12 @@ def lib():
 
 
 def test_well_posed_block_runs_without_trip(tmp_path, lib):
-    rc, log, lines = _run(tmp_path, lib, WATCH + "\nthermo_style custom step f_wd f_wd[1] f_wd[2] f_wd[3] f_wd[4]\n"
-                          "thermo 100\nthermo_modify format float %.6g")
+    rc, log, lines = _run(
+        tmp_path,
+        lib,
+        WATCH + "\nthermo_style custom step f_wd f_wd[1] f_wd[2] f_wd[3] f_wd[4]\n"
+        "thermo 100\nthermo_modify format float %.6g",
+    )
     assert rc == 0 and lines == [] and "SPHSPLAT_END step 300 tripped 0" in log
     # the last checked values are sensible: density near rho0 (hydrostatic g H / c^2 = 8e-5; the
     # block released at uniform rho0 rings: 7e-4 measured), nothing below the surface, nothing lost,
@@ -128,8 +148,14 @@ def _below_case(tmp_path, lib, surface, np_=1):
     rows[36] = [1, 7.0 * DX, -1.0 * DX]  # atom 37: between the wall particles, one spacing below y = 0
     # the surface as a number, or as an atom-style variable (the form a rough substrate takes)
     watch = WATCH.replace("below y 0.0", f"below y {surface}")
-    rc, log, lines = _run(tmp_path, lib, "variable surf atom 0.0*x\n" + watch, rows=rows, np_=np_,
-                          procs="processors 2 1 1" if np_ > 1 else "")
+    rc, log, lines = _run(
+        tmp_path,
+        lib,
+        "variable surf atom 0.0*x\n" + watch,
+        rows=rows,
+        np_=np_,
+        procs="processors 2 1 1" if np_ > 1 else "",
+    )
     assert len(lines) == 1
     d = lines[0]
     # checked at the start of the run too: caught at step 0, and the run stops there
@@ -150,8 +176,15 @@ def _lost_case(tmp_path, lib, np_):
     # at 10 m/s: it leaves through the fixed face y = 30 dx after 25 steps
     rows = _block()
     rows[77][2] = 25 * DX
-    rc, log, lines = _run(tmp_path, lib, WATCH + "\nthermo_modify lost ignore", rows=rows, vel={78: (0.0, 10.0)},
-                          np_=np_, procs="processors 2 1 1" if np_ > 1 else "")
+    rc, log, lines = _run(
+        tmp_path,
+        lib,
+        WATCH + "\nthermo_modify lost ignore",
+        rows=rows,
+        vel={78: (0.0, 10.0)},
+        np_=np_,
+        procs="processors 2 1 1" if np_ > 1 else "",
+    )
     assert len(lines) == 1, log[-3000:]
     d = lines[0]
     assert d["quantity"] == "lost" and d["atom"] == "78" and d["value"] == "1"
@@ -171,13 +204,16 @@ def test_nan_is_caught_with_its_atom(tmp_path, lib):
     # end the run with LAMMPS's hard "Non-numeric atom coords" error, long before the check at step 50
     rows = _block()
     rows[77][2] = 25 * DX
-    inject = "\ngroup bad id 45\nvariable nanf equal ternary(step==25,1e308*10-1e308*10,0)" \
-             "\nfix inj bad setforce v_nanf NULL NULL"
+    inject = (
+        "\ngroup bad id 45\nvariable nanf equal ternary(step==25,1e308*10-1e308*10,0)"
+        "\nfix inj bad setforce v_nanf NULL NULL"
+    )
     (tmp_path / "bare").mkdir()
     rc, log, _ = _run(tmp_path / "bare", lib, inject, rows=rows, vel={78: (0.0, 1.0)})
     assert rc != 0 and "Non-numeric atom coords" in log  # the hard error the watchdog forestalls
-    rc, log, lines = _run(tmp_path, lib, WATCH.replace("sph/watchdog 10", "sph/watchdog 50") + inject, rows=rows,
-                          vel={78: (0.0, 1.0)})
+    rc, log, lines = _run(
+        tmp_path, lib, WATCH.replace("sph/watchdog 10", "sph/watchdog 50") + inject, rows=rows, vel={78: (0.0, 1.0)}
+    )
     assert len(lines) == 1, log[-3000:]
     d = lines[0]
     assert d["quantity"] == "finite" and d["atom"] == "45" and d["value"] == "nan" and d["field"] == "x"

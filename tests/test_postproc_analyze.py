@@ -33,10 +33,20 @@ POLYLINE = square_polyline(-48 * S, 12)  # x from -48 S to 48 S; a peak on (-4 S
 
 def case_dict():
     return {
-        "name": "tiny", "dimension": 2, "spacing_m": S, "rho0_kg_m3": RHO0, "vertical_axis": 1,
+        "name": "tiny",
+        "dimension": 2,
+        "spacing_m": S,
+        "rho0_kg_m3": RHO0,
+        "vertical_axis": 1,
         "droplet": {"radius_m": 5 * S, "center_m": [0.0, 20 * S, 0.0], "velocity_m_s": [0, -0.22, 0]},
-        "substrate": {"kind": "rough", "surface_m": 0.0, "profile": "square", "Ra_m": A,
-                      "wavelength_m": LAM, "surface_polyline_m": POLYLINE},
+        "substrate": {
+            "kind": "rough",
+            "surface_m": 0.0,
+            "profile": "square",
+            "Ra_m": A,
+            "wavelength_m": LAM,
+            "surface_polyline_m": POLYLINE,
+        },
         "types": {"liquid": LIQ, "oxide": OX, "substrate": SUB},
         "masses_kg": {str(t): v for t, v in MASS.items()},
         "dt_s": DT,
@@ -85,15 +95,16 @@ def frames():
     through = np.array([[-2 * S, A - 2 * S, 0]])  # inside a peak (-4S, 0): penetrated
     p2 = np.vstack([splat, fragment, through])
     t2 = np.concatenate([t2, [OX, LIQ, LIQ]])
-    return [make_frame(0, p0, t0, RHO0), make_frame(1000, p1, t1, RHO0),
-            make_frame(3000, p2, t2, 1.02 * RHO0)]
+    return [make_frame(0, p0, t0, RHO0), make_frame(1000, p1, t1, RHO0), make_frame(3000, p2, t2, 1.02 * RHO0)]
 
 
 HEADER = "   Step          Time          Atoms        v_nfluid       v_rhomax       v_rhomin        KinEng\n"
 LOG = (
-    "LAMMPS (22 Jul 2025 - Update 4)\n" + HEADER
+    "LAMMPS (22 Jul 2025 - Update 4)\n"
+    + HEADER
     + "0 0 500 121 6980 6980 1e-3\n1000 0.01 500 121 7050 6960 1e-3\nLoop time of 1 on 2 procs\n"
-    + HEADER + "1000 0.01 500 121 7050 6960 1e-3\n3000 0.03 495 116 7000 6900 1e-3\n"
+    + HEADER
+    + "1000 0.01 500 121 7050 6960 1e-3\n3000 0.03 495 116 7000 6900 1e-3\n"
     + "ERROR: Lost atoms: original 500 current 495 (src/thermo.cpp:487)\n"
 )
 RUN_INFO = {"status": "ok", "wall_time_s": 12.5, "np": 2, "returncode": 0, "steps": 999, "host": "x"}
@@ -104,8 +115,9 @@ def make_run(tmp_path, n_frames=3, cut_tail=0):
     run.mkdir()
     (run / "case.json").write_text(json.dumps(case_dict()))
     (run / "log.lammps").write_text(LOG)
-    write_dump(run / "dump.lammpstrj", frames()[:n_frames], box=[[-3e-3, 3e-3], [-1e-3, 3e-3], [-1e-4, 1e-4]],
-               with_time=True)
+    write_dump(
+        run / "dump.lammpstrj", frames()[:n_frames], box=[[-3e-3, 3e-3], [-1e-3, 3e-3], [-1e-4, 1e-4]], with_time=True
+    )
     if cut_tail:
         text = (run / "dump.lammpstrj").read_text()
         (run / "dump.lammpstrj").write_text(text[:-cut_tail])
@@ -128,8 +140,9 @@ def test_analyze_run_end_to_end(tmp_path):
 
     # Lattice coordinates are exact multiples of S: 1e-12 relative covers round-off.
     times_ms = [0.0, 10.0, 30.0]
-    np.testing.assert_allclose(out["spread_radius_mm"], np.column_stack([times_ms, [5e3 * S, 10e3 * S, 15e3 * S]]),
-                               rtol=1e-12)
+    np.testing.assert_allclose(
+        out["spread_radius_mm"], np.column_stack([times_ms, [5e3 * S, 10e3 * S, 15e3 * S]]), rtol=1e-12
+    )
     assert out["spread_radius_30ms_mm"] == pytest.approx(15 * S * 1e3, rel=1e-12)
     assert out["spread_radius_final_mm"] == out["spread_radius_30ms_mm"]
     assert out["frames"] == 3 and out["last_time_ms"] == pytest.approx(30.0, rel=1e-12)
@@ -154,7 +167,11 @@ def test_analyze_run_end_to_end(tmp_path):
     for png in ("snapshots.png", "spread_radius.png"):
         assert (run / png).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert sorted(p.name for p in (run / "vtk").iterdir()) == [
-        "frame_0.vtu", "frame_1000.vtu", "frame_3000.vtu", "series.pvd"]
+        "frame_0.vtu",
+        "frame_1000.vtu",
+        "frame_3000.vtu",
+        "series.pvd",
+    ]
 
 
 def test_run_that_stopped_early(tmp_path):
@@ -202,14 +219,17 @@ def test_snapshot_and_reference_frame_selection():
     assert select_snapshot_frames(times, [30], 0.5e-3) == [3]  # none reached: the last frame
 
 
-@pytest.mark.parametrize("edit, message", [
-    (lambda c: c.pop("spacing_m"), "missing field 'spacing_m'"),
-    (lambda c: c["droplet"].update(center_m=[0, 1]), "'droplet.center_m' must have 3 components"),
-    (lambda c: c["masses_kg"].pop("2"), "missing field 'masses_kg.2'"),
-    (lambda c: c["substrate"].update(surface_polyline_m=[[1, 0], [0, 0]]), "x must be ascending"),
-    (lambda c: c.update(vertical_axis=2), "'vertical_axis' must be in 0..1"),
-    (lambda c: c.update(dt_s=0), "'dt_s' must be a positive number"),
-])
+@pytest.mark.parametrize(
+    "edit, message",
+    [
+        (lambda c: c.pop("spacing_m"), "missing field 'spacing_m'"),
+        (lambda c: c["droplet"].update(center_m=[0, 1]), "'droplet.center_m' must have 3 components"),
+        (lambda c: c["masses_kg"].pop("2"), "missing field 'masses_kg.2'"),
+        (lambda c: c["substrate"].update(surface_polyline_m=[[1, 0], [0, 0]]), "x must be ascending"),
+        (lambda c: c.update(vertical_axis=2), "'vertical_axis' must be in 0..1"),
+        (lambda c: c.update(dt_s=0), "'dt_s' must be a positive number"),
+    ],
+)
 def test_bad_case_errors_name_field(tmp_path, edit, message):
     case = case_dict()
     edit(case)

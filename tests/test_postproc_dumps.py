@@ -133,8 +133,15 @@ def test_atom_count_may_change_between_frames(tmp_path):
 
     def frame(step, ids):
         n = len(ids)
-        return Frame(step, step * 1e-5, np.asarray(ids), np.ones(n, int), rng.random((n, 3)),
-                     rng.random((n, 3)), 6980 + rng.random(n))
+        return Frame(
+            step,
+            step * 1e-5,
+            np.asarray(ids),
+            np.ones(n, int),
+            rng.random((n, 3)),
+            rng.random((n, 3)),
+            6980 + rng.random(n),
+        )
 
     frames = [frame(0, [1, 2, 3, 4]), frame(50, [1, 3, 4]), frame(100, [4, 1]), frame(150, [1, 2, 3, 4, 5])]
     path = tmp_path / "lost.lammpstrj"
@@ -154,8 +161,15 @@ def test_write_dump_round_trip_is_exact(tmp_path):
     n = 50
     ids = rng.permutation(n) + 1
     frames = [
-        Frame(step, t, ids, rng.integers(1, 4, n), rng.normal(size=(n, 3)) * 1e-3,
-              rng.normal(size=(n, 3)), 6980 * (1 + 0.01 * rng.normal(size=n)))
+        Frame(
+            step,
+            t,
+            ids,
+            rng.integers(1, 4, n),
+            rng.normal(size=(n, 3)) * 1e-3,
+            rng.normal(size=(n, 3)),
+            6980 * (1 + 0.01 * rng.normal(size=n)),
+        )
         for step, t in [(0, 0.0), (7, 7.3e-5)]
     ]
     for with_time in (False, True):
@@ -259,9 +273,17 @@ def test_write_dump_round_trip_with_thermal_columns(tmp_path):
 
     def frame(step, ids, with_t):
         n = len(ids)
-        return Frame(step, step * 1e-5, np.asarray(ids), np.ones(n, int), rng.random((n, 3)), rng.random((n, 3)),
-                     6980 + rng.random(n), T=1300 + 100 * rng.random(n) if with_t else None,
-                     fl=rng.random(n) if with_t else None)
+        return Frame(
+            step,
+            step * 1e-5,
+            np.asarray(ids),
+            np.ones(n, int),
+            rng.random((n, 3)),
+            rng.random((n, 3)),
+            6980 + rng.random(n),
+            T=1300 + 100 * rng.random(n) if with_t else None,
+            fl=rng.random(n) if with_t else None,
+        )
 
     # The last frame has no T but the atom count of the one before it, so the reader
     # reuses its buffers: its T must still come out None, not the earlier frame's.

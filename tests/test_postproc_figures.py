@@ -16,11 +16,22 @@ S = 5e-5
 
 def make_case(dimension):
     return Case(
-        path=Path("case.json"), name="fig", dimension=dimension, spacing_m=S, rho0_kg_m3=6980.0,
-        vertical_axis=dimension - 1, droplet_radius_m=1e-3, droplet_center_m=np.zeros(3),
-        substrate_kind="smooth", surface_polyline_m=np.array([[-1e-3, 0.0], [1e-3, 0.0]]),
-        types={"liquid": 1, "oxide": 2, "substrate": 3}, masses_kg={1: 1.0, 2: 1.0, 3: 1.0},
-        dt_s=1e-5, dump_every_steps=50, snapshot_ms=(0.5,), wall_r0_m=S,
+        path=Path("case.json"),
+        name="fig",
+        dimension=dimension,
+        spacing_m=S,
+        rho0_kg_m3=6980.0,
+        vertical_axis=dimension - 1,
+        droplet_radius_m=1e-3,
+        droplet_center_m=np.zeros(3),
+        substrate_kind="smooth",
+        surface_polyline_m=np.array([[-1e-3, 0.0], [1e-3, 0.0]]),
+        types={"liquid": 1, "oxide": 2, "substrate": 3},
+        masses_kg={1: 1.0, 2: 1.0, 3: 1.0},
+        dt_s=1e-5,
+        dump_every_steps=50,
+        snapshot_ms=(0.5,),
+        wall_r0_m=S,
     )
 
 
@@ -29,7 +40,7 @@ def make_frame(dimension, time_s):
     v = dimension - 1
     pos, types = [], []
     for i in range(-20, 21):
-        for k in ([0] if dimension == 2 else [-1, 0, 1]):  # 3D: three rows across y
+        for k in [0] if dimension == 2 else [-1, 0, 1]:  # 3D: three rows across y
             p = np.zeros(3)
             p[0], p[v] = i * S, -S
             if dimension == 3:
@@ -42,8 +53,7 @@ def make_frame(dimension, time_s):
                     pos.append(p.copy())
                     types.append(2 if j == 5 else 1)
     n = len(pos)
-    return Frame(0, time_s, np.arange(1, n + 1), np.array(types), np.array(pos), np.zeros((n, 3)),
-                 np.full(n, 6980.0))
+    return Frame(0, time_s, np.arange(1, n + 1), np.array(types), np.array(pos), np.zeros((n, 3)), np.full(n, 6980.0))
 
 
 def colour_pixels(image, colour, tol=0.05):
@@ -69,8 +79,7 @@ def test_snapshot_panel_shows_each_role(tmp_path, dimension):
         # the role's markers must add at least 1000 pixels of its colour (each
         # panel shows >= 17 such markers of >= 2 px radius at 200 dpi).
         # 0.05 per channel separates the role colours, which differ by >= 0.17.
-        control = imread(plot_snapshots([retyped(f, case.types[role]) for f in frames], case,
-                                        tmp_path / "control.png"))
+        control = imread(plot_snapshots([retyped(f, case.types[role]) for f in frames], case, tmp_path / "control.png"))
         colour = ROLE_STYLE[role].color
         added = colour_pixels(image, colour) - colour_pixels(control, colour)
         assert added >= 1000, role
@@ -83,10 +92,13 @@ def test_snapshot_panel_without_frames(tmp_path):
 
 def test_spread_plot_and_paper_points(tmp_path):
     assert paper_spread_points({"spread_radius_30ms_mm": 2.91, "other": 1, "spread_radius_7.5ms_mm": 1.2}) == [
-        (7.5, 1.2), (30.0, 2.91)]
+        (7.5, 1.2),
+        (30.0, 2.91),
+    ]
     assert paper_spread_points({}) == []
-    path = plot_spread_radius([[0, 1.0], [15, 2.0], [30, 2.5]], tmp_path / "spread.png",
-                              {"spread_radius_30ms_mm": 2.91}, title="case1")
+    path = plot_spread_radius(
+        [[0, 1.0], [15, 2.0], [30, 2.5]], tmp_path / "spread.png", {"spread_radius_30ms_mm": 2.91}, title="case1"
+    )
     image = imread(path)
     assert colour_pixels(image, ROLE_STYLE["substrate"].color) > 100  # the simulation curve
     assert colour_pixels(image, "tab:red") > 100  # the paper mark and guide line

@@ -23,11 +23,22 @@ PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 def make_case(types=None, dimension=3):
     types = types or {"liquid": LIQUID, "oxide": OXIDE, "substrate": SUBSTRATE}
     return Case(
-        path=Path("case.json"), name="fig3d", dimension=dimension, spacing_m=S, rho0_kg_m3=6980.0,
-        vertical_axis=dimension - 1, droplet_radius_m=0.6e-3, droplet_center_m=np.array([0.0, 0.0, 0.7e-3]),
-        substrate_kind="smooth", surface_polyline_m=np.array([[-3e-3, 0.0], [3e-3, 0.0]]),
-        types=types, masses_kg={t: 1.0 for t in types.values()}, dt_s=1e-5, dump_every_steps=50,
-        snapshot_ms=(0.5, 30.0), wall_r0_m=S,
+        path=Path("case.json"),
+        name="fig3d",
+        dimension=dimension,
+        spacing_m=S,
+        rho0_kg_m3=6980.0,
+        vertical_axis=dimension - 1,
+        droplet_radius_m=0.6e-3,
+        droplet_center_m=np.array([0.0, 0.0, 0.7e-3]),
+        substrate_kind="smooth",
+        surface_polyline_m=np.array([[-3e-3, 0.0], [3e-3, 0.0]]),
+        types=types,
+        masses_kg={t: 1.0 for t in types.values()},
+        dt_s=1e-5,
+        dump_every_steps=50,
+        snapshot_ms=(0.5, 30.0),
+        wall_r0_m=S,
     )
 
 
@@ -105,6 +116,7 @@ def frames():
 
 # -- selections ---------------------------------------------------------------
 
+
 def test_quarter_cut_removes_exactly_one_quarter():
     pos, _ = disc()  # symmetric about both axes through the impact axis, no particle on them
     keep = f3.quarter_cut_mask(pos, [0.0, 0.0, 0.7e-3])
@@ -124,6 +136,7 @@ def test_slab_holds_one_lattice_layer():
 
 # -- figures ------------------------------------------------------------------
 
+
 def test_views_show_oxide_black_and_liquid_grey(tmp_path, frames):
     case = make_case()
     splat = frames[1:]  # one panel: the 30 ms splat, with liquid inside an oxide ring
@@ -135,8 +148,7 @@ def test_views_show_oxide_black_and_liquid_grey(tmp_path, frames):
         # grid and anti-aliasing make dark and grey pixels in both; the role's markers
         # must add at least 500 pixels of its colour. The panel shows > 200 markers of
         # each role, >= 1.5 px in radius at 200 dpi (>= 7 px each), so 500 is a low floor.
-        control = imread(f3.plot_views_3d([retyped(f, t, 99) for f in splat], case, tmp_path / "c.png",
-                                          title="case5"))
+        control = imread(f3.plot_views_3d([retyped(f, t, 99) for f in splat], case, tmp_path / "c.png", title="case5"))
         colour = ROLE_STYLE[role].color
         assert colour_pixels(image, colour) - colour_pixels(control, colour) >= 500, role
 
@@ -145,7 +157,7 @@ def test_liquid_and_oxide_apart(tmp_path, frames):
     path = f3.plot_liquid_oxide_apart(frames[1], make_case(), tmp_path / "apart.png")
     assert is_png(path)
     image = imread(path)
-    left, right = image[:, : image.shape[1] // 2], image[:, image.shape[1] // 2:]
+    left, right = image[:, : image.shape[1] // 2], image[:, image.shape[1] // 2 :]
     grey, black = ROLE_STYLE["liquid"].color, ROLE_STYLE["oxide"].color
     # (a) holds the liquid, (b) the oxide. The other panel still has some of that
     # colour (anti-aliased edges of black markers pass through grey; tick labels are
@@ -172,8 +184,18 @@ def test_quarter_cut_shows_solid_black(tmp_path, frames):
     case = make_case({"liquid": LIQUID, "substrate": SUBSTRATE, "solid": SOLID})
     # Case 6 style: no oxide; the lowest layer of the splat and the sphere's bottom solid.
     cold = [retyped(f, OXIDE, LIQUID) for f in frames]
-    cold = [Frame(f.step, f.time_s, f.ids, np.where((f.types == LIQUID) & (f.pos[:, 2] < 2.5 * S), SOLID, f.types),
-                  f.pos, f.vel, f.rho) for f in cold]
+    cold = [
+        Frame(
+            f.step,
+            f.time_s,
+            f.ids,
+            np.where((f.types == LIQUID) & (f.pos[:, 2] < 2.5 * S), SOLID, f.types),
+            f.pos,
+            f.vel,
+            f.rho,
+        )
+        for f in cold
+    ]
     path = f3.plot_quarter_cut(cold, case, tmp_path / "quarter.png", title="case6")
     assert is_png(path)
     control = imread(f3.plot_quarter_cut([retyped(f, SOLID, 99) for f in cold], case, tmp_path / "c.png"))

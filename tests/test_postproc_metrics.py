@@ -22,14 +22,19 @@ def square_wave(amplitude, wavelength, periods, x0=0.0):
     pts = []
     for k in range(periods):
         a = x0 + k * wavelength
-        pts += [(a, -amplitude), (a + wavelength / 2, -amplitude),
-                (a + wavelength / 2, amplitude), (a + wavelength, amplitude)]
+        pts += [
+            (a, -amplitude),
+            (a + wavelength / 2, -amplitude),
+            (a + wavelength / 2, amplitude),
+            (a + wavelength, amplitude),
+        ]
         if k < periods - 1:
             pts.append((a + wavelength, -amplitude))
     return np.array(pts)
 
 
 # -- pieces and spread radius -------------------------------------------------
+
 
 def test_rectangle_spread_radius_is_half_width():
     pos = rectangle(41, 6)
@@ -43,9 +48,7 @@ def test_3d_horizontal_distance_uses_x_and_y():
     i, j, k = np.meshgrid(np.arange(5), np.arange(3), np.arange(2), indexing="ij")
     center = np.array([1e-3, -2e-3, 7e-3])  # z of the centre must not matter
     pos = np.column_stack([1e-3 + (i.ravel() - 2) * S, -2e-3 + (j.ravel() - 1) * S, k.ravel() * S])
-    assert m.spread_radius(pos, center, (0, 1)) == pytest.approx(
-        np.hypot(2 * S, 1 * S), rel=1e-12
-    )
+    assert m.spread_radius(pos, center, (0, 1)) == pytest.approx(np.hypot(2 * S, 1 * S), rel=1e-12)
     assert m.horizontal_distance(pos[:1], center, (0, 1))[0] == pytest.approx(np.hypot(2 * S, S))
 
 
@@ -81,6 +84,7 @@ def test_isolated_particles_and_empty_set():
 
 # -- oxide front --------------------------------------------------------------
 
+
 def test_oxide_front_fraction():
     # Columns i = -21..21, spread radius 21 S, front beyond 0.8 r = 16.8 S (between
     # columns, so lattice round-off cannot move a column across it): |i| >= 17.
@@ -98,6 +102,7 @@ def test_oxide_front_fraction():
 
 
 # -- density, fluid mask ------------------------------------------------------
+
 
 def test_density_variation_and_fluid_mask():
     rho = np.array([6980.0, 7050.0, 6900.0, 6980.0])
@@ -146,14 +151,19 @@ def test_Ra_flat_and_bad_polylines():
 
 # -- penetration --------------------------------------------------------------
 
+
 def test_penetration_flat_and_square():
     flat = np.array([[-1e-3, 0.0], [1e-3, 0.0]])
     pos = np.array([[0, -0.4 * S, 0], [0, -0.6 * S, 0], [0, S, 0], [5e-4, -3 * S, 0]])
     assert m.penetrated_mask(pos, flat, 1, S).tolist() == [False, True, False, True]
     line = square_wave(A, LAM, 2)  # valley on (0, LAM/2), peak on (LAM/2, LAM)
-    pos = np.array([[LAM / 4, -A + 0.2 * S, 0],  # in a valley, above its floor
-                    [3 * LAM / 4, A - S, 0],  # inside a peak: through the wall
-                    [3 * LAM / 4, A + S, 0]])
+    pos = np.array(
+        [
+            [LAM / 4, -A + 0.2 * S, 0],  # in a valley, above its floor
+            [3 * LAM / 4, A - S, 0],  # inside a peak: through the wall
+            [3 * LAM / 4, A + S, 0],
+        ]
+    )
     assert m.penetrated_mask(pos, line, 1, S).tolist() == [False, True, False]
     # 3D: vertical axis z, profile along x
     pos3 = np.array([[LAM / 4, 9.0, -A - S], [LAM / 4, -9.0, -A + S]])

@@ -29,12 +29,12 @@ def disc_cells(n, inner=-1.0):
 def stack(cells, rows, z0=0.5 * S):
     """Particles above each cell (offsets in spacings) at heights z0 + row S."""
     cells = np.asarray(cells, dtype=float).reshape(-1, 2)
-    out = [np.column_stack([CX + cells[:, 0] * S, CY + cells[:, 1] * S, np.full(len(cells), z0 + r * S)])
-           for r in rows]
+    out = [np.column_stack([CX + cells[:, 0] * S, CY + cells[:, 1] * S, np.full(len(cells), z0 + r * S)]) for r in rows]
     return np.vstack(out) if out else np.zeros((0, 3))
 
 
 # -- oxide ring ---------------------------------------------------------------
+
 
 def test_histogram_bins_known_radii_and_overflow():
     R = 1e-3
@@ -104,6 +104,7 @@ def test_skin_plus_ring_peaks_at_the_ring_uniform_skin_does_not():
 
 # -- splashing ----------------------------------------------------------------
 
+
 def test_detached_blob_is_splashed_attached_particle_is_not():
     splat = stack(disc_cells(10), [0])
     rim = splat[np.argmax(splat[:, 0])]  # a rim particle at the largest x
@@ -123,6 +124,7 @@ def test_detached_blob_is_splashed_attached_particle_is_not():
 
 
 # -- contact in 3D --------------------------------------------------------------
+
 
 def contact(pos, is_solid, line=FLAT):
     return m.contact_fraction(pos, is_solid, line, S, 2, horizontal_axes=AXES)
@@ -190,15 +192,22 @@ def test_hole_inside_the_splat_is_footprint_without_contact():
 def test_one_cell_wide_3d_splat_matches_2d():
     # The 2D test's film: 40 columns along x, solid on the substrate in columns 10..29.
     k = np.arange(40)
-    film = np.vstack([np.column_stack([X, np.full(40, CY), np.full(40, z)]) for X, z in
-                      [(CX + k * S, 1.5 * S), (CX + k * S, 2.5 * S)]])
+    film = np.vstack(
+        [
+            np.column_stack([X, np.full(40, CY), np.full(40, z)])
+            for X, z in [(CX + k * S, 1.5 * S), (CX + k * S, 2.5 * S)]
+        ]
+    )
     solid = np.column_stack([CX + k[10:30] * S, np.full(20, CY), np.full(20, 0.5 * S)])
     pos = np.vstack([film, solid])
     is_solid = np.arange(len(pos)) >= len(film)
     two = m.contact_fraction(pos[:, [0, 2, 1]], is_solid, FLAT, S, 1)  # same set, z -> y
     three = contact(pos, is_solid)
-    assert (three.fraction, three.centre, three.edge, three.columns, three.contact_columns) == (
-        two.fraction, two.centre, two.edge, two.columns, two.contact_columns) == (0.5, 1.0, 0.0, 40, 20)
+    assert (
+        (three.fraction, three.centre, three.edge, three.columns, three.contact_columns)
+        == (two.fraction, two.centre, two.edge, two.columns, two.contact_columns)
+        == (0.5, 1.0, 0.0, 40, 20)
+    )
 
 
 @pytest.mark.parametrize("height, touching", [(1.4, True), (1.6, False)])
@@ -224,6 +233,7 @@ def test_contact_rejects_other_axes():
 
 
 # -- front height and solid fraction in 3D ----------------------------------------
+
 
 def test_front_height_3d_disc():
     cells = disc_cells(10)
@@ -256,6 +266,7 @@ def test_solid_fraction_3d_types():
 
 def test_nearest_neighbour_spacing_of_a_lattice_and_of_pairs():
     from sphsplat.postproc.metrics import nearest_neighbour_spacing
+
     s = 1e-4
     g = np.stack(np.meshgrid(np.arange(6), np.arange(6), np.arange(6), indexing="ij"), -1).reshape(-1, 3) * s
     assert nearest_neighbour_spacing(g, s) == {"p5": pytest.approx(1.0), "median": pytest.approx(1.0)}

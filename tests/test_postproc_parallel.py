@@ -34,7 +34,11 @@ mpi = pytest.mark.mpi  # the tests that launch mpirun
 def case_dict(solid=True):
     """A 3D case: vertical z, smooth substrate at z = 0, oxide and (``solid``) solid types."""
     case = {
-        "name": "par3d", "dimension": 3, "spacing_m": S, "rho0_kg_m3": RHO0, "vertical_axis": 2,
+        "name": "par3d",
+        "dimension": 3,
+        "spacing_m": S,
+        "rho0_kg_m3": RHO0,
+        "vertical_axis": 2,
         "droplet": {"radius_m": 4 * S, "center_m": [S, -S, 12 * S]},
         "substrate": {"kind": "smooth", "surface_polyline_m": [[-40 * S, 0.0], [40 * S, 0.0]]},
         "types": {"liquid": LIQ, "substrate": SUB, "oxide": OX, "solid": SOL},
@@ -85,8 +89,17 @@ def scene_frame(k, n_sub=12):
     vel = rng.normal(0.0, 0.1, (n, 3))
     rho = RHO0 * (1 + 0.01 * rng.random(n))
     solid = all_types == SOL
-    return Frame(k * EVERY, k * EVERY * DT, np.arange(1, n + 1), all_types, pos, vel, rho,
-                 T=np.where(solid, 1000.0, 1400.0), fl=np.where(solid, 0.0, 1.0))
+    return Frame(
+        k * EVERY,
+        k * EVERY * DT,
+        np.arange(1, n + 1),
+        all_types,
+        pos,
+        vel,
+        rho,
+        T=np.where(solid, 1000.0, 1400.0),
+        fl=np.where(solid, 0.0, 1.0),
+    )
 
 
 def write_run(path, n_frames=12, cut_tail=0, n_sub=12, solid=True):

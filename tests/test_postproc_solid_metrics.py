@@ -18,6 +18,7 @@ def columns(cols, rows, y0=0.5 * S, x0=X0):
 
 # -- columns, solid fraction ----------------------------------------------------
 
+
 def test_column_index_centres_and_edges():
     x = X0 + np.array([0.0, 0.49, -0.49, 0.51, 3.0, -2.0]) * S
     assert m.column_index(x, X0, S).tolist() == [0, 0, 0, 1, 3, -2]
@@ -34,6 +35,7 @@ def test_solid_fraction_counts_liquid_oxide_solid_not_substrate():
 
 
 # -- front height ---------------------------------------------------------------
+
 
 def test_block_of_three_rows_has_front_height_three_spacings():
     block = columns(range(11), range(3))  # rows at 0.5, 1.5, 2.5 S: top edge at 3 S
@@ -146,6 +148,7 @@ def test_contact_uses_the_surface_under_each_particle():
 
 # -- multi-droplet: labels, boundaries, unbonded edges --------------------------
 
+
 def test_droplet_labels_from_id_ranges():
     ids = np.array([1, 5, 6, 10, 11, 2000])
     assert m.droplet_labels(ids, [(1, 1, 5), (2, 6, 10)]).tolist() == [1, 1, 2, 2, 0, 0]
@@ -204,6 +207,7 @@ def test_unbonded_edge_second_splat_on_the_first():
 
 
 # -- solidification time --------------------------------------------------------
+
 
 def test_solidification_time_first_frame_without_liquid():
     times = [0.0, 10.0, 20.0, 30.0]

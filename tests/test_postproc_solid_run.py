@@ -26,7 +26,11 @@ SUBSTRATE_X = np.arange(-80, 81) * S / 2  # wall particles at half spacing on y 
 
 def case_dict(**extra):
     case = {
-        "name": "solid", "dimension": 2, "spacing_m": S, "rho0_kg_m3": RHO0, "vertical_axis": 1,
+        "name": "solid",
+        "dimension": 2,
+        "spacing_m": S,
+        "rho0_kg_m3": RHO0,
+        "vertical_axis": 1,
         "droplet": {"radius_m": 5 * S, "center_m": [0.0, 20 * S, 0.0]},
         "substrate": {"kind": "smooth", "surface_polyline_m": [[-40 * S, 0.0], [40 * S, 0.0]]},
         "types": {"liquid": LIQ, "substrate": SUB, "solid": SOL},
@@ -63,9 +67,17 @@ def make_frame(step, parts, first_id=1, substrate_id=10001):
     pos, types, ids = np.vstack(pos), np.concatenate(types), np.concatenate(ids)
     n = len(pos)
     solid = types == SOL
-    return Frame(step, step * DT, ids, types, pos, np.zeros((n, 3)), np.full(n, RHO0),
-                 T=np.where(solid, 1000.0, np.where(types == SUB, 300.0, 1400.0)),
-                 fl=np.where(solid | (types == SUB), 0.0, 1.0))
+    return Frame(
+        step,
+        step * DT,
+        ids,
+        types,
+        pos,
+        np.zeros((n, 3)),
+        np.full(n, RHO0),
+        T=np.where(solid, 1000.0, np.where(types == SUB, 300.0, 1400.0)),
+        fl=np.where(solid | (types == SUB), 0.0, 1.0),
+    )
 
 
 def write_run(tmp_path, case, frames, name="run"):
@@ -132,8 +144,7 @@ def test_single_droplet_solidification_metrics(tmp_path):
     assert out["splat_boundaries"] is None  # single droplet
 
     # Spread radius keeps working with solid in the splat (solid is droplet material).
-    np.testing.assert_allclose([r for _, r in out["spread_radius_mm"]], np.array([5, 10, 15, 16]) * S * 1e3,
-                               rtol=1e-12)
+    np.testing.assert_allclose([r for _, r in out["spread_radius_mm"]], np.array([5, 10, 15, 16]) * S * 1e3, rtol=1e-12)
     assert out["spread_radius_30ms_mm"] == pytest.approx(15 * S * 1e3, rel=1e-12)
     assert out["fragments"] == 2 and out["penetrated"] == 0
     assert out["mass_error"] == pytest.approx(98 / 121 - 1, rel=1e-12)  # the construction drops particles
@@ -177,9 +188,13 @@ def droplet_b_solid():
     on droplet 1's right half (columns 5..9), 1.2 S above its top row (4.5 S): bonded;
     beside it on the substrate (columns 10..12, from 0.5 S): bonded;
     its edge (columns 13..14) 2.5 S above the substrate: unbonded."""
-    return np.vstack([lattice(range(5, 10), range(5), y0=5.7 * S),
-                      lattice(range(10, 13), range(5)),
-                      lattice(range(13, 15), range(5), y0=2.5 * S)])
+    return np.vstack(
+        [
+            lattice(range(5, 10), range(5), y0=5.7 * S),
+            lattice(range(10, 13), range(5)),
+            lattice(range(13, 15), range(5), y0=2.5 * S),
+        ]
+    )
 
 
 def multi_frames():
@@ -201,10 +216,20 @@ def multi_case():
     case = case_dict()
     case.pop("droplet")
     case["droplets"] = [
-        {"id": 1, "center_m": [4.5 * S, 10 * S, 0.0], "release_time_s": 0.0,
-         "first_atom_id": A_IDS[0], "last_atom_id": A_IDS[1]},
-        {"id": 2, "center_m": [4.5 * S, 22 * S, 0.0], "release_time_s": 0.02,
-         "first_atom_id": B_IDS[0], "last_atom_id": B_IDS[1]},
+        {
+            "id": 1,
+            "center_m": [4.5 * S, 10 * S, 0.0],
+            "release_time_s": 0.0,
+            "first_atom_id": A_IDS[0],
+            "last_atom_id": A_IDS[1],
+        },
+        {
+            "id": 2,
+            "center_m": [4.5 * S, 22 * S, 0.0],
+            "release_time_s": 0.02,
+            "first_atom_id": B_IDS[0],
+            "last_atom_id": B_IDS[1],
+        },
     ]
     case["output"]["snapshot_ms"] = [0, 10, 20, 40]
     return case
@@ -242,6 +267,7 @@ def test_two_droplets_boundaries_unbonded_edges_and_insertion(tmp_path):
 
 # -- case.json ------------------------------------------------------------------
 
+
 def test_case_reads_solid_thermal_and_droplets(tmp_path):
     path = tmp_path / "case.json"
     path.write_text(json.dumps(multi_case()))
@@ -256,16 +282,19 @@ def test_case_reads_solid_thermal_and_droplets(tmp_path):
     assert not single.multi_droplet and single.droplets == ()
 
 
-@pytest.mark.parametrize("edit, message", [
-    (lambda c: c["droplets"][1].update(first_atom_id=50), "ranges of droplets 1 and 2 overlap"),
-    (lambda c: c["droplets"][1].update(id=1), "ids .* are not unique"),
-    (lambda c: c["droplets"][0].pop("last_atom_id"), r"missing field 'droplets\[0\].last_atom_id'"),
-    (lambda c: c["droplets"][0].update(last_atom_id=0), r"'droplets\[0\].last_atom_id' must be a positive"),
-    (lambda c: c["droplets"][1].update(release_time_s=-1), r"'droplets\[1\].release_time_s' must be"),
-    (lambda c: c["thermal"].update(mode="latent"), "'thermal.mode' must be one of"),
-    (lambda c: c["thermal"].update(front_K_m2_s=-1.0), "'thermal.front_K_m2_s' must be a positive"),
-    (lambda c: c["types"].update(solid=LIQ), "two roles the same type"),
-])
+@pytest.mark.parametrize(
+    "edit, message",
+    [
+        (lambda c: c["droplets"][1].update(first_atom_id=50), "ranges of droplets 1 and 2 overlap"),
+        (lambda c: c["droplets"][1].update(id=1), "ids .* are not unique"),
+        (lambda c: c["droplets"][0].pop("last_atom_id"), r"missing field 'droplets\[0\].last_atom_id'"),
+        (lambda c: c["droplets"][0].update(last_atom_id=0), r"'droplets\[0\].last_atom_id' must be a positive"),
+        (lambda c: c["droplets"][1].update(release_time_s=-1), r"'droplets\[1\].release_time_s' must be"),
+        (lambda c: c["thermal"].update(mode="latent"), "'thermal.mode' must be one of"),
+        (lambda c: c["thermal"].update(front_K_m2_s=-1.0), "'thermal.front_K_m2_s' must be a positive"),
+        (lambda c: c["types"].update(solid=LIQ), "two roles the same type"),
+    ],
+)
 def test_bad_solid_case_fields_are_named(tmp_path, edit, message):
     case = multi_case()
     edit(case)
@@ -275,6 +304,7 @@ def test_bad_solid_case_fields_are_named(tmp_path, edit, message):
 
 
 # -- figures --------------------------------------------------------------------
+
 
 def colour_pixels(image, colour, tol=0.05):
     rgb = image[..., :3]

@@ -12,8 +12,15 @@ from sphsplat.postproc.vtk import VtuSeriesWriter
 
 def make_frame(step, n, seed):
     rng = np.random.default_rng(seed)
-    return Frame(step, step * 1e-5, np.arange(1, n + 1), rng.integers(1, 4, n), rng.normal(size=(n, 3)) * 1e-3,
-                 rng.normal(size=(n, 3)), 6980 + rng.normal(size=n))
+    return Frame(
+        step,
+        step * 1e-5,
+        np.arange(1, n + 1),
+        rng.integers(1, 4, n),
+        rng.normal(size=(n, 3)) * 1e-3,
+        rng.normal(size=(n, 3)),
+        6980 + rng.normal(size=n),
+    )
 
 
 def test_series_round_trip(tmp_path):
@@ -50,8 +57,17 @@ def test_ids_beyond_int32_are_refused(tmp_path):
 
 def test_thermal_columns_are_written_when_present(tmp_path):
     frame = make_frame(0, 5, 3)
-    thermal = Frame(10, 1e-4, frame.ids, frame.types, frame.pos, frame.vel, frame.rho,
-                    T=np.linspace(1300, 1400, 5), fl=np.array([1, 0.5, 0, 0, 1.0]))
+    thermal = Frame(
+        10,
+        1e-4,
+        frame.ids,
+        frame.types,
+        frame.pos,
+        frame.vel,
+        frame.rho,
+        T=np.linspace(1300, 1400, 5),
+        fl=np.array([1, 0.5, 0, 0, 1.0]),
+    )
     with VtuSeriesWriter(tmp_path) as writer:
         plain, hot = writer.add(frame), writer.add(thermal)
     assert "T" not in meshio.read(plain).point_data

@@ -33,8 +33,9 @@ def test_case1_deck_is_smooth_without_thermal_or_capture(case_path, tmp_path):
 
 
 def test_shifting_and_cavitation_appear_only_when_asked(case_path, tmp_path):
-    deck, _, _ = render(case_path, tmp_path, "case1", "sph.shifting=4.0", "sph.cavitation_pressure_Pa=0.0",
-                        "sph.kernel=wendland")
+    deck, _, _ = render(
+        case_path, tmp_path, "case1", "sph.shifting=4.0", "sph.cavitation_pressure_Pa=0.0", "sph.kernel=wendland"
+    )
     cmds = "\n".join(commands(deck))
     assert re.search(r"^fix\s+shift fluid sph/shift 5e-05 beta 4.0$", cmds, re.M)
     assert re.search(r"^pair_style .*sph/wcsph/opt wendland .* cavitation 0.0", cmds, re.M)
@@ -83,8 +84,11 @@ def test_integrator_is_fused_on_the_plugin_and_stock_otherwise(case_path, tmp_pa
     assert "fix             gravity fluid gravity 9.81 vector 0.0 -1.0 0.0" in stock
     assert "fix             plane all enforce2d" in stock
     # no gravity, no gravity keyword
-    nog = commands(render(case_path, tmp_path / "nog", "case1", "gravity_m_s2=0.0", "numbers.Fr=null",
-                          "droplet.velocity_m_s=0.05")[0])
+    nog = commands(
+        render(
+            case_path, tmp_path / "nog", "case1", "gravity_m_s2=0.0", "numbers.Fr=null", "droplet.velocity_m_s=0.05"
+        )[0]
+    )
     assert "fix             integrate fluid sph/verlet" in nog
 
 
@@ -158,5 +162,8 @@ def test_case4_deck_inserts_droplets_in_stages(case_path, tmp_path):
         assert (run_dir / f"droplet_{k}.data").exists()
     # ids: LAMMPS numbers appended atoms after the largest id present
     ends = [d["last_atom_id"] for d in res["droplets"]]
-    assert res["droplets"][1]["first_atom_id"] == res["scene"]["droplet_particles"] + res["scene"]["substrate_particles"] + 1
+    assert (
+        res["droplets"][1]["first_atom_id"]
+        == res["scene"]["droplet_particles"] + res["scene"]["substrate_particles"] + 1
+    )
     assert all(res["droplets"][k + 1]["first_atom_id"] == ends[k] + 1 for k in range(1, 4))

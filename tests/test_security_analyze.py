@@ -22,8 +22,10 @@ def analyze(path, *extra):
 
 
 def snapshot(path):
-    return {str(p.relative_to(path)): (os.readlink(p) if p.is_symlink() else p.is_dir() or p.read_bytes())
-            for p in sorted(path.rglob("*"))}
+    return {
+        str(p.relative_to(path)): (os.readlink(p) if p.is_symlink() else p.is_dir() or p.read_bytes())
+        for p in sorted(path.rglob("*"))
+    }
 
 
 def good_run(tmp_path, status="ok"):
@@ -46,12 +48,15 @@ def test_a_run_that_ended_ok_is_ok_and_its_first_record_stays(tmp_path):
     assert not (tmp_path / "runs").exists()
 
 
-@pytest.mark.parametrize("status, expected", [
-    (None, "unknown (no status file)"),  # a missing status is not ok
-    ("running\npid: 999999999\nhost: " + os.uname().nodename, "killed"),  # stale: its driver is gone
-    ("failed: density", "failed: density"),
-    ("interrupted", "interrupted"),
-])
+@pytest.mark.parametrize(
+    "status, expected",
+    [
+        (None, "unknown (no status file)"),  # a missing status is not ok
+        ("running\npid: 999999999\nhost: " + os.uname().nodename, "killed"),  # stale: its driver is gone
+        ("failed: density", "failed: density"),
+        ("interrupted", "interrupted"),
+    ],
+)
 def test_a_run_that_did_not_end_ok_is_not_ok(tmp_path, status, expected):
     run = make_run(tmp_path)
     if status is not None:
@@ -91,14 +96,21 @@ def _folders(tmp_path):
     (tmp_path / "runs" / "case2").mkdir()
     (tmp_path / "runs" / "case2" / "latest").symlink_to("gone")
     yield "dangling latest", tmp_path / "runs" / "case2" / "latest", 2
-    for name, content in (("garbage json", b"{not json"), ("binary json", bytes(range(256))),
-                          ("json list", b"[1, 2]"), ("empty json", b"")):
+    for name, content in (
+        ("garbage json", b"{not json"),
+        ("binary json", bytes(range(256))),
+        ("json list", b"[1, 2]"),
+        ("empty json", b""),
+    ):
         d = tmp_path / name.replace(" ", "_")
         d.mkdir()
         (d / "case.json").write_bytes(content)
         yield name, d, 3
-    for name, content in (("garbage dump", b"ITEM: TIMESTEP\nnot-a-number\n"), ("binary dump", bytes(range(256)) * 8),
-                          ("garbage log", None)):
+    for name, content in (
+        ("garbage dump", b"ITEM: TIMESTEP\nnot-a-number\n"),
+        ("binary dump", bytes(range(256)) * 8),
+        ("garbage log", None),
+    ):
         (tmp_path / name.replace(" ", "_")).mkdir()
         run = make_run(tmp_path / name.replace(" ", "_"))
         rundir.write_status(run, "ok")
@@ -143,6 +155,7 @@ def test_a_read_only_run_is_analysed_elsewhere(tmp_path, monkeypatch):
 
 def test_the_module_entry_point_also_keeps_the_first_record(tmp_path):
     from sphsplat.postproc.analyze import main
+
     run = good_run(tmp_path)
     assert main([str(run)]) == 0 and main([str(run)]) == 0
     assert len(list(run.glob("analysis-*/metrics.json"))) == 1 and (run / "metrics.json").exists()

@@ -25,8 +25,8 @@ HOSTILE = [
     "text \u2028shell touch X\u2029include evil.lmp",
     "text &\nshell touch X",
     "text &",
-    "${x} $x $(v_a) \"quoted # not a comment\" 'single' \"\"\"triple\"\"\"",
-    "\"\nshell touch X\n\"",
+    '${x} $x $(v_a) "quoted # not a comment" \'single\' """triple"""',
+    '"\nshell touch X\n"',
     "'''\nvariable a string b\n'''",
     "# \nvariable a equal 1\npython f source here",
     "\x0bshell touch X\x0cinclude x\x1b[2J",
@@ -52,7 +52,7 @@ def lammps_commands(deck: str) -> list[str]:
             ch = buf[i]
             if quote is None and buf.startswith('"""', i):
                 j = buf.find('"""', i + 3)
-                text.append(buf[i:j + 3])
+                text.append(buf[i : j + 3])
                 i = j + 3
                 continue
             if quote is None and ch in "\"'":
@@ -124,18 +124,33 @@ def test_through_the_command_line(tmp_path, plain):
     f = d / "case $x.yaml"
     f.write_text(yaml.safe_dump(raw))
     runs = tmp_path / "runs"
-    rc, out, err = _cli(["render", str(f), "--runs-dir", str(runs), "--name", "case1"] + sum(
-        (["--set", s] for s in COARSE), []))
+    rc, out, err = _cli(
+        ["render", str(f), "--runs-dir", str(runs), "--name", "case1"] + sum((["--set", s] for s in COARSE), [])
+    )
     assert rc == 0, err
     (deck,) = runs.glob("case1/*/deck.lmp")
     assert lammps_commands(deck.read_text()) == plain
-    for field in ("sph.kernel", "sph.eos", "substrate.kind", "wall.slip", "numbers.reference_length",
-                  "sph.style", "thermal.mode"):
-        rc, out, err = _cli(["render", str(CASE1), "--runs-dir", str(runs), "--set",
-                             f"{field}={json.dumps('cubic' + chr(10) + 'shell touch X')}"])
+    for field in (
+        "sph.kernel",
+        "sph.eos",
+        "substrate.kind",
+        "wall.slip",
+        "numbers.reference_length",
+        "sph.style",
+        "thermal.mode",
+    ):
+        rc, out, err = _cli(
+            [
+                "render",
+                str(CASE1),
+                "--runs-dir",
+                str(runs),
+                "--set",
+                f"{field}={json.dumps('cubic' + chr(10) + 'shell touch X')}",
+            ]
+        )
         assert rc == cli.EXIT_INPUT and field.split(".")[0] in err and len(err.strip().splitlines()) == 1
     for value in ("1.0\nshell touch X", "'1e-4 & shell touch X'", "${x}", "[1, 2]"):
-        rc, out, err = _cli(["render", str(CASE1), "--runs-dir", str(runs), "--set",
-                             f"resolution.spacing_m={value}"])
+        rc, out, err = _cli(["render", str(CASE1), "--runs-dir", str(runs), "--set", f"resolution.spacing_m={value}"])
         assert rc == cli.EXIT_INPUT and "resolution.spacing_m" in err
     assert not Path("X").exists() and not (tmp_path / "X").exists()

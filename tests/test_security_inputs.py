@@ -52,6 +52,7 @@ def assert_refused(argv, tmp_path, *words):
 
 # -- what must pass -----------------------------------------------------------------------------
 
+
 def _full_checks(case):
     d = physics.derive(case)
     config.check_derived(case, d)
@@ -83,14 +84,25 @@ def test_study_stability_cases_are_refused_only_when_expected():
     """The stability study's deliberately extreme variants must reach LAMMPS (to be caught by the
     watchdog there), all but its refused time step; checked the way the study runs them, through
     the command line's checks."""
-    specs = ([(stability.BASE, s) for s in stability.cases(CASE1, [])]
-             + [(stability.QUICK_BASE, s) for s in stability.quick_cases(CASE1, [])])
+    specs = [(stability.BASE, s) for s in stability.cases(CASE1, [])] + [
+        (stability.QUICK_BASE, s) for s in stability.quick_cases(CASE1, [])
+    ]
     assert len(specs) > 30
     for base, spec in specs:
-        ns = type("A", (), {"name": spec.name, "runs_dir": "runs", "case": spec.case_file or CASE1,
-                            "overrides": base + spec.overrides, "max_particles": config.SIZE_LIMITS["particles"],
-                            "max_steps": config.SIZE_LIMITS["steps"], "max_frames": config.SIZE_LIMITS["frames"],
-                            "max_output_gb": config.SIZE_LIMITS["output_bytes"] / 1e9})()
+        ns = type(
+            "A",
+            (),
+            {
+                "name": spec.name,
+                "runs_dir": "runs",
+                "case": spec.case_file or CASE1,
+                "overrides": base + spec.overrides,
+                "max_particles": config.SIZE_LIMITS["particles"],
+                "max_steps": config.SIZE_LIMITS["steps"],
+                "max_frames": config.SIZE_LIMITS["frames"],
+                "max_output_gb": config.SIZE_LIMITS["output_bytes"] / 1e9,
+            },
+        )()
         if spec.expected == stability.REFUSED:
             with pytest.raises(config.CaseError, match="time.dt_s"):
                 cli._load(ns)
@@ -107,6 +119,7 @@ def test_plausible_table_is_dotted_field_to_low_high_reason():
                 walk(v, f"{prefix}{k}.")
             else:
                 known.add(prefix + k)
+
     walk(config.DEFAULTS)
     known |= {f"thermal.{k}" for k in config.THERMAL_DEFAULTS}
     known |= {"more_droplets.center_x_m", "more_droplets.release_s", "more_droplets.bottom_height_m"}
@@ -117,6 +130,7 @@ def test_plausible_table_is_dotted_field_to_low_high_reason():
 
 
 # -- hostile case files ----------------------------------------------------------------------------
+
 
 def case1_text() -> str:
     return Path(CASE1).read_text()
@@ -130,11 +144,17 @@ HOSTILE_FILES = {
     "deep": (("a:\n" + "".join("  " * i + "b:\n" for i in range(1, 300))).encode(), "nested"),
     "deep-flow": (("x: " + "[" * 5000 + "]" * 5000 + "\n").encode(), "nested"),
     "bigint": (("name: c\ngravity_m_s2: " + "9" * 400 + "\n").encode(), "digits"),
-    "laughs": (("a: &a [" + ",".join(["x"] * 10) + "]\nb: &b [" + ",".join(["*a"] * 10) + "]\n"
-                "c: &c [" + ",".join(["*b"] * 10) + "]\nd: [" + ",".join(["*c"] * 10) + "]\nname: *d\n").encode(),
-               "anchor"),
-    "duplicate": (case1_text().replace("droplet:", "droplet:\n  oxide_layer: true\ndroplet:", 1).encode(),
-                  "duplicate field"),
+    "laughs": (
+        (
+            "a: &a [" + ",".join(["x"] * 10) + "]\nb: &b [" + ",".join(["*a"] * 10) + "]\n"
+            "c: &c [" + ",".join(["*b"] * 10) + "]\nd: [" + ",".join(["*c"] * 10) + "]\nname: *d\n"
+        ).encode(),
+        "anchor",
+    ),
+    "duplicate": (
+        case1_text().replace("droplet:", "droplet:\n  oxide_layer: true\ndroplet:", 1).encode(),
+        "duplicate field",
+    ),
     "sexagesimal": (case1_text().replace("end_s: 0.030", "end_s: 1:30").encode(), "1:30"),
     "underscore": ((case1_text() + "\ngravity_m_s2: 1_000\n").encode(), None),
     "huge": (b"name: x\n" + b"#" * (config.MAX_CASE_BYTES + 10), "larger than"),
@@ -165,49 +185,88 @@ def test_duplicate_key_is_not_silently_last_wins(tmp_path):
 
 
 def test_dimension_must_be_an_integer(tmp_path):
-    assert_refused(["render", CASE1, "--runs-dir", str(tmp_path / "runs"), "--set", "dimension=2.0"], tmp_path,
-                   "dimension", "2.0")
+    assert_refused(
+        ["render", CASE1, "--runs-dir", str(tmp_path / "runs"), "--set", "dimension=2.0"], tmp_path, "dimension", "2.0"
+    )
 
 
-@pytest.mark.parametrize("field, value", [
-    ("droplet.radius_m", "1e308"), ("droplet.radius_m", "1e-300"), ("wall.particle_spacing_over_spacing", "1e-300"),
-    ("fluid.density_kg_m3", "1e308"), ("time.end_s", "1e300"), ("domain.half_width_m", "1e300"),
-    ("resolution.smoothing_length_over_spacing", "0.3"), ("sph.sound_speed_m_s", "0.001"),
-    ("droplet.oxide_thickness_over_spacing", "20"), ("gravity_m_s2", "9" * 400),
-])
+@pytest.mark.parametrize(
+    "field, value",
+    [
+        ("droplet.radius_m", "1e308"),
+        ("droplet.radius_m", "1e-300"),
+        ("wall.particle_spacing_over_spacing", "1e-300"),
+        ("fluid.density_kg_m3", "1e308"),
+        ("time.end_s", "1e300"),
+        ("domain.half_width_m", "1e300"),
+        ("resolution.smoothing_length_over_spacing", "0.3"),
+        ("sph.sound_speed_m_s", "0.001"),
+        ("droplet.oxide_thickness_over_spacing", "20"),
+        ("gravity_m_s2", "9" * 400),
+    ],
+)
 def test_absurd_values_are_refused_naming_the_field(tmp_path, field, value):
-    assert_refused(["render", CASE1, "--runs-dir", str(tmp_path / "runs"), "--set", f"{field}={value}"], tmp_path,
-                   field)
+    assert_refused(
+        ["render", CASE1, "--runs-dir", str(tmp_path / "runs"), "--set", f"{field}={value}"], tmp_path, field
+    )
 
 
 def test_run_size_limits_and_the_flag_that_raises_them(tmp_path):
     runs = str(tmp_path / "runs")
     # a dump every step of case 1: 57,240 frames
-    assert_refused(["render", CASE1, "--runs-dir", runs, "--set", "time.output_every_s=1e-7"], tmp_path,
-                   "frames", "--max-frames")
-    assert_refused(["render", CASE1, "--runs-dir", runs, "--set", "time.end_s=500"], tmp_path, "time steps",
-                   "--max-steps")
+    assert_refused(
+        ["render", CASE1, "--runs-dir", runs, "--set", "time.output_every_s=1e-7"], tmp_path, "frames", "--max-frames"
+    )
+    assert_refused(
+        ["render", CASE1, "--runs-dir", runs, "--set", "time.end_s=500"], tmp_path, "time steps", "--max-steps"
+    )
     # case 1 has about 2,700 particles: a lower limit refuses it, and names the flag
-    assert_refused(["render", CASE1, "--runs-dir", runs, "--max-particles", "1000"], tmp_path, "particles",
-                   "--max-particles")
+    assert_refused(
+        ["render", CASE1, "--runs-dir", runs, "--max-particles", "1000"], tmp_path, "particles", "--max-particles"
+    )
     # the flag raises a limit: the checks pass (nothing rendered here)
     ns = cli._Parser()
     sub = ns.add_subparsers(dest="cmd")
     cli._add_case_args(sub.add_parser("render"))
-    cli._load(ns.parse_args(["render", CASE1, "--set", "time.output_every_s=1e-7", "--max-frames", "1e6",
-                             "--max-output-gb", "1000"]))
+    cli._load(
+        ns.parse_args(
+            ["render", CASE1, "--set", "time.output_every_s=1e-7", "--max-frames", "1e6", "--max-output-gb", "1000"]
+        )
+    )
     # the Mach number at the impact speed
     assert_refused(["render", CASE1, "--runs-dir", runs, "--set", "sph.sound_speed_m_s=0.5"], tmp_path, "Mach")
 
 
 # -- names and paths ---------------------------------------------------------------------------------
 
-@pytest.mark.parametrize("name", ["../../x", "..", ".", "/abs/x", "a/b", "a\\b", "x" * 300, "a\x00b", "a\nshell",
-                                  "a\tb", "", "-x", " x", "a b", "$x", "a&"])
+
+@pytest.mark.parametrize(
+    "name",
+    [
+        "../../x",
+        "..",
+        ".",
+        "/abs/x",
+        "a/b",
+        "a\\b",
+        "x" * 300,
+        "a\x00b",
+        "a\nshell",
+        "a\tb",
+        "",
+        "-x",
+        " x",
+        "a b",
+        "$x",
+        "a&",
+    ],
+)
 def test_bad_names_are_refused_and_nothing_is_made(tmp_path, name):
     runs = tmp_path / "sub" / "runs"
-    for argv in (["render", CASE1, "--runs-dir", str(runs), f"--name={name}"],
-                 ["render", CASE1, "--runs-dir", str(runs), "--set", f"name={json.dumps(name)}"]):
+    for argv in (
+        ["render", CASE1, "--runs-dir", str(runs), f"--name={name}"],
+        ["render", CASE1, "--runs-dir", str(runs), "--set", f"name={json.dumps(name)}"],
+    ):
         assert_refused(argv, tmp_path, "name")
     assert not runs.exists()
 
@@ -231,6 +290,7 @@ def test_runs_dir_problems_are_input_errors(tmp_path):
 def test_a_run_folder_is_made_inside_the_runs_folder_even_through_a_link(tmp_path):
     """A case folder that is a link out of the runs folder is refused, after resolution."""
     from sphsplat import rundir
+
     runs, outside = tmp_path / "runs", tmp_path / "outside"
     runs.mkdir()
     outside.mkdir()
@@ -248,8 +308,9 @@ def test_overrides_get_their_own_name_and_are_recorded(tmp_path):
     assert folder.name.startswith("case1-set-") and folder.name != "case1"
     (run,) = [p for p in folder.iterdir() if p.is_dir()]
     assert json.loads((run / "case.json").read_text())["overrides"] == ["resolution.spacing_m=1.0e-4"]
-    rc, _, _ = cli_run(["render", CASE1, "--runs-dir", str(runs), "--set", "resolution.spacing_m=1.0e-4",
-                        "--name", "mine"])
+    rc, _, _ = cli_run(
+        ["render", CASE1, "--runs-dir", str(runs), "--set", "resolution.spacing_m=1.0e-4", "--name", "mine"]
+    )
     assert rc == 0 and (runs / "mine").is_dir()
 
 

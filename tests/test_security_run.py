@@ -27,8 +27,14 @@ def sets(items):
 
 
 def sphsplat(args, cwd, **kw):
-    return subprocess.Popen([sys.executable, "-m", "sphsplat", *args], cwd=cwd, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, **kw)
+    return subprocess.Popen(
+        [sys.executable, "-m", "sphsplat", *args],
+        cwd=cwd,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        **kw,
+    )
 
 
 def wait_for_rows(run_link: Path) -> Path:
@@ -57,8 +63,11 @@ def group_alive(pgid: int) -> bool:
 def runs(tmp_path_factory):
     root = tmp_path_factory.mktemp("sec")
     # a successful run first, with a description that tries to add a command to the deck
-    p = sphsplat(["run", CASE1, "--np", "1", "--name", "c", "--runs-dir", "runs", "--no-post"]
-                 + sets(COARSE + ["time.end_s=0.002", 'description="ok\nshell touch X"']), root)
+    p = sphsplat(
+        ["run", CASE1, "--np", "1", "--name", "c", "--runs-dir", "runs", "--no-post"]
+        + sets(COARSE + ["time.end_s=0.002", 'description="ok\nshell touch X"']),
+        root,
+    )
     out, err = p.communicate(timeout=600)
     assert p.returncode == 0, err
     assert not (root / "X").exists()
@@ -70,8 +79,12 @@ def runs(tmp_path_factory):
 def test_a_stopped_run_is_not_ok(runs, how):
     ok_run = (runs / "runs" / "c" / "latest").resolve()
     assert rundir.state(ok_run) == "ok"
-    p = sphsplat(["run", CASE1, "--np", "1", "--name", "c", "--runs-dir", "runs", "--no-post"]
-                 + sets(COARSE + ["time.end_s=0.5"]), runs, start_new_session=True)
+    p = sphsplat(
+        ["run", CASE1, "--np", "1", "--name", "c", "--runs-dir", "runs", "--no-post"]
+        + sets(COARSE + ["time.end_s=0.5"]),
+        runs,
+        start_new_session=True,
+    )
     run = wait_for_rows(runs / "runs" / "c" / "last")
     assert run != ok_run
     pgid = int(rundir.read_status(run)[1]["lammps_pid"])
@@ -105,16 +118,18 @@ def test_a_stopped_run_is_not_ok(runs, how):
     assert st.returncode == 3 and "of 500 ms" in st.stdout
     assert ("killed" if how == "SIGKILL" else "interrupted") in st.stdout
 
-    an = subprocess.run([sys.executable, "-m", "sphsplat", "analyze", str(run)], capture_output=True, text=True,
-                        cwd=runs)
+    an = subprocess.run(
+        [sys.executable, "-m", "sphsplat", "analyze", str(run)], capture_output=True, text=True, cwd=runs
+    )
     assert an.returncode == 3 and "Traceback" not in an.stderr
     assert json.loads((run / rundir.FILES["metrics"]).read_text())["status"] == rundir.state(run)
     if how != "SIGKILL":
         return
     # again: the first record stays, the new analysis goes beside it
     first = (run / rundir.FILES["metrics"]).read_bytes()
-    an = subprocess.run([sys.executable, "-m", "sphsplat", "analyze", str(run)], capture_output=True, text=True,
-                        cwd=runs)
+    an = subprocess.run(
+        [sys.executable, "-m", "sphsplat", "analyze", str(run)], capture_output=True, text=True, cwd=runs
+    )
     assert an.returncode == 3 and (run / rundir.FILES["metrics"]).read_bytes() == first
     assert len(list(run.glob(rundir.ANALYSIS_PREFIX + "*/" + rundir.FILES["metrics"]))) == 1
 
@@ -138,8 +153,7 @@ def test_progress_lines_come_at_least_every_5_s(tmp_path, monkeypatch):
     p.update()
     assert s.getvalue().splitlines() == ["running: starting LAMMPS, t = 0 of 30 ms (0.0%)"]
     with open(log, "a") as f:
-        f.write("Step Time Dt Atoms v_nfluid v_rhomax v_rhomin KinEng v_nlost\n"
-                "0 0 1e-6 100 50 1000 1000 0 0\n")
+        f.write("Step Time Dt Atoms v_nfluid v_rhomax v_rhomin KinEng v_nlost\n0 0 1e-6 100 50 1000 1000 0 0\n")
     for t in (100.25, 101.0, 103.0):  # the row is read at once (the rate starts there), shown later
         now[0] = t
         p.update()

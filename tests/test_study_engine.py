@@ -51,8 +51,16 @@ def test_a_slurm_job_is_one_worker_with_the_runs_cores_and_one_run_slot():
     """The job script dask-jobqueue would submit (rendered only: no SLURM here)."""
     from dask_jobqueue import SLURMCluster
 
-    cfg = eng.EngineConfig(kind="slurm", np=4, slurm={"queue": "normal", "memory": "4GB", "walltime": "01:00:00",
-                                                     "scheduler_options": {"dashboard_address": ":0"}})
+    cfg = eng.EngineConfig(
+        kind="slurm",
+        np=4,
+        slurm={
+            "queue": "normal",
+            "memory": "4GB",
+            "walltime": "01:00:00",
+            "scheduler_options": {"dashboard_address": ":0"},
+        },
+    )
     cluster = SLURMCluster(**eng.slurm_options(cfg))
     try:
         script = cluster.job_script()
@@ -84,9 +92,12 @@ def test_a_killed_study_resumes_without_redoing_its_runs(tmp_path):
 
     # the same study, killed (SIGKILL, the whole process session) once its first run has its row
     root = tmp_path / "killed"
-    proc = subprocess.Popen([sys.executable, "-m", "sphsplat.studies.error", *TINY, "--runs-dir", str(root),
-                             "--workers", "1"], start_new_session=True,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "sphsplat.studies.error", *TINY, "--runs-dir", str(root), "--workers", "1"],
+        start_new_session=True,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     tasks = root / "study-error" / "latest" / "tasks"
     t0 = time.time()
     while not (tasks.exists() and any(p.suffix == ".json" for p in tasks.iterdir())):

@@ -30,9 +30,14 @@ def test_csv_schema(quick):
     out, rows, _ = quick
     with open(out / "error_vs_runtime.csv", newline="") as f:
         header = next(csv.reader(f))
-    assert header[:len(REQUIRED)] == REQUIRED and "quantity" in header
-    assert {r["problem"] for r in rows} >= {"poiseuille", "elliptical_drop", "stefan_St0.5", "case1_r4ms",
-                                            "case3_small_cold"}
+    assert header[: len(REQUIRED)] == REQUIRED and "quantity" in header
+    assert {r["problem"] for r in rows} >= {
+        "poiseuille",
+        "elliptical_drop",
+        "stefan_St0.5",
+        "case1_r4ms",
+        "case3_small_cold",
+    }
     for r in rows:
         assert r["setting"] in E.SETTINGS
         assert float(r["spacing_um"]) > 0 and int(r["particles"]) > 0 and int(r["steps"]) > 0
@@ -50,8 +55,11 @@ def test_errors_fall_with_resolution_where_convergence_is_established(quick):
     _, rows, _ = quick
     for problem in ("poiseuille", "stefan_St0.5"):
         for setting in E.PLUGIN:
-            pts = sorted((float(r["resolution"]), float(r["error"])) for r in rows
-                         if r["problem"] == problem and r["setting"] == setting)
+            pts = sorted(
+                (float(r["resolution"]), float(r["error"]))
+                for r in rows
+                if r["problem"] == problem and r["setting"] == setting
+            )
             if problem == "poiseuille" and setting.endswith("dt1"):
                 assert len(pts) >= 3, (problem, setting)
             errs = [e for _, e in pts]
@@ -78,8 +86,14 @@ def test_report_and_plot_written(quick):
     png = out / "error_vs_runtime.png"
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 10_000
     text = (out / "report.md").read_text()
-    for part in ("## Results", "## Observed orders", "## Cheapest setting reaching 5% and 1%",
-                 "error_vs_runtime.png", "poiseuille", "case1_r4ms"):
+    for part in (
+        "## Results",
+        "## Observed orders",
+        "## Cheapest setting reaching 5% and 1%",
+        "error_vs_runtime.png",
+        "poiseuille",
+        "case1_r4ms",
+    ):
         assert part in text
     assert res["cheapest"]["poiseuille"]["0.05"]["setting"] in E.PLUGIN
 
@@ -92,7 +106,7 @@ def test_richardson_recovers_a_known_order():
     assert r["extrapolated"] == pytest.approx(2.0, rel=1e-12) and r["monotone"]
     # unequal ratios (Celik's iteration): 12, 25, 50 particles
     hs = [1 / 12, 1 / 25, 1 / 50]
-    r = E.richardson(hs, [1 + h ** 2 for h in hs])
+    r = E.richardson(hs, [1 + h**2 for h in hs])
     assert r["order"] == pytest.approx(2.0, rel=1e-6) and r["extrapolated"] == pytest.approx(1.0, abs=1e-9)
     # oscillating differences: no order, not extrapolated; the finest value with the two-level GCI
     r = E.richardson([100.0, 50.0, 25.0], [2.92, 2.98, 2.97])

@@ -25,8 +25,21 @@ def test_quick_cases_end_as_expected(tmp_path):
     by = {e["expected"]: e for e in entries}
     assert [e["expected"] for e in entries] == ["stable", "caught", "refused"]
     for e in entries:
-        for k in ("name", "parameters", "expected", "status", "max_density_variation", "min_dt_s", "wall_time_s",
-                  "diagnosis", "dt_binding", "watchdog", "exit_code", "outcome", "match"):
+        for k in (
+            "name",
+            "parameters",
+            "expected",
+            "status",
+            "max_density_variation",
+            "min_dt_s",
+            "wall_time_s",
+            "diagnosis",
+            "dt_binding",
+            "watchdog",
+            "exit_code",
+            "outcome",
+            "match",
+        ):
             assert k in e, k
         assert e["match"] is True and e["outcome"] == e["expected"]
 
@@ -82,30 +95,45 @@ def test_a_mismatch_makes_the_study_fail(tmp_path, monkeypatch):
 
 
 def entry(expected, rc, status, diagnosis="", watchdog=None, **kw):
-    return {"expected": expected, "exit_code": rc, "status": status, "diagnosis": diagnosis, "watchdog": watchdog,
-            "run_dir": None if rc == cli.EXIT_INPUT else "/x", "started": rc != cli.EXIT_INPUT,
-            "max_density_variation": 0.05, "parameters": {}, **kw}
+    return {
+        "expected": expected,
+        "exit_code": rc,
+        "status": status,
+        "diagnosis": diagnosis,
+        "watchdog": watchdog,
+        "run_dir": None if rc == cli.EXIT_INPUT else "/x",
+        "started": rc != cli.EXIT_INPUT,
+        "max_density_variation": 0.05,
+        "parameters": {},
+        **kw,
+    }
 
 
 W = {"quantity": "density", "atom": "17", "value": "0.12"}
 TRIP = "step 30, t = 1e-4 s: density tripped by atom 17 at (0, 0, 0) m, value 0.12 (limit 0.1); ..."
 
 
-@pytest.mark.parametrize("e, outcome, match", [
-    (entry("stable", 0, "ok"), "stable", True),
-    (entry("stable", 3, "failed: density", TRIP, W), "caught", False),
-    (entry("caught", 3, "failed: density", TRIP, W), "caught", True),
-    (entry("caught", 0, "ok"), "stable", False),
-    # a stop the watchdog did not explain (no atom named) is not "caught"
-    (entry("caught", 3, "failed: lammps error", "ERROR: Lost atoms"), "failed", False),
-    (entry("caught", 3, "failed: density", "step 30: density", W), "failed", False),
-    (entry("caught", 3, "failed: density", TRIP.replace("atom 17", "atom 18"), W), "failed", False),
-    (entry("refused", 2, "refused", "field 'time.dt_s' = 2e-6: expected at most ..."), "refused", True),
-    (entry("refused", 2, "refused", "field 'time.end_s' = 2: expected ..."), "failed", False),
-    (entry("refused", 2, "refused", "field 'time.dt_s' = 2e-6", started=True), "failed", False),
-    (entry("refused", 3, "failed: energy", TRIP.replace("density", "energy"), dict(W, quantity="energy")),
-     "caught", False),
-])
+@pytest.mark.parametrize(
+    "e, outcome, match",
+    [
+        (entry("stable", 0, "ok"), "stable", True),
+        (entry("stable", 3, "failed: density", TRIP, W), "caught", False),
+        (entry("caught", 3, "failed: density", TRIP, W), "caught", True),
+        (entry("caught", 0, "ok"), "stable", False),
+        # a stop the watchdog did not explain (no atom named) is not "caught"
+        (entry("caught", 3, "failed: lammps error", "ERROR: Lost atoms"), "failed", False),
+        (entry("caught", 3, "failed: density", "step 30: density", W), "failed", False),
+        (entry("caught", 3, "failed: density", TRIP.replace("atom 17", "atom 18"), W), "failed", False),
+        (entry("refused", 2, "refused", "field 'time.dt_s' = 2e-6: expected at most ..."), "refused", True),
+        (entry("refused", 2, "refused", "field 'time.end_s' = 2: expected ..."), "failed", False),
+        (entry("refused", 2, "refused", "field 'time.dt_s' = 2e-6", started=True), "failed", False),
+        (
+            entry("refused", 3, "failed: energy", TRIP.replace("density", "energy"), dict(W, quantity="energy")),
+            "caught",
+            False,
+        ),
+    ],
+)
 def test_judge(e, outcome, match):
     got = stability.judge(e)
     assert (got["outcome"], got["match"]) == (outcome, match)
@@ -148,8 +176,7 @@ def test_the_full_case_list_is_posed_as_the_issue_asks():
     for f in stability.SOUND_SPEED_FACTORS:
         assert derived[f"c{f:g}x"][1]["sound_speed_m_s"] == pytest.approx(f * d0["v_max_m_s"])
     # user time steps: run as given, at the asked factor of the limit
-    for name, f in (("dt0.5x", 0.5), ("dt1x", 1.0), ("dt2x-forced", 2.0), ("dt3x-forced", 3.0),
-                    ("dt4x-forced", 4.0)):
+    for name, f in (("dt0.5x", 0.5), ("dt1x", 1.0), ("dt2x-forced", 2.0), ("dt3x-forced", 3.0), ("dt4x-forced", 4.0)):
         c, d = derived[name]
         assert d["dt_s"] == pytest.approx(f * d0["dt_s"]) and d["adapt_dt"] is None
     # a forced 2x is inside the static limits' margin (measured: ends ok); 3x and 4x must be caught
@@ -164,7 +191,8 @@ def test_the_full_case_list_is_posed_as_the_issue_asks():
     assert derived["fine25um"][0]["resolution"]["spacing_m"] == pytest.approx(2.5e-5)
     c, d = derived["at-rest"]
     assert d["impact_velocity_m_s"] == 0.0 and d["kinematic_viscosity_m2_s"] == pytest.approx(
-        d0["kinematic_viscosity_m2_s"])
+        d0["kinematic_viscosity_m2_s"]
+    )
     c, d = derived["collision"]
     assert c["droplet"]["collision"] is True and c["gravity_m_s2"] == 0.0
     assert d["impact_velocity_m_s"] == pytest.approx(d0["impact_velocity_m_s"])
@@ -180,5 +208,9 @@ def test_the_full_case_list_is_posed_as_the_issue_asks():
     # every case but the forced dts past the margin, the refused dt, the sound speed below the
     # water-hammer bound and the tension-holding splashes is expected stable
     assert {s.name for s in specs if s.expected != stability.STABLE} == {
-        "dt3x-forced", "dt4x-forced", "dt2x-refused", "c5x",
-        *(f"re{re_:g}-fr{fr:g}-tension" for re_, fr in stability.SPLASH_TENSION_CAUGHT)}
+        "dt3x-forced",
+        "dt4x-forced",
+        "dt2x-refused",
+        "c5x",
+        *(f"re{re_:g}-fr{fr:g}-tension" for re_, fr in stability.SPLASH_TENSION_CAUGHT),
+    }

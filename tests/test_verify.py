@@ -102,14 +102,27 @@ def test_poiseuille_with_the_papers_strain_rate_tensor(tmp_path, verify_referenc
 
 @pytest.mark.lammps
 def test_verify_quick_writes_report(tmp_path, verify_reference):
-    assert verify_main(["--quick", "--only", "elliptical_drop", "--runs-dir", str(tmp_path),
-                        "--reference", str(verify_reference.path)]) == 0
+    assert (
+        verify_main(
+            [
+                "--quick",
+                "--only",
+                "elliptical_drop",
+                "--runs-dir",
+                str(tmp_path),
+                "--reference",
+                str(verify_reference.path),
+            ]
+        )
+        == 0
+    )
     d = tmp_path / "verify" / "latest"
     data = json.loads((d / "verify.json").read_text())
     assert data["results"] and (d / "report.md").exists() and (d / "convergence.png").exists()
     assert all(r["judged"] and r["passed"] and r["tolerance_source"] for r in data["results"])
-    assert observed_orders([{"name": "x", "resolution": 10, "error": 0.4},
-                            {"name": "x", "resolution": 20, "error": 0.1}])["x"]["order"] == pytest.approx(2.0)
+    assert observed_orders(
+        [{"name": "x", "resolution": 10, "error": 0.4}, {"name": "x", "resolution": 20, "error": 0.1}]
+    )["x"]["order"] == pytest.approx(2.0)
 
 
 def test_neumann_root():

@@ -40,18 +40,22 @@ def test_judge_uses_the_file(verify_reference):
     assert coarse["judged"] is False and coarse["passed"] is None  # feeds the order only
     unknown = reference.judge({"name": "new_problem", "error": 0.0, "information": False}, 10, verify_reference)
     assert unknown["judged"] and unknown["passed"] is False  # no tolerance entry: fails
-    info = reference.judge({"name": "kernel_integral_2d_cubic", "error": 1.0, "information": True}, 1.3,
-                           verify_reference)
+    info = reference.judge(
+        {"name": "kernel_integral_2d_cubic", "error": 1.0, "information": True}, 1.3, verify_reference
+    )
     assert info["judged"] is False and info["passed"] is None
 
 
-@pytest.mark.parametrize("text, field", [
-    ("tolerances:\n  x: {tolerance: -1, judged_at: null, measure: m, source: s}\n", "tolerances.x.tolerance"),
-    ("tolerances:\n  x: {tolerance: 0.1, judged_at: 0, measure: m, source: s}\n", "tolerances.x.judged_at"),
-    ("tolerances:\n  x: {tolerance: 0.1, judged_at: null, measure: m}\n", "tolerances.x.source"),
-    ("tolerances:\n  x: {tolerance: 0.1, judged_at: null, measure: m, source: s, tol: 2}\n", "unknown keys"),
-    ("information: {}\n", "'tolerances'"),
-])
+@pytest.mark.parametrize(
+    "text, field",
+    [
+        ("tolerances:\n  x: {tolerance: -1, judged_at: null, measure: m, source: s}\n", "tolerances.x.tolerance"),
+        ("tolerances:\n  x: {tolerance: 0.1, judged_at: 0, measure: m, source: s}\n", "tolerances.x.judged_at"),
+        ("tolerances:\n  x: {tolerance: 0.1, judged_at: null, measure: m}\n", "tolerances.x.source"),
+        ("tolerances:\n  x: {tolerance: 0.1, judged_at: null, measure: m, source: s, tol: 2}\n", "unknown keys"),
+        ("information: {}\n", "'tolerances'"),
+    ],
+)
 def test_malformed_reference_is_refused(tmp_path, text, field):
     p = tmp_path / "verify.yaml"
     p.write_text(text)
@@ -107,14 +111,18 @@ def test_verify_exit_code_is_the_judged_rows_verdict(tmp_path, monkeypatch, tole
     import sphsplat.verify.__main__ as vm
 
     def run(level, runs_root):
-        return [problems._measured("fake", level, 1.0, 0.0, "a judged row"),
-                problems._measured("fake_fact", level, 1e9, 0.0, "a fact", information=True)]
+        return [
+            problems._measured("fake", level, 1.0, 0.0, "a judged row"),
+            problems._measured("fake_fact", level, 1e9, 0.0, "a fact", information=True),
+        ]
 
     monkeypatch.setattr(vm, "PROBLEMS", {"fake": problems.Problem(run, (5, 10), (5,), ("fake",))})
     p = tmp_path / "verify.yaml"
     p.write_text(f"tolerances:\n  fake: {{tolerance: {tolerance}, judged_at: 10, measure: m, source: s}}\n")
     assert vm.main(["--only", "fake", "--runs-dir", str(tmp_path / "runs"), "--reference", str(p)]) == code
-    rows = {(r["name"], r["resolution"]): r for r in
-            json.loads((tmp_path / "runs" / "verify" / "latest" / "verify.json").read_text())["results"]}
+    rows = {
+        (r["name"], r["resolution"]): r
+        for r in json.loads((tmp_path / "runs" / "verify" / "latest" / "verify.json").read_text())["results"]
+    }
     assert rows[("fake", 5)]["judged"] is False and rows[("fake", 10)]["passed"] is (code == 0)
     assert rows[("fake_fact", 10)]["judged"] is False and rows[("fake_fact", 10)]["tolerance"] is None

@@ -69,4 +69,8 @@ def test_the_wall_problems_are_registered():
     assert problems.PROBLEMS["wall_film"].run is problems.wall_film
     assert problems.PROBLEMS["wall_tank"].run is problems.wall_tank
     assert set(problems.PROBLEMS["wall_tank"].judged_rows) == {
-        "wall_tank_pressure", "wall_tank_rest", "wall_tank_wall_speed", "wall_tank_passed"}
+        "wall_tank_pressure",
+        "wall_tank_rest",
+        "wall_tank_wall_speed",
+        "wall_tank_passed",
+    }

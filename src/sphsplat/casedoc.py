@@ -132,8 +132,7 @@ def render() -> str:
     for section, title in fielddocs.SECTIONS.items():
         if not rows[section]:
             continue
-        lines += ["", f"## {title}", "", "| " + " | ".join(head) + " |",
-                  "|" + "---|" * len(head)] + rows[section]
+        lines += ["", f"## {title}", "", "| " + " | ".join(head) + " |", "|" + "---|" * len(head)] + rows[section]
     return "\n".join(lines) + "\n"
 
 

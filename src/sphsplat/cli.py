@@ -28,21 +28,43 @@ class _Parser(argparse.ArgumentParser):
 
 def _add_case_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("case", help="case file, e.g. inputs/case2.yaml")
-    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="FIELD=VALUE",
-                   help="override a case field, e.g. --set resolution.spacing_m=2.5e-5 (repeatable); the run "
-                        "goes to its own name <case>-set-<hash> unless --name is given, and the overrides are "
-                        "recorded in case.json")
+    p.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="FIELD=VALUE",
+        help="override a case field, e.g. --set resolution.spacing_m=2.5e-5 (repeatable); the run "
+        "goes to its own name <case>-set-<hash> unless --name is given, and the overrides are "
+        "recorded in case.json",
+    )
     p.add_argument("--name", help="run under this case name (letters, digits, '.', '_', '-')")
     p.add_argument("--runs-dir", default="runs", help="root folder of run folders (default: runs)")
     lim = config.SIZE_LIMITS
-    p.add_argument("--max-particles", type=float, default=lim["particles"],
-                   help=f"refuse runs with more particles, droplets and substrate (default {lim['particles']:g})")
-    p.add_argument("--max-steps", type=float, default=lim["steps"],
-                   help=f"refuse runs with more time steps (default {lim['steps']:g})")
-    p.add_argument("--max-frames", type=float, default=lim["frames"],
-                   help=f"refuse runs dumping more frames (default {lim['frames']:g})")
-    p.add_argument("--max-output-gb", type=float, default=lim["output_bytes"] / 1e9,
-                   help=f"refuse runs writing more output (default {lim['output_bytes'] / 1e9:g} GB)")
+    p.add_argument(
+        "--max-particles",
+        type=float,
+        default=lim["particles"],
+        help=f"refuse runs with more particles, droplets and substrate (default {lim['particles']:g})",
+    )
+    p.add_argument(
+        "--max-steps",
+        type=float,
+        default=lim["steps"],
+        help=f"refuse runs with more time steps (default {lim['steps']:g})",
+    )
+    p.add_argument(
+        "--max-frames",
+        type=float,
+        default=lim["frames"],
+        help=f"refuse runs dumping more frames (default {lim['frames']:g})",
+    )
+    p.add_argument(
+        "--max-output-gb",
+        type=float,
+        default=lim["output_bytes"] / 1e9,
+        help=f"refuse runs writing more output (default {lim['output_bytes'] / 1e9:g} GB)",
+    )
 
 
 def run_name(case_name: str, overrides: list[str]) -> str:
@@ -50,7 +72,7 @@ def run_name(case_name: str, overrides: list[str]) -> str:
     if not overrides:
         return case_name
     digest = hashlib.sha256("\n".join(overrides).encode("utf-8", "replace")).hexdigest()[:8]
-    return f"{case_name[:config.NAME_MAX - 13]}-set-{digest}"
+    return f"{case_name[: config.NAME_MAX - 13]}-set-{digest}"
 
 
 def _load(args) -> tuple[dict, dict]:
@@ -66,8 +88,12 @@ def _load(args) -> tuple[dict, dict]:
     config.check_name(case["name"], "name")
     derived = physics.derive(case)
     config.check_derived(case, derived)
-    limits = {"particles": args.max_particles, "steps": args.max_steps, "frames": args.max_frames,
-              "output_bytes": args.max_output_gb * 1e9}
+    limits = {
+        "particles": args.max_particles,
+        "steps": args.max_steps,
+        "frames": args.max_frames,
+        "output_bytes": args.max_output_gb * 1e9,
+    }
     for key, value in limits.items():
         if not value > 0:
             raise config.CaseError(f"option {config.SIZE_OPTIONS[key]} = {value!r}: expected a positive number")
@@ -75,8 +101,10 @@ def _load(args) -> tuple[dict, dict]:
     case["size_estimate"] = {k: float(f"{v:.3g}") for k, v in est.items()}
     _check_room(Path(args.runs_dir), est)
     for note in case.get("defaults_taken") or []:
-        print(f"sphsplat: note: the case has no '{note.split(':')[0]}' section; took the default ({note})",
-              file=sys.stderr)
+        print(
+            f"sphsplat: note: the case has no '{note.split(':')[0]}' section; took the default ({note})",
+            file=sys.stderr,
+        )
     return case, derived
 
 
@@ -89,9 +117,11 @@ def _check_room(runs_root: Path, est: dict) -> None:
     dump = est["output_bytes"] / 2  # the estimate counts the dump and the analysis's VTU copy
     soft, _ = resource.getrlimit(resource.RLIMIT_FSIZE)
     if soft != resource.RLIM_INFINITY and dump > soft:
-        raise config.CaseError(f"run size: the dump would reach about {dump / 1e6:.3g} MB, beyond this shell's "
-                               f"file-size limit ({soft / 1e6:.3g} MB, ulimit -f); expected a higher limit or fewer "
-                               "frames (time.output_every_s)")
+        raise config.CaseError(
+            f"run size: the dump would reach about {dump / 1e6:.3g} MB, beyond this shell's "
+            f"file-size limit ({soft / 1e6:.3g} MB, ulimit -f); expected a higher limit or fewer "
+            "frames (time.output_every_s)"
+        )
     where = runs_root.absolute()
     while not where.exists() and where != where.parent:
         where = where.parent
@@ -100,14 +130,29 @@ def _check_room(runs_root: Path, est: dict) -> None:
     except OSError:
         return
     if est["output_bytes"] > free:
-        print(f"sphsplat: note: the run may write about {est['output_bytes'] / 1e9:.3g} GB; {where} has "
-              f"{free / 1e9:.3g} GB free", file=sys.stderr)
+        print(
+            f"sphsplat: note: the run may write about {est['output_bytes'] / 1e9:.3g} GB; {where} has "
+            f"{free / 1e9:.3g} GB free",
+            file=sys.stderr,
+        )
 
 
 def _summary(run_dir: Path, m: dict) -> str:
-    keys = ["status", "particles", "steps", "dt_s", "wall_time_s", "np", "max_density_variation",
-            "lost_particles", "spread_radius_30ms_mm", "oxide_front_fraction", "measured_Ra_um",
-            "pore_area_fraction", "fragments"]
+    keys = [
+        "status",
+        "particles",
+        "steps",
+        "dt_s",
+        "wall_time_s",
+        "np",
+        "max_density_variation",
+        "lost_particles",
+        "spread_radius_30ms_mm",
+        "oxide_front_fraction",
+        "measured_Ra_um",
+        "pore_area_fraction",
+        "fragments",
+    ]
     lines = [f"run folder: {run_dir}"]
     for k in keys:
         if k in m and m[k] is not None:
@@ -119,8 +164,13 @@ def _summary(run_dir: Path, m: dict) -> str:
 
 
 #: ``sphsplat study-<name> ...`` runs ``python -m sphsplat.studies.<module> ...``
-STUDIES = {"study-error": "error", "study-stability": "stability", "study-length": "length",
-           "study-solidification": "solidification", "bench": "bench"}
+STUDIES = {
+    "study-error": "error",
+    "study-stability": "stability",
+    "study-length": "length",
+    "study-solidification": "solidification",
+    "bench": "bench",
+}
 
 
 def check_run_folder(run_dir: Path) -> None:
@@ -130,21 +180,25 @@ def check_run_folder(run_dir: Path) -> None:
         raise config.CaseError(f"run folder {shown}: expected a path without NUL bytes")
     try:
         if run_dir.is_symlink() and not run_dir.exists():
-            raise config.CaseError(f"run folder {shown} is a link to a missing folder "
-                                   f"({os.readlink(run_dir)}): expected an existing run folder")
+            raise config.CaseError(
+                f"run folder {shown} is a link to a missing folder "
+                f"({os.readlink(run_dir)}): expected an existing run folder"
+            )
         if not run_dir.exists():
-            raise config.CaseError(f"run folder {shown} does not exist: expected a folder such as "
-                                   "runs/case1/latest")
+            raise config.CaseError(f"run folder {shown} does not exist: expected a folder such as runs/case1/latest")
         if not run_dir.is_dir():
             raise config.CaseError(f"run folder {shown} is not a folder: expected a folder such as runs/case1/latest")
         if not (run_dir / rundir.FILES["case"]).is_file():
             runs = sorted(p.name for p in run_dir.iterdir() if (p / rundir.FILES["case"]).is_file())[:3]
             if runs or (run_dir / rundir.LAST).is_symlink() or (run_dir / rundir.LATEST).is_symlink():
                 example = rundir.LATEST if (run_dir / rundir.LATEST).exists() else (runs or [rundir.LAST])[-1]
-                raise config.CaseError(f"run folder {shown} is a case's folder of runs: expected one of its runs, "
-                                       f"e.g. {run_dir / example}")
-            raise config.CaseError(f"run folder {shown} has no {rundir.FILES['case']}: expected a run folder made by "
-                                   "sphsplat run or render")
+                raise config.CaseError(
+                    f"run folder {shown} is a case's folder of runs: expected one of its runs, e.g. {run_dir / example}"
+                )
+            raise config.CaseError(
+                f"run folder {shown} has no {rundir.FILES['case']}: expected a run folder made by "
+                "sphsplat run or render"
+            )
     except OSError as exc:
         raise config.CaseError(f"run folder {shown} cannot be read: {exc.strerror or exc}") from None
 
@@ -172,19 +226,31 @@ def _analyze(args) -> int:
         loaded = json.loads(info_file.read_text()) if info_file.is_file() else {}
         info = loaded if isinstance(loaded, dict) else {}
     except (OSError, ValueError):
-        print(f"sphsplat: note: {info_file} is unreadable; the run's state comes from its status file",
-              file=sys.stderr)
+        print(f"sphsplat: note: {info_file} is unreadable; the run's state comes from its status file", file=sys.stderr)
     first = writable and not (run_dir / rundir.FILES["metrics"]).exists()
     try:
-        staging = (Path(tempfile.mkdtemp(prefix=".analysis-", dir=run_dir)) if writable
-                   else rundir.new_run_dir(root, "analyses"))
+        staging = (
+            Path(tempfile.mkdtemp(prefix=".analysis-", dir=run_dir))
+            if writable
+            else rundir.new_run_dir(root, "analyses")
+        )
     except OSError as exc:
         raise rundir.RunDirError(f"cannot write an analysis of {run_dir}: {exc.strerror or exc}") from None
     staging.chmod(0o755)
     try:
         m = analyze_run(run_dir, info, out_dir=staging)
-    except (ValueError, OSError, IndexError, KeyError, TypeError, MemoryError, EOFError, RuntimeError,
-            OverflowError, ZeroDivisionError) as exc:
+    except (
+        ValueError,
+        OSError,
+        IndexError,
+        KeyError,
+        TypeError,
+        MemoryError,
+        EOFError,
+        RuntimeError,
+        OverflowError,
+        ZeroDivisionError,
+    ) as exc:
         shutil.rmtree(staging, ignore_errors=True)
         what = str(exc) or type(exc).__name__
         print(f"sphsplat: analysis of {run_dir} failed: {config.clip(what, 300)}", file=sys.stderr)
@@ -226,9 +292,13 @@ def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     if argv and argv[0] in STUDIES:
         import importlib
+
         return importlib.import_module(f".studies.{STUDIES[argv[0]]}", __package__).main(argv[1:])
-    ap = _Parser(prog="sphsplat", description=__doc__.splitlines()[0],
-                 epilog="Studies: " + ", ".join(f"sphsplat {k} [--help]" for k in STUDIES))
+    ap = _Parser(
+        prog="sphsplat",
+        description=__doc__.splitlines()[0],
+        epilog="Studies: " + ", ".join(f"sphsplat {k} [--help]" for k in STUDIES),
+    )
     sub = ap.add_subparsers(dest="cmd", required=True, parser_class=_Parser)
     p_run = sub.add_parser("run", help="render a case into a new run folder, run it with MPI, postprocess")
     _add_case_args(p_run)
@@ -237,11 +307,17 @@ def main(argv: list[str] | None = None) -> int:
     p_run.add_argument("--no-progress", action="store_true", help="no progress line while LAMMPS runs")
     p_ren = sub.add_parser("render", help="render a case into a new run folder without running it")
     _add_case_args(p_ren)
-    p_an = sub.add_parser("analyze", help="(re)compute metrics and figures of a run folder (a re-analysis goes "
-                                          "to a fresh analysis-<timestamp> folder: the first record is kept)")
+    p_an = sub.add_parser(
+        "analyze",
+        help="(re)compute metrics and figures of a run folder (a re-analysis goes "
+        "to a fresh analysis-<timestamp> folder: the first record is kept)",
+    )
     p_an.add_argument("run_dir")
-    p_an.add_argument("--runs-dir", default="runs", help="where the analysis of a read-only run folder goes "
-                                                         "(RUNS/analyses/<timestamp>; default: runs)")
+    p_an.add_argument(
+        "--runs-dir",
+        default="runs",
+        help="where the analysis of a read-only run folder goes (RUNS/analyses/<timestamp>; default: runs)",
+    )
     p_an.add_argument("--out", default=None, help="write the analysis under OUT/analyses/<timestamp>")
     p_st = sub.add_parser("status", help="the state and progress of a run folder (running or ended)")
     p_st.add_argument("run_dir")
@@ -261,8 +337,9 @@ def main(argv: list[str] | None = None) -> int:
             return 0
         if args.np < 1:
             raise config.CaseError(f"option --np = {args.np}: expected a positive number of MPI ranks")
-        run_dir, m = run_case(case, args.case, Path(args.runs_dir), args.np, post=not args.no_post,
-                              progress=not args.no_progress)
+        run_dir, m = run_case(
+            case, args.case, Path(args.runs_dir), args.np, post=not args.no_post, progress=not args.no_progress
+        )
     except (config.CaseError, rundir.RunDirError) as exc:
         print(f"sphsplat: input error: {config.clip(str(exc))}", file=sys.stderr)
         return EXIT_INPUT
@@ -276,8 +353,7 @@ def main(argv: list[str] | None = None) -> int:
     print(_summary(run_dir, m))
     if m.get("status") == rundir.INTERRUPTED:
         sig = getattr(signal, str(m.get("signal")), signal.SIGINT)
-        print(f"sphsplat: the run was stopped ({m.get('diagnosis')}); its output is kept in {run_dir}",
-              file=sys.stderr)
+        print(f"sphsplat: the run was stopped ({m.get('diagnosis')}); its output is kept in {run_dir}", file=sys.stderr)
         return EXIT_SIGNAL_BASE + int(sig)
     if m.get("status") != "ok":
         print(f"sphsplat: the run failed ({m.get('status')}); its output is kept in {run_dir}", file=sys.stderr)

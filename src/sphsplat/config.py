@@ -23,7 +23,7 @@ def clip(text: str, limit: int = MESSAGE_LIMIT) -> str:
     """``text`` on one line (whitespace runs, line breaks included, become one space), cut to
     ``limit`` characters."""
     one = " ".join(str(text).split())
-    return one if len(one) <= limit else one[:limit - 5] + " ..."
+    return one if len(one) <= limit else one[: limit - 5] + " ..."
 
 
 def show(value: Any, limit: int = 80) -> str:
@@ -32,7 +32,7 @@ def show(value: Any, limit: int = 80) -> str:
         text = repr(value)
     except (ValueError, RecursionError):  # e.g. an integer past Python's digit limit
         text = f"<{type(value).__name__}>"
-    return text if len(text) <= limit else text[:limit - 4] + " ..."
+    return text if len(text) <= limit else text[: limit - 4] + " ..."
 
 
 class CaseError(ValueError):
@@ -57,8 +57,10 @@ def check_name(name: Any, where: str = "name") -> str:
     """A case or run name: letters, digits, '.', '_', '-' (not first), at most NAME_MAX characters."""
     label = "option --name" if where == "--name" else f"field '{where}'"
     if not isinstance(name, str) or not NAME_RE.match(name) or len(name) > NAME_MAX:
-        raise CaseError(f"{label} = {show(name)}: expected a name of 1 to {NAME_MAX} letters, digits, '.', '_' "
-                        "or '-', starting with a letter or digit (it names a folder under the runs folder)")
+        raise CaseError(
+            f"{label} = {show(name)}: expected a name of 1 to {NAME_MAX} letters, digits, '.', '_' "
+            "or '-', starting with a letter or digit (it names a folder under the runs folder)"
+        )
     return name
 
 
@@ -78,19 +80,25 @@ class _Loader(yaml.SafeLoader):
     def compose_node(self, parent, index):
         if self.check_event(yaml.AliasEvent):
             ev = self.peek_event()
-            raise CaseError(f"YAML alias '*{ev.anchor}' at line {ev.start_mark.line + 1}: expected plain values "
-                            "(a case file takes no anchors or aliases)")
+            raise CaseError(
+                f"YAML alias '*{ev.anchor}' at line {ev.start_mark.line + 1}: expected plain values "
+                "(a case file takes no anchors or aliases)"
+            )
         if self.check_event(yaml.ScalarEvent, yaml.MappingStartEvent, yaml.SequenceStartEvent):
             ev = self.peek_event()
             if ev.anchor is not None:
-                raise CaseError(f"YAML anchor '&{ev.anchor}' at line {ev.start_mark.line + 1}: expected plain "
-                                "values (a case file takes no anchors or aliases)")
+                raise CaseError(
+                    f"YAML anchor '&{ev.anchor}' at line {ev.start_mark.line + 1}: expected plain "
+                    "values (a case file takes no anchors or aliases)"
+                )
         self._depth += 1
         try:
             if self._depth > MAX_DEPTH:
                 mark = self.peek_event().start_mark
-                raise CaseError(f"YAML nested more than {MAX_DEPTH} levels deep at line {mark.line + 1}: "
-                                "expected a case file's fields and their sub-fields")
+                raise CaseError(
+                    f"YAML nested more than {MAX_DEPTH} levels deep at line {mark.line + 1}: "
+                    "expected a case file's fields and their sub-fields"
+                )
             return super().compose_node(parent, index)
         finally:
             self._depth -= 1
@@ -102,11 +110,14 @@ class _Loader(yaml.SafeLoader):
             try:
                 hash(key)
             except TypeError:
-                raise CaseError(f"YAML key at line {key_node.start_mark.line + 1}: expected a plain field "
-                                "name") from None
+                raise CaseError(
+                    f"YAML key at line {key_node.start_mark.line + 1}: expected a plain field name"
+                ) from None
             if key in seen:
-                raise CaseError(f"duplicate field {show(key)} at line {key_node.start_mark.line + 1} (first at line "
-                                f"{seen[key] + 1}): expected each field once")
+                raise CaseError(
+                    f"duplicate field {show(key)} at line {key_node.start_mark.line + 1} (first at line "
+                    f"{seen[key] + 1}): expected each field once"
+                )
             seen[key] = key_node.start_mark.line
         return super().construct_mapping(node, deep)
 
@@ -114,28 +125,37 @@ class _Loader(yaml.SafeLoader):
 def _refuse_yaml11_number(loader, node, construct):
     text = node.value
     if "_" in text or ":" in text:
-        raise CaseError(f"value {show(text)} at line {node.start_mark.line + 1}: YAML 1.1 reads it as "
-                        f"{construct(loader, node)!r}; expected a plain number (no '_' or ':'), or quote it")
+        raise CaseError(
+            f"value {show(text)} at line {node.start_mark.line + 1}: YAML 1.1 reads it as "
+            f"{construct(loader, node)!r}; expected a plain number (no '_' or ':'), or quote it"
+        )
     if len(text.lstrip("+-")) > 40:
-        raise CaseError(f"value {show(text)} at line {node.start_mark.line + 1}: expected a number of at most 40 "
-                        "digits")
+        raise CaseError(
+            f"value {show(text)} at line {node.start_mark.line + 1}: expected a number of at most 40 digits"
+        )
     return construct(loader, node)
 
 
-_Loader.add_constructor("tag:yaml.org,2002:int",
-                        lambda lo, n: _refuse_yaml11_number(lo, n, yaml.SafeLoader.construct_yaml_int))
-_Loader.add_constructor("tag:yaml.org,2002:float",
-                        lambda lo, n: _refuse_yaml11_number(lo, n, yaml.SafeLoader.construct_yaml_float))
+_Loader.add_constructor(
+    "tag:yaml.org,2002:int", lambda lo, n: _refuse_yaml11_number(lo, n, yaml.SafeLoader.construct_yaml_int)
+)
+_Loader.add_constructor(
+    "tag:yaml.org,2002:float", lambda lo, n: _refuse_yaml11_number(lo, n, yaml.SafeLoader.construct_yaml_float)
+)
 
 
 _Loader.add_implicit_resolver(
     "tag:yaml.org,2002:float",
-    re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+
+    re.compile(
+        r"""^(?:[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+
                 |[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
                 |\.[0-9_]+(?:[eE][-+]?[0-9]+)?
                 |[-+]?\.(?:inf|Inf|INF)
-                |\.(?:nan|NaN|NAN))$""", re.X),
-    list("-+0123456789."))
+                |\.(?:nan|NaN|NAN))$""",
+        re.X,
+    ),
+    list("-+0123456789."),
+)
 
 
 #: Defaults for every optional field.  A case file overrides any of them.
@@ -276,31 +296,51 @@ PROFILES = ("square", "sine", "triangle")
 #: radius, Mach number, run size) follow in :func:`validate` and :func:`check_derived`.
 PLAUSIBLE: dict[str, tuple[float, float, str]] = {
     "gravity_m_s2": (0.0, 1.0e3, "from free space (0) to 100 g"),
-    "fluid.density_kg_m3": (10.0, 1.0e5, "liquids: from liquid hydrogen (71 kg/m3) to beyond the densest "
-                                         "metals (osmium, 22,600 kg/m3)"),
-    "fluid.kinematic_viscosity_m2_s": (1.0e-9, 10.0, "liquids: below liquid metals (about 1e-7 m2/s) to beyond "
-                                                     "molten glass at its working point"),
+    "fluid.density_kg_m3": (
+        10.0,
+        1.0e5,
+        "liquids: from liquid hydrogen (71 kg/m3) to beyond the densest metals (osmium, 22,600 kg/m3)",
+    ),
+    "fluid.kinematic_viscosity_m2_s": (
+        1.0e-9,
+        10.0,
+        "liquids: below liquid metals (about 1e-7 m2/s) to beyond molten glass at its working point",
+    ),
     "droplet.radius_m": (1.0e-7, 1.0, "a droplet from 0.1 um (spray mist) to 1 m"),
     "droplet.velocity_m_s": (0.0, 1.0e3, "at rest to beyond thermal spray (a few 100 m/s)"),
-    "droplet.oxide_thickness_over_spacing": (0.5, 50.0, "the skin is resolved by at least half a spacing; "
-                                                        "it must also be thinner than the radius"),
+    "droplet.oxide_thickness_over_spacing": (
+        0.5,
+        50.0,
+        "the skin is resolved by at least half a spacing; it must also be thinner than the radius",
+    ),
     "droplet.center_x_m": (-10.0, 10.0, "inside a domain of at most 10 m"),
     "numbers.Re": (1.0e-4, 1.0e6, "from creeping flow to beyond the splashing regime; a laminar viscous model"),
     "numbers.Fr": (1.0e-4, 1.0e4, "g L / V0^2: from inertia-dominated impact to a droplet set down by gravity"),
     "resolution.spacing_m": (1.0e-9, 0.1, "particles of 1 nm to 10 cm; at least 4 across the radius"),
-    "resolution.smoothing_length_over_spacing": (1.0, 3.0, "below 1 a particle has too few neighbours in the "
-                                                           "2h support (8 in 2D at 1.0, the paper's value); above "
-                                                           "3 the kernel smears the droplet over several spacings"),
-    "sph.delta": (0.0, 1.0, "delta-SPH diffusion: 0.1 is the usual value (Marrone et al. 2011); beyond 1 it "
-                            "dominates the continuity equation"),
+    "resolution.smoothing_length_over_spacing": (
+        1.0,
+        3.0,
+        "below 1 a particle has too few neighbours in the "
+        "2h support (8 in 2D at 1.0, the paper's value); above "
+        "3 the kernel smears the droplet over several spacings",
+    ),
+    "sph.delta": (
+        0.0,
+        1.0,
+        "delta-SPH diffusion: 0.1 is the usual value (Marrone et al. 2011); beyond 1 it "
+        "dominates the continuity equation",
+    ),
     "sph.alpha": (0.0, 5.0, "Monaghan artificial viscosity: 0.01-1 in practice"),
     "sph.tensile_correction": (0.0, 1.0, "Monaghan (2000) epsilon: 0.2-0.3 in practice"),
     "sph.pressure_floor_Pa": (-1.0e9, 1.0e9, "within 1 GPa: beyond any liquid's tensile strength"),
     "sph.cavitation_pressure_Pa": (-1.0e9, 1.0e9, "within 1 GPa: beyond any liquid's tensile strength"),
     "sph.shifting": (0.0, 100.0, "shifting coefficient: 4 is delta+-SPH's (Sun et al. 2017)"),
     "sph.kernel_support_over_h": (1.0, 4.0, "the stock Lucy kernel's support: 2h is the usual value"),
-    "sph.sound_speed_m_s": (1.0e-3, 1.0e5, "numerical sound speed; the Mach number V0/c is also held at most "
-                                           "0.3 (weak compressibility)"),
+    "sph.sound_speed_m_s": (
+        1.0e-3,
+        1.0e5,
+        "numerical sound speed; the Mach number V0/c is also held at most 0.3 (weak compressibility)",
+    ),
     "sph.density_variation_target": (1.0e-4, 0.2, "weakly compressible SPH: a few percent"),
     "substrate.Ra_m": (1.0e-9, 1.0, "roughness up to the droplet radius"),
     "substrate.wavelength_m": (1.0e-9, 10.0, "within a domain of at most 10 m"),
@@ -315,8 +355,7 @@ PLAUSIBLE: dict[str, tuple[float, float, str]] = {
     "time.snapshot_ms": (0.0, 1.0e6, "times within 1000 s"),
     "domain.half_width_m": (1.0e-7, 10.0, "a domain of at most 10 m, at most 1000 droplet radii"),
     "domain.height_m": (1.0e-7, 10.0, "a domain of at most 10 m, at most 1000 droplet radii"),
-    "limits.max_density_variation": (1.0e-4, 1.0, "the watchdog's density band: 10% is weak compressibility's "
-                                                  "edge"),
+    "limits.max_density_variation": (1.0e-4, 1.0, "the watchdog's density band: 10% is weak compressibility's edge"),
     "thermal.T_melt_K": (1.0, 1.0e4, "melting points of real materials"),
     "thermal.latent_J_kg": (1.0, 1.0e8, "latent heats of real materials (water: 3.3e5 J/kg)"),
     "thermal.cp_J_kgK": (1.0, 1.0e5, "specific heats of real materials (water: 4.2e3 J/(kg K))"),
@@ -370,8 +409,16 @@ def _plausible(dotted: str, val: float, table_key: str | None = None) -> None:
         raise CaseError(f"field '{dotted}' = {show(val)}: expected {lo:g} to {hi:g} ({why})")
 
 
-def _num(case: dict, dotted: str, *, positive: bool = True, allow_zero: bool = False,
-         allow_none: bool = False, allow_auto: bool = False, table_key: str | None = None) -> None:
+def _num(
+    case: dict,
+    dotted: str,
+    *,
+    positive: bool = True,
+    allow_zero: bool = False,
+    allow_none: bool = False,
+    allow_auto: bool = False,
+    table_key: str | None = None,
+) -> None:
     node = case
     *parents, leaf = dotted.split(".")
     for p in parents:
@@ -428,12 +475,17 @@ def validate(case: dict) -> dict:
     c = _merge(DEFAULTS, case)
     c["name"] = name
     # a case that leaves out the scene's basics says which default it took
-    c["defaults_taken"] = [f"{k}: {DEFAULTS[k]!r}" if not isinstance(DEFAULTS[k], dict) else
-                           f"{k}: " + ", ".join(f"{kk} {vv!r}" for kk, vv in DEFAULTS[k].items())
-                           for k in ("dimension", "wall") if k not in case]
+    c["defaults_taken"] = [
+        f"{k}: {DEFAULTS[k]!r}"
+        if not isinstance(DEFAULTS[k], dict)
+        else f"{k}: " + ", ".join(f"{kk} {vv!r}" for kk, vv in DEFAULTS[k].items())
+        for k in ("dimension", "wall")
+        if k not in case
+    ]
     if not isinstance(c["description"], str) or len(c["description"]) > TEXT_MAX:
-        raise CaseError(f"field 'description' = {show(c['description'])}: expected text of at most {TEXT_MAX} "
-                        "characters")
+        raise CaseError(
+            f"field 'description' = {show(c['description'])}: expected text of at most {TEXT_MAX} characters"
+        )
 
     if type(c["dimension"]) is not int or c["dimension"] not in (2, 3):
         raise CaseError(f"field 'dimension' = {show(c['dimension'])}: expected 2 or 3 (an integer)")
@@ -447,42 +499,58 @@ def validate(case: dict) -> dict:
     if not isinstance(c["droplet"]["oxide_layer"], bool):
         raise CaseError(f"field 'droplet.oxide_layer' = {c['droplet']['oxide_layer']!r}: expected true or false")
     if not isinstance(c["droplet"]["collision"], bool):
-        raise CaseError(f"field 'droplet.collision' = {c['droplet']['collision']!r}: expected true (two droplets "
-                        "colliding head-on) or false (one droplet onto the substrate)")
+        raise CaseError(
+            f"field 'droplet.collision' = {c['droplet']['collision']!r}: expected true (two droplets "
+            "colliding head-on) or false (one droplet onto the substrate)"
+        )
     _num(c, "numbers.Re", allow_none=True)
     _num(c, "numbers.Fr", allow_none=True)
     if c["numbers"]["reference_length"] not in REFERENCE_LENGTHS:
-        raise CaseError(f"field 'numbers.reference_length' = {c['numbers']['reference_length']!r}: "
-                        f"expected one of {', '.join(REFERENCE_LENGTHS)}")
+        raise CaseError(
+            f"field 'numbers.reference_length' = {c['numbers']['reference_length']!r}: "
+            f"expected one of {', '.join(REFERENCE_LENGTHS)}"
+        )
     # impact speed: exactly one of droplet.velocity_m_s and numbers.Fr
     v_given = c["droplet"]["velocity_m_s"] is not None
     fr_given = c["numbers"]["Fr"] is not None
     if v_given == fr_given:
-        raise CaseError("fields 'droplet.velocity_m_s' and 'numbers.Fr': expected exactly one of them "
-                        f"(got velocity={c['droplet']['velocity_m_s']!r}, Fr={c['numbers']['Fr']!r})")
+        raise CaseError(
+            "fields 'droplet.velocity_m_s' and 'numbers.Fr': expected exactly one of them "
+            f"(got velocity={c['droplet']['velocity_m_s']!r}, Fr={c['numbers']['Fr']!r})"
+        )
     nu_given = c["fluid"]["kinematic_viscosity_m2_s"] is not None
     re_given = c["numbers"]["Re"] is not None
     if nu_given == re_given:
-        raise CaseError("fields 'fluid.kinematic_viscosity_m2_s' and 'numbers.Re': expected exactly one of them "
-                        f"(got viscosity={c['fluid']['kinematic_viscosity_m2_s']!r}, Re={c['numbers']['Re']!r})")
+        raise CaseError(
+            "fields 'fluid.kinematic_viscosity_m2_s' and 'numbers.Re': expected exactly one of them "
+            f"(got viscosity={c['fluid']['kinematic_viscosity_m2_s']!r}, Re={c['numbers']['Re']!r})"
+        )
     if fr_given and c["gravity_m_s2"] == 0:
-        raise CaseError("field 'numbers.Fr' given with 'gravity_m_s2' = 0: Fr = g L / V0^2 needs gravity; "
-                        "give droplet.velocity_m_s instead")
+        raise CaseError(
+            "field 'numbers.Fr' given with 'gravity_m_s2' = 0: Fr = g L / V0^2 needs gravity; "
+            "give droplet.velocity_m_s instead"
+        )
 
     _num(c, "resolution.spacing_m")
     _num(c, "resolution.smoothing_length_over_spacing")
     r, dx = c["droplet"]["radius_m"], c["resolution"]["spacing_m"]
     if r / dx < 4:
-        raise CaseError(f"field 'resolution.spacing_m' = {dx!r}: expected at most a quarter of the droplet "
-                        f"radius ({r / 4:g} m) so the droplet has at least 4 particles across its radius")
+        raise CaseError(
+            f"field 'resolution.spacing_m' = {dx!r}: expected at most a quarter of the droplet "
+            f"radius ({r / 4:g} m) so the droplet has at least 4 particles across its radius"
+        )
     if (r / dx) ** c["dimension"] * math.pi > 5e6:
-        raise CaseError(f"field 'resolution.spacing_m' = {dx!r}: more than 5 million droplet particles; "
-                        "expected a coarser spacing for this machine")
+        raise CaseError(
+            f"field 'resolution.spacing_m' = {dx!r}: more than 5 million droplet particles; "
+            "expected a coarser spacing for this machine"
+        )
     if c["droplet"]["oxide_layer"] and c["droplet"]["oxide_thickness_over_spacing"] * dx >= 0.5 * r:
-        raise CaseError(f"field 'droplet.oxide_thickness_over_spacing' = "
-                        f"{c['droplet']['oxide_thickness_over_spacing']!r}: the skin "
-                        f"({c['droplet']['oxide_thickness_over_spacing'] * dx:g} m) must be thinner than half the "
-                        f"radius ({0.5 * r:g} m), or no liquid is left inside")
+        raise CaseError(
+            f"field 'droplet.oxide_thickness_over_spacing' = "
+            f"{c['droplet']['oxide_thickness_over_spacing']!r}: the skin "
+            f"({c['droplet']['oxide_thickness_over_spacing'] * dx:g} m) must be thinner than half the "
+            f"radius ({0.5 * r:g} m), or no liquid is left inside"
+        )
 
     if c["sph"]["style"] not in STYLES:
         raise CaseError(f"field 'sph.style' = {c['sph']['style']!r}: expected one of {', '.join(STYLES)}")
@@ -500,65 +568,85 @@ def validate(case: dict) -> dict:
     _num(c, "sph.pressure_floor_Pa", positive=False, allow_none=True)
     _num(c, "sph.cavitation_pressure_Pa", positive=False, allow_none=True)
     if c["sph"]["cavitation_pressure_Pa"] is not None and c["sph"]["pressure_floor_Pa"] is not None:
-        raise CaseError(f"field 'sph.cavitation_pressure_Pa' = {c['sph']['cavitation_pressure_Pa']!r} with "
-                        f"sph.pressure_floor_Pa = {c['sph']['pressure_floor_Pa']!r}: the cavitation pressure is "
-                        "the pressure floor (and a density floor); expected only one of the two")
+        raise CaseError(
+            f"field 'sph.cavitation_pressure_Pa' = {c['sph']['cavitation_pressure_Pa']!r} with "
+            f"sph.pressure_floor_Pa = {c['sph']['pressure_floor_Pa']!r}: the cavitation pressure is "
+            "the pressure floor (and a density floor); expected only one of the two"
+        )
     if c["sph"]["cavitation_pressure_Pa"] is not None and c["sph"]["style"] != "wcsph":
-        raise CaseError(f"field 'sph.cavitation_pressure_Pa' = {c['sph']['cavitation_pressure_Pa']!r} with sph.style "
-                        f"{c['sph']['style']!r}: cavitation is the plugin's sph/wcsph keyword; expected null with the "
-                        "stock styles")
+        raise CaseError(
+            f"field 'sph.cavitation_pressure_Pa' = {c['sph']['cavitation_pressure_Pa']!r} with sph.style "
+            f"{c['sph']['style']!r}: cavitation is the plugin's sph/wcsph keyword; expected null with the "
+            "stock styles"
+        )
     _num(c, "sph.tensile_correction", allow_zero=True)
     _num(c, "sph.shifting", allow_zero=True)
     if c["sph"]["shifting"] > 0 and c["sph"]["style"] != "wcsph":
-        raise CaseError(f"field 'sph.shifting' = {c['sph']['shifting']!r} with sph.style "
-                        f"{c['sph']['style']!r}: particle shifting is the plugin's fix sph/shift, which needs "
-                        "sph.style: wcsph; expected 0 (off) with the stock styles")
+        raise CaseError(
+            f"field 'sph.shifting' = {c['sph']['shifting']!r} with sph.style "
+            f"{c['sph']['style']!r}: particle shifting is the plugin's fix sph/shift, which needs "
+            "sph.style: wcsph; expected 0 (off) with the stock styles"
+        )
     _num(c, "sph.kernel_support_over_h")
     _num(c, "sph.sound_speed_m_s", allow_auto=True)
     _num(c, "sph.density_variation_target")
     if not 0 < c["sph"]["density_variation_target"] < 0.2:
-        raise CaseError(f"field 'sph.density_variation_target' = {c['sph']['density_variation_target']!r}: "
-                        "expected a fraction between 0 and 0.2 (weakly compressible SPH)")
+        raise CaseError(
+            f"field 'sph.density_variation_target' = {c['sph']['density_variation_target']!r}: "
+            "expected a fraction between 0 and 0.2 (weakly compressible SPH)"
+        )
 
     sub = c["substrate"]
     if sub["kind"] not in ("smooth", "rough"):
         raise CaseError(f"field 'substrate.kind' = {sub['kind']!r}: expected smooth or rough")
     if sub["kind"] == "rough":
         if sub["profile"] not in PROFILES:
-            raise CaseError(f"field 'substrate.profile' = {sub['profile']!r}: expected one of {', '.join(PROFILES)} "
-                            "for a rough substrate")
+            raise CaseError(
+                f"field 'substrate.profile' = {sub['profile']!r}: expected one of {', '.join(PROFILES)} "
+                "for a rough substrate"
+            )
         _num(c, "substrate.Ra_m")
         _num(c, "substrate.wavelength_m")
         if sub["Ra_m"] > r:
-            raise CaseError(f"field 'substrate.Ra_m' = {sub['Ra_m']!r}: expected at most the droplet radius "
-                            f"({r:g} m)")
+            raise CaseError(f"field 'substrate.Ra_m' = {sub['Ra_m']!r}: expected at most the droplet radius ({r:g} m)")
         if sub["wavelength_m"] < 4 * dx:
-            raise CaseError(f"field 'substrate.wavelength_m' = {sub['wavelength_m']!r}: expected at least "
-                            f"4 particle spacings ({4 * dx:g} m) so the profile is resolved")
+            raise CaseError(
+                f"field 'substrate.wavelength_m' = {sub['wavelength_m']!r}: expected at least "
+                f"4 particle spacings ({4 * dx:g} m) so the profile is resolved"
+            )
     else:
         for key in ("profile", "Ra_m", "wavelength_m"):
             if sub[key] is not None:
-                raise CaseError(f"field 'substrate.{key}' = {sub[key]!r}: only a rough substrate takes it "
-                                "(set substrate.kind: rough, or remove the field)")
+                raise CaseError(
+                    f"field 'substrate.{key}' = {sub[key]!r}: only a rough substrate takes it "
+                    "(set substrate.kind: rough, or remove the field)"
+                )
 
     if c["dimension"] == 3:
         if sub["kind"] != "smooth":
-            raise CaseError(f"field 'substrate.kind' = {sub['kind']!r} with dimension 3: expected smooth "
-                            "(rough substrates are 2D profiles)")
+            raise CaseError(
+                f"field 'substrate.kind' = {sub['kind']!r} with dimension 3: expected smooth "
+                "(rough substrates are 2D profiles)"
+            )
         if c["more_droplets"]:
             raise CaseError("field 'more_droplets' with dimension 3: several droplets are 2D only")
         if c["droplet"]["collision"]:
-            raise CaseError("field 'droplet.collision' = True with dimension 3: expected false (the colliding "
-                            "pair is 2D only)")
+            raise CaseError(
+                "field 'droplet.collision' = True with dimension 3: expected false (the colliding pair is 2D only)"
+            )
     if c["droplet"]["collision"] and c["more_droplets"]:
-        raise CaseError("field 'droplet.collision' = True with more_droplets: expected one of them (a colliding "
-                        "pair, or droplets inserted during the run)")
+        raise CaseError(
+            "field 'droplet.collision' = True with more_droplets: expected one of them (a colliding "
+            "pair, or droplets inserted during the run)"
+        )
 
     if c["wall"]["slip"] not in ("free", "no-slip"):
         raise CaseError(f"field 'wall.slip' = {c['wall']['slip']!r}: expected free or no-slip")
     if c["wall"]["slip"] == "no-slip" and c["sph"]["style"] != "wcsph":
-        raise CaseError(f"field 'wall.slip' = 'no-slip' with sph.style = {c['sph']['style']!r}: "
-                        "a no-slip substrate needs sph.style: wcsph")
+        raise CaseError(
+            f"field 'wall.slip' = 'no-slip' with sph.style = {c['sph']['style']!r}: "
+            "a no-slip substrate needs sph.style: wcsph"
+        )
     if c["wall"]["model"] not in ("derived", "paper"):
         raise CaseError(f"field 'wall.model' = {c['wall']['model']!r}: expected derived or paper")
     _num(c, "wall.D_m2_s2", allow_auto=True)
@@ -566,8 +654,10 @@ def validate(case: dict) -> dict:
     _num(c, "wall.particle_spacing_over_spacing")
     _num(c, "wall.thickness_over_spacing")
     if c["wall"]["particle_spacing_over_spacing"] > c["wall"]["r0_over_spacing"]:
-        raise CaseError(f"field 'wall.particle_spacing_over_spacing' = {c['wall']['particle_spacing_over_spacing']!r}: "
-                        "expected at most wall.r0_over_spacing, or liquid slips between wall particles")
+        raise CaseError(
+            f"field 'wall.particle_spacing_over_spacing' = {c['wall']['particle_spacing_over_spacing']!r}: "
+            "expected at most wall.r0_over_spacing, or liquid slips between wall particles"
+        )
 
     _num(c, "time.end_s")
     _num(c, "time.dt_s", allow_auto=True)
@@ -580,40 +670,58 @@ def validate(case: dict) -> dict:
     snaps = c["time"]["snapshot_ms"]
     # times past time.end_s are allowed (a shortened run keeps its case's list); figures skip them
     lo, hi, _ = PLAUSIBLE["time.snapshot_ms"]
-    if not isinstance(snaps, list) or not snaps or len(snaps) > 100 or not all(
-            isinstance(s, (int, float)) and not isinstance(s, bool) and abs(s) < 1e300 and lo <= s <= hi
-            for s in snaps):
-        raise CaseError(f"field 'time.snapshot_ms' = {show(snaps)}: expected a list of 1 to 100 times in ms "
-                        f"({lo:g} to {hi:g})")
+    if (
+        not isinstance(snaps, list)
+        or not snaps
+        or len(snaps) > 100
+        or not all(
+            isinstance(s, (int, float)) and not isinstance(s, bool) and abs(s) < 1e300 and lo <= s <= hi for s in snaps
+        )
+    ):
+        raise CaseError(
+            f"field 'time.snapshot_ms' = {show(snaps)}: expected a list of 1 to 100 times in ms ({lo:g} to {hi:g})"
+        )
     c["time"]["snapshot_ms"] = [float(s) for s in snaps]
     if c["time"]["output_every_s"] > c["time"]["end_s"]:
-        raise CaseError(f"field 'time.output_every_s' = {c['time']['output_every_s']!r}: expected at most "
-                        f"time.end_s ({c['time']['end_s']!r})")
+        raise CaseError(
+            f"field 'time.output_every_s' = {c['time']['output_every_s']!r}: expected at most "
+            f"time.end_s ({c['time']['end_s']!r})"
+        )
 
     _num(c, "domain.half_width_m")
     _num(c, "domain.height_m")
     for key in ("half_width_m", "height_m"):
         if c["domain"][key] > MAX_DOMAIN_OVER_RADIUS * r:
-            raise CaseError(f"field 'domain.{key}' = {c['domain'][key]!r}: expected at most "
-                            f"{MAX_DOMAIN_OVER_RADIUS:g} droplet radii ({MAX_DOMAIN_OVER_RADIUS * r:g} m)")
+            raise CaseError(
+                f"field 'domain.{key}' = {c['domain'][key]!r}: expected at most "
+                f"{MAX_DOMAIN_OVER_RADIUS:g} droplet radii ({MAX_DOMAIN_OVER_RADIUS * r:g} m)"
+            )
     if c["droplet"]["collision"]:
         # the pair's outer edges are 2R + dx/2 from its centre: keep half a radius beyond them
         reach = 2.5 * r + 0.5 * dx + abs(c["droplet"]["center_x_m"])
         if c["domain"]["half_width_m"] < reach:
-            raise CaseError(f"field 'domain.half_width_m' = {c['domain']['half_width_m']!r} with droplet.collision: "
-                            f"expected at least half a droplet radius beyond the outer edges of the two droplets "
-                            f"({reach:g} m)")
+            raise CaseError(
+                f"field 'domain.half_width_m' = {c['domain']['half_width_m']!r} with droplet.collision: "
+                f"expected at least half a droplet radius beyond the outer edges of the two droplets "
+                f"({reach:g} m)"
+            )
         need = 3 * r + (c["wall"]["r0_over_spacing"] + 2) * dx
         if c["domain"]["height_m"] < need:
-            raise CaseError(f"field 'domain.height_m' = {c['domain']['height_m']!r} with droplet.collision: expected "
-                            f"at least {need:g} m (the droplets start a radius above the wall's standoff, and their "
-                            "top needs 2 spacings of room)")
+            raise CaseError(
+                f"field 'domain.height_m' = {c['domain']['height_m']!r} with droplet.collision: expected "
+                f"at least {need:g} m (the droplets start a radius above the wall's standoff, and their "
+                "top needs 2 spacings of room)"
+            )
     if c["domain"]["half_width_m"] < 1.5 * r + abs(c["droplet"]["center_x_m"]):
-        raise CaseError(f"field 'domain.half_width_m' = {c['domain']['half_width_m']!r}: expected at least "
-                        f"1.5 droplet radii beyond the impact point ({1.5 * r + abs(c['droplet']['center_x_m']):g} m)")
+        raise CaseError(
+            f"field 'domain.half_width_m' = {c['domain']['half_width_m']!r}: expected at least "
+            f"1.5 droplet radii beyond the impact point ({1.5 * r + abs(c['droplet']['center_x_m']):g} m)"
+        )
     if c["domain"]["height_m"] < 2.2 * r:
-        raise CaseError(f"field 'domain.height_m' = {c['domain']['height_m']!r}: expected at least 2.2 droplet "
-                        f"radii ({2.2 * r:g} m) to hold the droplet")
+        raise CaseError(
+            f"field 'domain.height_m' = {c['domain']['height_m']!r}: expected at least 2.2 droplet "
+            f"radii ({2.2 * r:g} m) to hold the droplet"
+        )
     _num(c, "limits.max_density_variation")
     validate_capillary(c)
     if c["thermal"] is not None:
@@ -625,8 +733,10 @@ def validate(case: dict) -> dict:
         if not isinstance(k, str) or not NAME_RE.match(k) or len(k) > NAME_MAX:
             raise CaseError(f"field 'paper.{k}': expected a field name of letters, digits, '.', '_' or '-'")
         if not _reference_value(v):
-            raise CaseError(f"field 'paper.{k}' = {show(v)}: expected a finite number, a text of at most {TEXT_MAX} "
-                            "characters, or a list of them")
+            raise CaseError(
+                f"field 'paper.{k}' = {show(v)}: expected a finite number, a text of at most {TEXT_MAX} "
+                "characters, or a list of them"
+            )
     return c
 
 
@@ -636,15 +746,20 @@ def validate_capillary(c: dict) -> None:
     _num(c, "wall.contact_angle_deg", positive=False, allow_none=True)
     sigma, theta = c["fluid"]["surface_tension_N_m"], c["wall"]["contact_angle_deg"]
     if sigma is not None and c["sph"]["style"] != "wcsph":
-        raise CaseError(f"field 'fluid.surface_tension_N_m' = {sigma!r} with sph.style {c['sph']['style']!r}: "
-                        "surface tension is the plugin's fix sph/surface/tension; expected sph.style: wcsph or null")
+        raise CaseError(
+            f"field 'fluid.surface_tension_N_m' = {sigma!r} with sph.style {c['sph']['style']!r}: "
+            "surface tension is the plugin's fix sph/surface/tension; expected sph.style: wcsph or null"
+        )
     if theta is not None:
         if not 0.0 < theta < 180.0:
-            raise CaseError(f"field 'wall.contact_angle_deg' = {theta!r}: expected an angle between 0 and 180 degrees "
-                            "(exclusive)")
+            raise CaseError(
+                f"field 'wall.contact_angle_deg' = {theta!r}: expected an angle between 0 and 180 degrees (exclusive)"
+            )
         if sigma is None:
-            raise CaseError(f"field 'wall.contact_angle_deg' = {theta!r} without fluid.surface_tension_N_m: "
-                            "a contact angle needs surface tension; expected null or give sigma")
+            raise CaseError(
+                f"field 'wall.contact_angle_deg' = {theta!r} without fluid.surface_tension_N_m: "
+                "a contact angle needs surface tension; expected null or give sigma"
+            )
 
 
 def validate_thermal(raw: Any, case: dict) -> dict:
@@ -656,11 +771,12 @@ def validate_thermal(raw: Any, case: dict) -> dict:
     if t["substrate"] not in ("fixed", "conducting"):
         raise CaseError(f"field 'thermal.substrate' = {t['substrate']!r}: expected fixed or conducting")
     if t["substrate"] == "conducting" and t["mode"] != "enthalpy":
-        raise CaseError("field 'thermal.substrate' = 'conducting' with thermal.mode = 'front': the paper's "
-                        "front capture has no heat conduction; use thermal.mode: enthalpy")
+        raise CaseError(
+            "field 'thermal.substrate' = 'conducting' with thermal.mode = 'front': the paper's "
+            "front capture has no heat conduction; use thermal.mode: enthalpy"
+        )
     holder = {"thermal": t}
-    for key in ("T_melt_K", "latent_J_kg", "cp_J_kgK", "k_liquid_W_mK", "k_solid_W_mK", "T_initial_K",
-                "T_substrate_K"):
+    for key in ("T_melt_K", "latent_J_kg", "cp_J_kgK", "k_liquid_W_mK", "k_solid_W_mK", "T_initial_K", "T_substrate_K"):
         if t[key] is None:
             raise CaseError(f"field 'thermal.{key}' is missing: expected a positive number")
         _num(holder, f"thermal.{key}")
@@ -669,20 +785,29 @@ def validate_thermal(raw: Any, case: dict) -> dict:
             t[key] = t[fallback]
         _num(holder, f"thermal.{key}")
     if t["T_substrate_K"] >= t["T_melt_K"]:
-        raise CaseError(f"field 'thermal.T_substrate_K' = {t['T_substrate_K']!r}: expected below "
-                        f"thermal.T_melt_K ({t['T_melt_K']!r}) or nothing solidifies")
+        raise CaseError(
+            f"field 'thermal.T_substrate_K' = {t['T_substrate_K']!r}: expected below "
+            f"thermal.T_melt_K ({t['T_melt_K']!r}) or nothing solidifies"
+        )
     if t["T_initial_K"] < t["T_melt_K"]:
-        raise CaseError(f"field 'thermal.T_initial_K' = {t['T_initial_K']!r}: expected at least thermal.T_melt_K "
-                        f"({t['T_melt_K']!r}): the droplet arrives molten")
+        raise CaseError(
+            f"field 'thermal.T_initial_K' = {t['T_initial_K']!r}: expected at least thermal.T_melt_K "
+            f"({t['T_melt_K']!r}): the droplet arrives molten"
+        )
     if case["wall"]["slip"] != "no-slip":
-        raise CaseError("field 'wall.slip' = 'free' with a thermal section: solidifying cases need wall.slip: no-slip "
-                        "(the solid is substrate to the liquid)")
+        raise CaseError(
+            "field 'wall.slip' = 'free' with a thermal section: solidifying cases need wall.slip: no-slip "
+            "(the solid is substrate to the liquid)"
+        )
     if case["sph"]["style"] != "wcsph":
-        raise CaseError(f"field 'sph.style' = {case['sph']['style']!r} with a thermal section: solidification "
-                        "needs sph.style: wcsph (the plugin)")
+        raise CaseError(
+            f"field 'sph.style' = {case['sph']['style']!r} with a thermal section: solidification "
+            "needs sph.style: wcsph (the plugin)"
+        )
     if not isinstance(t["material"], str) or len(t["material"]) > TEXT_MAX:
-        raise CaseError(f"field 'thermal.material' = {show(t['material'])}: expected text of at most {TEXT_MAX} "
-                        "characters")
+        raise CaseError(
+            f"field 'thermal.material' = {show(t['material'])}: expected text of at most {TEXT_MAX} characters"
+        )
     if not isinstance(t["stop_when_solid"], bool):
         raise CaseError(f"field 'thermal.stop_when_solid' = {t['stop_when_solid']!r}: expected true or false")
     return t
@@ -697,29 +822,47 @@ def validate_more_droplets(raw: Any, case: dict) -> list[dict]:
         where = f"more_droplets[{k}]"
         if not isinstance(d, dict) or set(d) - {"center_x_m", "release_s", "bottom_height_m"}:
             raise CaseError(f"field '{where}' = {d!r}: expected a mapping of center_x_m, release_s, bottom_height_m")
-        holder = {"d": {"center_x_m": d.get("center_x_m", 0.0), "release_s": d.get("release_s"),
-                        "bottom_height_m": d.get("bottom_height_m")}}
+        holder = {
+            "d": {
+                "center_x_m": d.get("center_x_m", 0.0),
+                "release_s": d.get("release_s"),
+                "bottom_height_m": d.get("bottom_height_m"),
+            }
+        }
         _num(holder, "d.center_x_m", positive=False, table_key="more_droplets.center_x_m")
         _num(holder, "d.release_s", table_key="more_droplets.release_s")
         _num(holder, "d.bottom_height_m", table_key="more_droplets.bottom_height_m")
         e = holder["d"]
         if e["release_s"] < last:
-            raise CaseError(f"field '{where}.release_s' = {e['release_s']!r}: expected at least the previous "
-                            f"droplet's release ({last!r} s)")
+            raise CaseError(
+                f"field '{where}.release_s' = {e['release_s']!r}: expected at least the previous "
+                f"droplet's release ({last!r} s)"
+            )
         if e["release_s"] >= case["time"]["end_s"]:
-            raise CaseError(f"field '{where}.release_s' = {e['release_s']!r}: expected before time.end_s "
-                            f"({case['time']['end_s']!r})")
+            raise CaseError(
+                f"field '{where}.release_s' = {e['release_s']!r}: expected before time.end_s "
+                f"({case['time']['end_s']!r})"
+            )
         if abs(e["center_x_m"]) + 1.5 * R > W:
-            raise CaseError(f"field '{where}.center_x_m' = {e['center_x_m']!r}: expected within domain.half_width_m "
-                            f"less 1.5 radii ({W - 1.5 * R:g} m)")
-        support = (case["sph"]["kernel_support_over_h"] * case["resolution"]["smoothing_length_over_spacing"]
-                   * case["resolution"]["spacing_m"])
+            raise CaseError(
+                f"field '{where}.center_x_m' = {e['center_x_m']!r}: expected within domain.half_width_m "
+                f"less 1.5 radii ({W - 1.5 * R:g} m)"
+            )
+        support = (
+            case["sph"]["kernel_support_over_h"]
+            * case["resolution"]["smoothing_length_over_spacing"]
+            * case["resolution"]["spacing_m"]
+        )
         if e["bottom_height_m"] <= support:
-            raise CaseError(f"field '{where}.bottom_height_m' = {e['bottom_height_m']!r}: expected more than the "
-                            f"kernel support ({support:g} m), so that the droplet meets nothing when it appears")
+            raise CaseError(
+                f"field '{where}.bottom_height_m' = {e['bottom_height_m']!r}: expected more than the "
+                f"kernel support ({support:g} m), so that the droplet meets nothing when it appears"
+            )
         if e["bottom_height_m"] + 2 * R + 2 * case["resolution"]["spacing_m"] > case["domain"]["height_m"]:
-            raise CaseError(f"field '{where}.bottom_height_m' = {e['bottom_height_m']!r}: the droplet does not fit "
-                            f"under domain.height_m ({case['domain']['height_m']!r})")
+            raise CaseError(
+                f"field '{where}.bottom_height_m' = {e['bottom_height_m']!r}: the droplet does not fit "
+                f"under domain.height_m ({case['domain']['height_m']!r})"
+            )
         last = e["release_s"]
         out.append(e)
     return out
@@ -744,8 +887,9 @@ def set_override(raw: dict, assignment: str) -> None:
     key, text = assignment.split("=", 1)
     parts = key.strip().split(".")
     if len(parts) > MAX_DEPTH or not all(_KEY_RE.match(p) for p in parts):
-        raise CaseError(f"override {show(assignment)}: expected a dotted field name such as resolution.spacing_m "
-                        "before '='")
+        raise CaseError(
+            f"override {show(assignment)}: expected a dotted field name such as resolution.spacing_m before '='"
+        )
     if len(text) > 10000:
         raise CaseError(f"override {show(assignment)}: the value is longer than 10000 characters")
     try:
@@ -768,8 +912,9 @@ def read_case_text(path: str | Path) -> str:
     path = Path(path)
     try:
         if not path.is_file():
-            raise CaseError(f"case file {shown} does not exist or is not a file: expected a YAML file such as "
-                            "inputs/case1.yaml")
+            raise CaseError(
+                f"case file {shown} does not exist or is not a file: expected a YAML file such as inputs/case1.yaml"
+            )
         with path.open("rb") as f:
             data = f.read(MAX_CASE_BYTES + 1)
     except OSError as exc:
@@ -781,8 +926,10 @@ def read_case_text(path: str | Path) -> str:
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as exc:
-        raise CaseError(f"case file {shown} is not UTF-8 text (byte {exc.start}: {data[exc.start:exc.start + 1]!r}): "
-                        "expected a YAML file saved as UTF-8") from None
+        raise CaseError(
+            f"case file {shown} is not UTF-8 text (byte {exc.start}: {data[exc.start : exc.start + 1]!r}): "
+            "expected a YAML file saved as UTF-8"
+        ) from None
     if "\0" in text:
         raise CaseError(f"case file {shown} holds a NUL byte: expected a YAML text file")
     return text
@@ -805,9 +952,11 @@ def check_derived(case: dict, derived: dict) -> None:
     if c > 0 and v0 / c > MAX_MACH:
         given = case["sph"]["sound_speed_m_s"]
         field = "sph.sound_speed_m_s" if given != "auto" else "sph.density_variation_target"
-        raise CaseError(f"field '{field}' = {show(case['sph'][field.split('.')[1]])}: the sound speed {c:g} m/s "
-                        f"makes the impact's Mach number V0/c = {v0 / c:.3g} (V0 = {v0:g} m/s); expected at most "
-                        f"{MAX_MACH:g} (weakly compressible SPH)")
+        raise CaseError(
+            f"field '{field}' = {show(case['sph'][field.split('.')[1]])}: the sound speed {c:g} m/s "
+            f"makes the impact's Mach number V0/c = {v0 / c:.3g} (V0 = {v0:g} m/s); expected at most "
+            f"{MAX_MACH:g} (weakly compressible SPH)"
+        )
 
 
 def estimate_size(case: dict, derived: dict) -> dict:
@@ -823,29 +972,43 @@ def estimate_size(case: dict, derived: dict) -> dict:
     particles = per_droplet * droplets + substrate
     steps = float(derived["steps"])
     frames = steps / max(1, derived["dump_every_steps"]) + 1
-    return {"particles": particles, "steps": steps, "frames": frames,
-            "output_bytes": frames * particles * BYTES_PER_PARTICLE_FRAME}
+    return {
+        "particles": particles,
+        "steps": steps,
+        "frames": frames,
+        "output_bytes": frames * particles * BYTES_PER_PARTICLE_FRAME,
+    }
 
 
 #: the command-line option that raises each size limit
-SIZE_OPTIONS = {"particles": "--max-particles", "steps": "--max-steps", "frames": "--max-frames",
-                "output_bytes": "--max-output-gb"}
+SIZE_OPTIONS = {
+    "particles": "--max-particles",
+    "steps": "--max-steps",
+    "frames": "--max-frames",
+    "output_bytes": "--max-output-gb",
+}
 
 
 def check_size(case: dict, derived: dict, limits: dict | None = None) -> dict:
     """Refuse a run larger than ``limits`` (default SIZE_LIMITS); return the estimate."""
     lim = {**SIZE_LIMITS, **(limits or {})}
     est = estimate_size(case, derived)
-    what = {"particles": ("particles (droplets and substrate)", "resolution.spacing_m, "
-                          "wall.particle_spacing_over_spacing or the domain"),
-            "steps": ("time steps", "time.end_s or time.dt_s"),
-            "frames": ("dumped frames", "time.output_every_s"),
-            "output_bytes": ("of output (dump and VTU)", "time.output_every_s or the resolution")}
+    what = {
+        "particles": (
+            "particles (droplets and substrate)",
+            "resolution.spacing_m, wall.particle_spacing_over_spacing or the domain",
+        ),
+        "steps": ("time steps", "time.end_s or time.dt_s"),
+        "frames": ("dumped frames", "time.output_every_s"),
+        "output_bytes": ("of output (dump and VTU)", "time.output_every_s or the resolution"),
+    }
     for key in ("particles", "steps", "frames", "output_bytes"):
         if est[key] > lim[key]:
             label, fields = what[key]
-            shown = (f"{est[key] / 1e9:.3g} GB" if key == "output_bytes" else f"{est[key]:.3g}")
-            limit = (f"{lim[key] / 1e9:g} GB" if key == "output_bytes" else f"{lim[key]:g}")
-            raise CaseError(f"run size: about {shown} {label}, more than the limit of {limit}; expected a smaller "
-                            f"run (change {fields}) or raise the limit with {SIZE_OPTIONS[key]}")
+            shown = f"{est[key] / 1e9:.3g} GB" if key == "output_bytes" else f"{est[key]:.3g}"
+            limit = f"{lim[key] / 1e9:g} GB" if key == "output_bytes" else f"{lim[key]:g}"
+            raise CaseError(
+                f"run size: about {shown} {label}, more than the limit of {limit}; expected a smaller "
+                f"run (change {fields}) or raise the limit with {SIZE_OPTIONS[key]}"
+            )
     return est

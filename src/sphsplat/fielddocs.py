@@ -43,135 +43,216 @@ SECTIONS: dict[str, str] = {
 
 #: Fields that have no default: a case must give ``name``; a ``thermal`` section must give the
 #: material numbers; each ``more_droplets`` entry its release time and height.
-REQUIRED = ("name", "thermal.T_melt_K", "thermal.latent_J_kg", "thermal.cp_J_kgK", "thermal.k_liquid_W_mK",
-            "thermal.k_solid_W_mK", "thermal.T_initial_K", "thermal.T_substrate_K",
-            "more_droplets[].release_s", "more_droplets[].bottom_height_m")
+REQUIRED = (
+    "name",
+    "thermal.T_melt_K",
+    "thermal.latent_J_kg",
+    "thermal.cp_J_kgK",
+    "thermal.k_liquid_W_mK",
+    "thermal.k_solid_W_mK",
+    "thermal.T_initial_K",
+    "thermal.T_substrate_K",
+    "more_droplets[].release_s",
+    "more_droplets[].bottom_height_m",
+)
 
 FIELDS: dict[str, FieldDoc] = {
     # ---- top level ----------------------------------------------------------------------
-    "name": FieldDoc("", "Case name: 1 to 64 letters, digits, `.`, `_` or `-`, starting with a letter or "
-                         "a digit; runs go to `runs/<name>/<timestamp>/` (see [runs](runs.md))."),
+    "name": FieldDoc(
+        "",
+        "Case name: 1 to 64 letters, digits, `.`, `_` or `-`, starting with a letter or "
+        "a digit; runs go to `runs/<name>/<timestamp>/` (see [runs](runs.md)).",
+    ),
     "description": FieldDoc("", "One line of free text, written at the head of the deck."),
-    "dimension": FieldDoc("", "2 (x horizontal, y vertical; quantities per metre of depth) or 3 "
-                              "(z vertical).", (2, 3)),
+    "dimension": FieldDoc("", "2 (x horizontal, y vertical; quantities per metre of depth) or 3 (z vertical).", (2, 3)),
     "gravity_m_s2": FieldDoc("m/s²", "Gravitational acceleration, acting downwards; 0 turns it off."),
-    "paper": FieldDoc("", "Free-form mapping of the paper's reference values (for example "
-                          "`spread_radius_30ms_mm`, `solidification_time_ms`, `figure`); figures "
-                          "mark them and metrics compare with them."),
+    "paper": FieldDoc(
+        "",
+        "Free-form mapping of the paper's reference values (for example "
+        "`spread_radius_30ms_mm`, `solidification_time_ms`, `figure`); figures "
+        "mark them and metrics compare with them.",
+    ),
     # ---- fluid --------------------------------------------------------------------------
-    "fluid.density_kg_m3": FieldDoc("kg/m³", "Reference density ρ0 of the liquid. Without surface "
-                                             "tension the dynamics do not depend on it."),
-    "fluid.kinematic_viscosity_m2_s": FieldDoc("m²/s", "Kinematic viscosity ν. Give either this or "
-                                                       "`numbers.Re`, not both."),
-    "fluid.surface_tension_N_m": FieldDoc("N/m", "Surface tension σ (`fix sph/surface/tension`, "
-                                                 "`sph.style: wcsph` only); null: none. See "
-                                                 "[surface tension](surface-tension.md)."),
+    "fluid.density_kg_m3": FieldDoc(
+        "kg/m³", "Reference density ρ0 of the liquid. Without surface tension the dynamics do not depend on it."
+    ),
+    "fluid.kinematic_viscosity_m2_s": FieldDoc(
+        "m²/s", "Kinematic viscosity ν. Give either this or `numbers.Re`, not both."
+    ),
+    "fluid.surface_tension_N_m": FieldDoc(
+        "N/m",
+        "Surface tension σ (`fix sph/surface/tension`, "
+        "`sph.style: wcsph` only); null: none. See "
+        "[surface tension](surface-tension.md).",
+    ),
     # ---- droplet ------------------------------------------------------------------------
     "droplet.radius_m": FieldDoc("m", "Droplet radius R."),
-    "droplet.velocity_m_s": FieldDoc("m/s", "Impact speed V0 (downwards). Give either this or "
-                                            "`numbers.Fr`, not both."),
-    "droplet.oxide_layer": FieldDoc("", "true: the droplet's outer particle layer is an oxide atom "
-                                        "type with the same forces (paper cases 1, 2 and 5).", (True, False)),
+    "droplet.velocity_m_s": FieldDoc("m/s", "Impact speed V0 (downwards). Give either this or `numbers.Fr`, not both."),
+    "droplet.oxide_layer": FieldDoc(
+        "",
+        "true: the droplet's outer particle layer is an oxide atom type with the same forces (paper cases 1, 2 and 5).",
+        (True, False),
+    ),
     "droplet.oxide_thickness_over_spacing": FieldDoc("", "Oxide layer thickness in particle spacings."),
     "droplet.center_x_m": FieldDoc("m", "Horizontal position of the impact axis."),
-    "droplet.collision": FieldDoc("", "false: one droplet onto the substrate. true (2D only): two "
-                                      "droplets mirrored about `droplet.center_x_m`, one spacing apart, "
-                                      "moving towards each other along x at the impact speed (with "
-                                      "`gravity_m_s2: 0` they meet in free space).", (True, False)),
+    "droplet.collision": FieldDoc(
+        "",
+        "false: one droplet onto the substrate. true (2D only): two "
+        "droplets mirrored about `droplet.center_x_m`, one spacing apart, "
+        "moving towards each other along x at the impact speed (with "
+        "`gravity_m_s2: 0` they meet in free space).",
+        (True, False),
+    ),
     # ---- numbers ------------------------------------------------------------------------
-    "numbers.Re": FieldDoc("", "Reynolds number Re = V0 L/ν (the paper's eq. 8, L from "
-                               "`numbers.reference_length`); sets ν. Either this or "
-                               "`fluid.kinematic_viscosity_m2_s`."),
-    "numbers.Fr": FieldDoc("", "Froude number Fr = g L/V0² (the paper's eq. 8); sets V0. Either this "
-                               "or `droplet.velocity_m_s`; needs gravity."),
-    "numbers.reference_length": FieldDoc("", "The length L in Re and Fr: h (the paper's nomenclature, "
-                                             "literally), R (droplet radius) or D (diameter). See "
-                                             "[physics](physics.md#how-the-papers-re-and-fr-are-read).",
-                                         config.REFERENCE_LENGTHS),
+    "numbers.Re": FieldDoc(
+        "",
+        "Reynolds number Re = V0 L/ν (the paper's eq. 8, L from "
+        "`numbers.reference_length`); sets ν. Either this or "
+        "`fluid.kinematic_viscosity_m2_s`.",
+    ),
+    "numbers.Fr": FieldDoc(
+        "",
+        "Froude number Fr = g L/V0² (the paper's eq. 8); sets V0. Either this "
+        "or `droplet.velocity_m_s`; needs gravity.",
+    ),
+    "numbers.reference_length": FieldDoc(
+        "",
+        "The length L in Re and Fr: h (the paper's nomenclature, "
+        "literally), R (droplet radius) or D (diameter). See "
+        "[physics](physics.md#how-the-papers-re-and-fr-are-read).",
+        config.REFERENCE_LENGTHS,
+    ),
     # ---- resolution ---------------------------------------------------------------------
-    "resolution.spacing_m": FieldDoc("m", "Initial particle spacing dx of the droplet. At least 4 "
-                                          "particles per radius."),
-    "resolution.smoothing_length_over_spacing": FieldDoc("", "Smoothing length h over dx. The paper "
-                                                             "uses 1.0; 1.3 is needed for stability "
-                                                             "(see [physics](physics.md#stability-what-it-takes))."),
+    "resolution.spacing_m": FieldDoc(
+        "m", "Initial particle spacing dx of the droplet. At least 4 particles per radius."
+    ),
+    "resolution.smoothing_length_over_spacing": FieldDoc(
+        "",
+        "Smoothing length h over dx. The paper "
+        "uses 1.0; 1.3 is needed for stability "
+        "(see [physics](physics.md#stability-what-it-takes)).",
+    ),
     # ---- sph ----------------------------------------------------------------------------
-    "sph.style": FieldDoc("", "Pair style: `wcsph` (the plugin's `sph/wcsph`), `stock` (LAMMPS "
-                              "`sph/taitwater/morris`, Lucy kernel) or `stock-av` (`sph/taitwater` "
-                              "with Monaghan viscosity standing in for the physical one).", config.STYLES),
-    "sph.variant": FieldDoc("", "`wcsph`: opt (`sph/wcsph/opt`, the fused vectorised loop) or reference "
-                                "(`sph/wcsph`, the reference loops it is tested against: the same forces to "
-                                "round-off, slower).", config.VARIANTS),
-    "sph.kernel": FieldDoc("", "`wcsph`: cubic (the paper's B-spline, eq. 10), lucy or wendland (C2); "
-                               "all have support 2h.", config.KERNELS),
+    "sph.style": FieldDoc(
+        "",
+        "Pair style: `wcsph` (the plugin's `sph/wcsph`), `stock` (LAMMPS "
+        "`sph/taitwater/morris`, Lucy kernel) or `stock-av` (`sph/taitwater` "
+        "with Monaghan viscosity standing in for the physical one).",
+        config.STYLES,
+    ),
+    "sph.variant": FieldDoc(
+        "",
+        "`wcsph`: opt (`sph/wcsph/opt`, the fused vectorised loop) or reference "
+        "(`sph/wcsph`, the reference loops it is tested against: the same forces to "
+        "round-off, slower).",
+        config.VARIANTS,
+    ),
+    "sph.kernel": FieldDoc(
+        "", "`wcsph`: cubic (the paper's B-spline, eq. 10), lucy or wendland (C2); all have support 2h.", config.KERNELS
+    ),
     "sph.eos": FieldDoc("", "`wcsph`: equation of state, linear p = c²(ρ − ρ0) or Tait.", config.EOS),
-    "sph.viscosity": FieldDoc("", "`wcsph`: morris (laminar) or tensor (the paper's strain-rate "
-                                  "tensor, eqs. 8–9, kernel-gradient corrected).", config.VISCOSITIES),
-    "sph.density": FieldDoc("", "`wcsph`: density by continuity (eq. 1) or by summation (eq. 7).",
-                            config.DENSITIES),
+    "sph.viscosity": FieldDoc(
+        "",
+        "`wcsph`: morris (laminar) or tensor (the paper's strain-rate tensor, eqs. 8–9, kernel-gradient corrected).",
+        config.VISCOSITIES,
+    ),
+    "sph.density": FieldDoc("", "`wcsph`: density by continuity (eq. 1) or by summation (eq. 7).", config.DENSITIES),
     "sph.delta": FieldDoc("", "`wcsph`: δ-SPH density diffusion coefficient (0: off)."),
     "sph.alpha": FieldDoc("", "`wcsph`: Monaghan artificial viscosity coefficient α (0: off)."),
-    "sph.tensile_correction": FieldDoc("", "`wcsph`: Monaghan (2000) tensile correction ε, e.g. 0.2 "
-                                           "(0: off)."),
+    "sph.tensile_correction": FieldDoc("", "`wcsph`: Monaghan (2000) tensile correction ε, e.g. 0.2 (0: off)."),
     "sph.pressure_floor_Pa": FieldDoc("Pa", "`wcsph`: p = max(p, floor); 0 removes tension; null: none."),
-    "sph.cavitation_pressure_Pa": FieldDoc("Pa", "`wcsph`: the liquid cavitates at this pressure "
-                                                 "(p = max(p, P) and ρ = max(ρ, ρ(P))), so a particle whose "
-                                                 "neighbours recede opens a void instead of stretching; "
-                                                 "null: none. Not together with `sph.pressure_floor_Pa`."),
-    "sph.shifting": FieldDoc("", "`wcsph`: particle shifting (`fix sph/shift`) with diffusion "
-                                 "coefficient shifting · h U dt; 4 is δ+-SPH's choice (Sun et al. "
-                                 "2017); 0: off."),
+    "sph.cavitation_pressure_Pa": FieldDoc(
+        "Pa",
+        "`wcsph`: the liquid cavitates at this pressure "
+        "(p = max(p, P) and ρ = max(ρ, ρ(P))), so a particle whose "
+        "neighbours recede opens a void instead of stretching; "
+        "null: none. Not together with `sph.pressure_floor_Pa`.",
+    ),
+    "sph.shifting": FieldDoc(
+        "",
+        "`wcsph`: particle shifting (`fix sph/shift`) with diffusion "
+        "coefficient shifting · h U dt; 4 is δ+-SPH's choice (Sun et al. "
+        "2017); 0: off.",
+    ),
     "sph.kernel_support_over_h": FieldDoc("", "Stock styles: Lucy support radius over h."),
-    "sph.sound_speed_m_s": FieldDoc("m/s", "Artificial sound speed c, or `auto`: the largest of the "
-                                           "paper's eq. 4 rules and the impact rule, for "
-                                           "`sph.density_variation_target`."),
-    "sph.density_variation_target": FieldDoc("", "Density variation δ the automatic sound speed aims "
-                                                 "at; a fraction between 0 and 0.2."),
+    "sph.sound_speed_m_s": FieldDoc(
+        "m/s",
+        "Artificial sound speed c, or `auto`: the largest of the "
+        "paper's eq. 4 rules and the impact rule, for "
+        "`sph.density_variation_target`.",
+    ),
+    "sph.density_variation_target": FieldDoc(
+        "", "Density variation δ the automatic sound speed aims at; a fraction between 0 and 0.2."
+    ),
     # ---- substrate ----------------------------------------------------------------------
     "substrate.kind": FieldDoc("", "smooth, or rough (2D only: a periodic profile).", ("smooth", "rough")),
     "substrate.profile": FieldDoc("", "Rough substrates: the profile's shape.", config.PROFILES),
     "substrate.Ra_m": FieldDoc("m", "Rough substrates: arithmetic mean roughness Ra of the profile."),
     "substrate.wavelength_m": FieldDoc("m", "Rough substrates: period of the profile, at least 4 spacings."),
     # ---- wall ---------------------------------------------------------------------------
-    "wall.slip": FieldDoc("", "free: the paper's wall, repulsion only (free slip); no-slip: the "
-                              "substrate particles also drag the liquid through the viscous term "
-                              "(`sph.style: wcsph` only).", ("free", "no-slip")),
-    "wall.model": FieldDoc("", "What `wall.D_m2_s2: auto` means and how the wall limits the step: paper "
-                               "(D = (c/2)², the wall's oscillation sets dt) or derived (the stiffest D whose "
-                               "own limit stays above the acoustic one; see [numerics](numerics.md)).",
-                           ("paper", "derived")),
-    "wall.contact_angle_deg": FieldDoc("°", "Static contact angle on the substrate, through the liquid, "
-                                            "strictly between 0 and 180; needs "
-                                            "`fluid.surface_tension_N_m`; null: none."),
-    "wall.D_m2_s2": FieldDoc("m²/s²", "Strength D of the 12-4 wall repulsion (eq. 13), or `auto`: set by "
-                                      "`wall.model`."),
+    "wall.slip": FieldDoc(
+        "",
+        "free: the paper's wall, repulsion only (free slip); no-slip: the "
+        "substrate particles also drag the liquid through the viscous term "
+        "(`sph.style: wcsph` only).",
+        ("free", "no-slip"),
+    ),
+    "wall.model": FieldDoc(
+        "",
+        "What `wall.D_m2_s2: auto` means and how the wall limits the step: paper "
+        "(D = (c/2)², the wall's oscillation sets dt) or derived (the stiffest D whose "
+        "own limit stays above the acoustic one; see [numerics](numerics.md)).",
+        ("paper", "derived"),
+    ),
+    "wall.contact_angle_deg": FieldDoc(
+        "°",
+        "Static contact angle on the substrate, through the liquid, "
+        "strictly between 0 and 180; needs "
+        "`fluid.surface_tension_N_m`; null: none.",
+    ),
+    "wall.D_m2_s2": FieldDoc(
+        "m²/s²", "Strength D of the 12-4 wall repulsion (eq. 13), or `auto`: set by `wall.model`."
+    ),
     "wall.r0_over_spacing": FieldDoc("", "Cut-off r0 of the wall repulsion in spacings."),
-    "wall.particle_spacing_over_spacing": FieldDoc("", "Substrate particle spacing over dx; at most "
-                                                       "`wall.r0_over_spacing`."),
+    "wall.particle_spacing_over_spacing": FieldDoc(
+        "", "Substrate particle spacing over dx; at most `wall.r0_over_spacing`."
+    ),
     "wall.thickness_over_spacing": FieldDoc("", "Substrate thickness in spacings."),
     # ---- time ---------------------------------------------------------------------------
     "time.end_s": FieldDoc("s", "Simulated time."),
-    "time.dt_s": FieldDoc("s", "Time step, or `auto`: the smallest of the acoustic, viscous, "
-                               "body-force, wall and thermal limits. A value above the limit is refused."),
+    "time.dt_s": FieldDoc(
+        "s",
+        "Time step, or `auto`: the smallest of the acoustic, viscous, "
+        "body-force, wall and thermal limits. A value above the limit is refused.",
+    ),
     "time.force_dt": FieldDoc("", "true: accept a `time.dt_s` above the stability limit.", (True, False)),
-    "time.adapt_dt": FieldDoc("", "With `dt_s: auto`, `fix dt/reset` shortens the step while a "
-                                  "particle would move more than `time.max_move_over_h` in one step; "
-                                  "never above the static limit.", (True, False)),
-    "time.max_move_over_h": FieldDoc("", "Largest move per step, in smoothing lengths, for "
-                                         "`time.adapt_dt`."),
+    "time.adapt_dt": FieldDoc(
+        "",
+        "With `dt_s: auto`, `fix dt/reset` shortens the step while a "
+        "particle would move more than `time.max_move_over_h` in one step; "
+        "never above the static limit.",
+        (True, False),
+    ),
+    "time.max_move_over_h": FieldDoc("", "Largest move per step, in smoothing lengths, for `time.adapt_dt`."),
     "time.output_every_s": FieldDoc("s", "Interval between dumped frames; at most `time.end_s`."),
-    "time.snapshot_ms": FieldDoc("ms", "Times of the snapshot panels (a non-empty list); times past "
-                                       "`time.end_s` are skipped."),
+    "time.snapshot_ms": FieldDoc(
+        "ms", "Times of the snapshot panels (a non-empty list); times past `time.end_s` are skipped."
+    ),
     # ---- domain -------------------------------------------------------------------------
     "domain.half_width_m": FieldDoc("m", "Half the box width (at least 1.5 radii beyond the impact point)."),
     "domain.height_m": FieldDoc("m", "Box height above the substrate (at least 2.2 radii)."),
     # ---- limits -------------------------------------------------------------------------
     "limits.max_density_variation": FieldDoc("", "The watchdog stops the run once |ρ/ρ0 − 1| exceeds this."),
     # ---- thermal ------------------------------------------------------------------------
-    "thermal": FieldDoc("", "Solidification (paper cases 3, 4, 6): a mapping of the `thermal.*` "
-                            "fields below; absent or null: none. Needs `wall.slip: no-slip` and "
-                            "`sph.style: wcsph`."),
-    "thermal.mode": FieldDoc("", "front: the paper's capture, eqs. 5–6; enthalpy: heat conduction with "
-                                 "latent heat.", ("front", "enthalpy")),
+    "thermal": FieldDoc(
+        "",
+        "Solidification (paper cases 3, 4, 6): a mapping of the `thermal.*` "
+        "fields below; absent or null: none. Needs `wall.slip: no-slip` and "
+        "`sph.style: wcsph`.",
+    ),
+    "thermal.mode": FieldDoc(
+        "", "front: the paper's capture, eqs. 5–6; enthalpy: heat conduction with latent heat.", ("front", "enthalpy")
+    ),
     "thermal.material": FieldDoc("", "Free text: what the numbers are for."),
     "thermal.T_melt_K": FieldDoc("K", "Melting point T_f."),
     "thermal.latent_J_kg": FieldDoc("J/kg", "Latent heat of fusion h_fs."),
@@ -180,18 +261,26 @@ FIELDS: dict[str, FieldDoc] = {
     "thermal.k_solid_W_mK": FieldDoc("W/(m K)", "Thermal conductivity of the solid k_s."),
     "thermal.T_initial_K": FieldDoc("K", "Droplet temperature at release, at least T_f."),
     "thermal.T_substrate_K": FieldDoc("K", "Substrate temperature, below T_f."),
-    "thermal.substrate": FieldDoc("", "fixed: held at `thermal.T_substrate_K`; conducting: heats up "
-                                      "(enthalpy mode only).", ("fixed", "conducting")),
+    "thermal.substrate": FieldDoc(
+        "",
+        "fixed: held at `thermal.T_substrate_K`; conducting: heats up (enthalpy mode only).",
+        ("fixed", "conducting"),
+    ),
     "thermal.k_substrate_W_mK": FieldDoc("W/(m K)", "Substrate conductivity; null: `thermal.k_solid_W_mK`."),
     "thermal.substrate_cp_J_kgK": FieldDoc("J/(kg K)", "Substrate specific heat; null: `thermal.cp_J_kgK`."),
     "thermal.stop_when_solid": FieldDoc("", "End the run once no liquid is left.", (True, False)),
     # ---- more_droplets ------------------------------------------------------------------
-    "more_droplets": FieldDoc("", "Droplets inserted during the run (2D, paper case 4): a list of "
-                                  "mappings with the keys below, each droplet like `droplet` "
-                                  "(same radius, speed and oxide), released in order."),
+    "more_droplets": FieldDoc(
+        "",
+        "Droplets inserted during the run (2D, paper case 4): a list of "
+        "mappings with the keys below, each droplet like `droplet` "
+        "(same radius, speed and oxide), released in order.",
+    ),
     "more_droplets[].center_x_m": FieldDoc("m", "Horizontal position of its impact axis (default 0)."),
-    "more_droplets[].release_s": FieldDoc("s", "Time it is inserted; not before the previous one, "
-                                               "before `time.end_s`."),
-    "more_droplets[].bottom_height_m": FieldDoc("m", "Height of its lowest particle above the "
-                                                     "substrate's top at release."),
+    "more_droplets[].release_s": FieldDoc(
+        "s", "Time it is inserted; not before the previous one, before `time.end_s`."
+    ),
+    "more_droplets[].bottom_height_m": FieldDoc(
+        "m", "Height of its lowest particle above the substrate's top at release."
+    ),
 }

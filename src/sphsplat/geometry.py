@@ -22,7 +22,6 @@ from .config import CaseError
 from .surface import measured_Ra
 
 
-
 def type_map(case: dict) -> dict[str, int]:
     """LAMMPS atom types of a scene: only the kinds it has (no oxide type without oxide)."""
     kinds = ["liquid"] + (["oxide"] if case["droplet"]["oxide_layer"] else []) + ["substrate"]
@@ -46,11 +45,11 @@ class Scene:
     cv: np.ndarray | None = None  # (N,) specific heat J/kg/K; None: 1
 
 
-
 # ---------------------------------------------------------------------------------------------
 # Roughness profiles, mean line at 0, peak centred at x = 0.  Amplitudes from Ra (mean |f|):
 # square wave +-A: Ra = A; sine A cos: Ra = 2A/pi; triangle of peak A: Ra = A/2.
 # ---------------------------------------------------------------------------------------------
+
 
 def profile_amplitude(profile: str, ra: float) -> float:
     return {"square": ra, "sine": math.pi * ra / 2.0, "triangle": 2.0 * ra}[profile]
@@ -215,11 +214,13 @@ def build_scene(case: dict, derived: dict) -> Scene:
     else:
         drop += center[:dim]
     if center[up] + R + 2 * dx > H:
-        raise CaseError(f"field 'domain.height_m' = {H!r}: expected room above the droplet top ({center[up] + R + 2 * dx:g} m)")
+        raise CaseError(
+            f"field 'domain.height_m' = {H!r}: expected room above the droplet top ({center[up] + R + 2 * dx:g} m)"
+        )
     n_d, n_w = len(drop), len(wall)
     pos = np.zeros((n_d + n_w, 3))
     pos[:n_d, :dim] = drop
-    pos[n_d:, :wall.shape[1]] = wall
+    pos[n_d:, : wall.shape[1]] = wall
     types = np.concatenate([dtypes, np.full(n_w, types_of["substrate"])])
     vel = np.zeros_like(pos)
     if collision:
@@ -235,14 +236,21 @@ def build_scene(case: dict, derived: dict) -> Scene:
     th = case.get("thermal")
     if th:  # specific enthalpy: cp T below the melting point, + latent heat once molten
         cv = np.concatenate([np.full(n_d, th["cp_J_kgK"]), np.full(n_w, th["substrate_cp_J_kgK"])])
-        esph = np.concatenate([np.full(n_d, th["cp_J_kgK"] * th["T_initial_K"] + th["latent_J_kg"]),
-                               np.full(n_w, th["substrate_cp_J_kgK"] * th["T_substrate_K"])])
-    info = {"droplet_particles": n_d,
-            "liquid_particles": int(np.count_nonzero(dtypes == types_of["liquid"])),
-            "oxide_particles": int(np.count_nonzero(dtypes == types_of.get("oxide", -1))),
-            "substrate_particles": n_w,
-            "substrate_top_m": float(top), "substrate_bottom_m": float(surf[:, 1].min()),
-            "droplet_center_m": center.tolist()}
+        esph = np.concatenate(
+            [
+                np.full(n_d, th["cp_J_kgK"] * th["T_initial_K"] + th["latent_J_kg"]),
+                np.full(n_w, th["substrate_cp_J_kgK"] * th["T_substrate_K"]),
+            ]
+        )
+    info = {
+        "droplet_particles": n_d,
+        "liquid_particles": int(np.count_nonzero(dtypes == types_of["liquid"])),
+        "oxide_particles": int(np.count_nonzero(dtypes == types_of.get("oxide", -1))),
+        "substrate_particles": n_w,
+        "substrate_top_m": float(top),
+        "substrate_bottom_m": float(surf[:, 1].min()),
+        "droplet_center_m": center.tolist(),
+    }
     if collision:
         info["collision"] = pair
     if case["substrate"]["kind"] == "rough":
@@ -251,8 +259,9 @@ def build_scene(case: dict, derived: dict) -> Scene:
     return Scene(pos, types, vel, surf, center, box, info, esph=esph, cv=cv)
 
 
-def collision_pair(drop: np.ndarray, dtypes: np.ndarray, center: np.ndarray, dx: float,
-                   speed: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, dict]:
+def collision_pair(
+    drop: np.ndarray, dtypes: np.ndarray, center: np.ndarray, dx: float, speed: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, dict]:
     """Two copies of a 2D droplet lattice (positions relative to its centre), side by side along x
     and mirrored about ``center``, the point where they meet: their closest particles sit at
     x = center +- dx/2, one spacing apart, as in one lattice, on the same rows.  The left one moves
@@ -263,11 +272,15 @@ def collision_pair(drop: np.ndarray, dtypes: np.ndarray, center: np.ndarray, dx:
     n = len(drop)
     vel = np.zeros((2 * n, 2))
     vel[:n, 0], vel[n:, 0] = speed, -speed
-    info = {"centers_m": [[float(center[0] - shift), float(center[1]), 0.0],
-                          [float(center[0] + shift), float(center[1]), 0.0]],
-            "velocities_m_s": [[speed, 0.0, 0.0], [-speed, 0.0, 0.0]],
-            "particles_per_droplet": n,
-            "meeting_point_m": [float(v) for v in center]}
+    info = {
+        "centers_m": [
+            [float(center[0] - shift), float(center[1]), 0.0],
+            [float(center[0] + shift), float(center[1]), 0.0],
+        ],
+        "velocities_m_s": [[speed, 0.0, 0.0], [-speed, 0.0, 0.0]],
+        "particles_per_droplet": n,
+        "meeting_point_m": [float(v) for v in center],
+    }
     return np.vstack([left, right]), np.concatenate([dtypes, dtypes]), vel, info
 
 
@@ -295,16 +308,28 @@ def write_data(scene: Scene, path: Path, rho0: float, masses: dict[int, float], 
     """LAMMPS data file for atom_style sph (columns: id type rho esph cv x y z)."""
     n = len(scene.types)
     (xlo, xhi), (ylo, yhi), (zlo, zhi) = ((float(a), float(b)) for a, b in scene.box)
-    lines = ["sphsplat scene (SI units)", "", f"{n} atoms", f"{ntypes} atom types", "",
-             f"{xlo!r} {xhi!r} xlo xhi", f"{ylo!r} {yhi!r} ylo yhi", f"{zlo!r} {zhi!r} zlo zhi", "",
-             "Masses", ""]
+    lines = [
+        "sphsplat scene (SI units)",
+        "",
+        f"{n} atoms",
+        f"{ntypes} atom types",
+        "",
+        f"{xlo!r} {xhi!r} xlo xhi",
+        f"{ylo!r} {yhi!r} ylo yhi",
+        f"{zlo!r} {zhi!r} zlo zhi",
+        "",
+        "Masses",
+        "",
+    ]
     lines += [f"{t} {masses[t]!r}" for t in range(1, ntypes + 1)]
     lines += ["", "Atoms # sph", ""]
     ids = np.arange(1, n + 1)
     n_ = len(scene.types)
     esph = np.zeros(n_) if scene.esph is None else scene.esph
     cv = np.ones(n_) if scene.cv is None else scene.cv
-    body = [f"{i} {t} {rho0!r} {e!r} {c!r} {x!r} {y!r} {z!r}"
-            for i, t, e, c, (x, y, z) in zip(ids, scene.types, esph.tolist(), cv.tolist(), scene.positions.tolist())]
+    body = [
+        f"{i} {t} {rho0!r} {e!r} {c!r} {x!r} {y!r} {z!r}"
+        for i, t, e, c, (x, y, z) in zip(ids, scene.types, esph.tolist(), cv.tolist(), scene.positions.tolist())
+    ]
     vel = [f"{i} {vx!r} {vy!r} {vz!r}" for i, (vx, vy, vz) in zip(ids, scene.velocities.tolist())]
     path.write_text("\n".join(lines + body + ["", "Velocities", ""] + vel) + "\n")

@@ -80,8 +80,10 @@ def _stiffest_hold() -> tuple[float, float]:
     without bound for a stiff wall (x -> 1: held at the cutoff, where the force is weak and
     steep) and for a soft one (held deep on the r^-12 branch, g -> 13 x).  Its minimum, by
     golden section, gives D = a r0 / (x^13 - x^5) and k = g a / r0."""
+
     def g(x: float) -> float:
-        return (13.0 * x ** 14 - 5.0 * x ** 6) / (x ** 13 - x ** 5)
+        return (13.0 * x**14 - 5.0 * x**6) / (x**13 - x**5)
+
     x = _golden_min(g, 1.001, 3.0)
     return x, g(x)
 
@@ -95,13 +97,12 @@ def wall_D_least_stiff(c: float, v_max: float, r0: float, dx: float) -> float:
     """The least stiff eq. 13 wall that holds the water-hammer pressure rho c V_max of the liquid
     stopped on it; per unit mass of the first liquid row (area dx^(d-1), mass rho dx^d) that is
     the load a = c V_max / dx."""
-    return c * v_max / dx * r0 / (WALL_X ** 13 - WALL_X ** 5)
+    return c * v_max / dx * r0 / (WALL_X**13 - WALL_X**5)
 
 
 def wall_stiffness_max(c: float, v_max: float, D: float, r0: float, dx: float) -> float:
     """The stiffer of a particle's bounce at V_max and the hold of the impact pressure (1/s^2)."""
-    return max(wall_stiffness(wall_closest_approach(v_max, D, r0), D, r0),
-               wall_load_stiffness(c * v_max / dx, D, r0))
+    return max(wall_stiffness(wall_closest_approach(v_max, D, r0), D, r0), wall_load_stiffness(c * v_max / dx, D, r0))
 
 
 def wall_D_derived(c: float, v_max: float, r0: float, dx: float, h: float) -> float:
@@ -165,13 +166,13 @@ def mie_force(r: float, eps: float, sigma: float, rc: float) -> float:
     """Magnitude of the LAMMPS mie/cut (12, 4) force at r, as LAMMPS computes it."""
     if r >= rc:
         return 0.0
-    return MIE_C_12_4 * eps * (12 * sigma ** 12 / r ** 13 - 4 * sigma ** 4 / r ** 5)
+    return MIE_C_12_4 * eps * (12 * sigma**12 / r**13 - 4 * sigma**4 / r**5)
 
 
 def wall_potential(r: float, D: float, r0: float) -> float:
     """Potential per unit mass of eq. 13, zero at r0."""
     s = r0 / r
-    return D * (s ** 12 / 12.0 - s ** 4 / 4.0 + 1.0 / 6.0)
+    return D * (s**12 / 12.0 - s**4 / 4.0 + 1.0 / 6.0)
 
 
 def wall_closest_approach(v: float, D: float, r0: float) -> float:
@@ -190,7 +191,7 @@ def wall_closest_approach(v: float, D: float, r0: float) -> float:
 def wall_stiffness(r: float, D: float, r0: float) -> float:
     """|d f / d r| of eq. 13 per unit mass at r (1/s^2)."""
     s = r0 / r
-    return abs(D / r0 ** 2 * (-13.0 * s ** 14 + 5.0 * s ** 6))
+    return abs(D / r0**2 * (-13.0 * s**14 + 5.0 * s**6))
 
 
 def derive(case: dict) -> dict:
@@ -210,13 +211,15 @@ def derive(case: dict) -> dict:
     nu = case["fluid"]["kinematic_viscosity_m2_s"]
     if nu is None:
         if V0 == 0:
-            raise CaseError("field 'numbers.Re' given with impact speed 0: Re = V0 L / nu needs V0 > 0; "
-                            "give fluid.kinematic_viscosity_m2_s instead")
+            raise CaseError(
+                "field 'numbers.Re' given with impact speed 0: Re = V0 L / nu needs V0 > 0; "
+                "give fluid.kinematic_viscosity_m2_s instead"
+            )
         nu = V0 * L / nums["Re"]
     mu = rho0 * nu
 
     # Largest expected speed: the droplet's top falling its own height onto the substrate.
-    v_max = math.sqrt(V0 ** 2 + 2.0 * g * 2.0 * R)
+    v_max = math.sqrt(V0**2 + 2.0 * g * 2.0 * R)
 
     # Sound speed, paper eq. 4, with the density variation target delta:
     #   c^2 >= V^2 / delta (inertia), nu V / (L delta) (viscous, L = h: the finest resolved
@@ -227,7 +230,7 @@ def derive(case: dict) -> dict:
     # V0 in place of V_max the gravity-driven reading (L = h) overshoots the band.
     delta = case["sph"]["density_variation_target"]
     c_rules = {
-        "inertia": math.sqrt(v_max ** 2 / delta),
+        "inertia": math.sqrt(v_max**2 / delta),
         "viscous": math.sqrt(nu * v_max / (h * delta)),
         "body_force": math.sqrt(g * 2.0 * R / delta),
         "impact": v_max / delta,
@@ -235,7 +238,7 @@ def derive(case: dict) -> dict:
     c_given = case["sph"]["sound_speed_m_s"]
     c = max(c_rules.values()) if c_given == "auto" else c_given
 
-    mass = rho0 * dx ** dim
+    mass = rho0 * dx**dim
     model = wall_model(case)
     r0 = case["wall"]["r0_over_spacing"] * dx
     if case["wall"]["D_m2_s2"] != "auto":
@@ -269,12 +272,15 @@ def derive(case: dict) -> dict:
         "viscous": CFL_VISCOUS * h * h / nu if nu > 0 else math.inf,
         "body_force": CFL_FORCE * math.sqrt(h / g) if g > 0 else math.inf,
         # the stiffer of a particle's bounce at V_max and the hold of the impact pressure
-        "wall": ((CFL_WALL_PAPER / math.sqrt(wall_stiffness(r_min, D, r0))) if model == "paper"
-                 else CFL_WALL / math.sqrt(wall_stiffness_max(c, v_max, D, r0, dx))),
+        "wall": (
+            (CFL_WALL_PAPER / math.sqrt(wall_stiffness(r_min, D, r0)))
+            if model == "paper"
+            else CFL_WALL / math.sqrt(wall_stiffness_max(c, v_max, D, r0, dx))
+        ),
     }
     sigma_st = case["fluid"].get("surface_tension_N_m")
     if sigma_st is not None:
-        limits["capillary"] = CFL_CAPILLARY * math.sqrt(rho0 * h ** 3 / (2.0 * math.pi * sigma_st))
+        limits["capillary"] = CFL_CAPILLARY * math.sqrt(rho0 * h**3 / (2.0 * math.pi * sigma_st))
     if thermal and thermal["mode"] == "enthalpy":
         limits["thermal"] = CFL_THERMAL * h * h / thermal["alpha_max_m2_s"]
     binding = min(limits, key=limits.get)
@@ -289,33 +295,46 @@ def derive(case: dict) -> dict:
                 f"field 'time.dt_s' = {dt!r}: expected at most the stability limit {dt_limit:.3g} s "
                 f"(binding: {binding}; all limits: "
                 + ", ".join(f"{k} {v:.3g} s" for k, v in limits.items())
-                + "); set time.force_dt: true to run anyway")
+                + "); set time.force_dt: true to run anyway"
+            )
     end = case["time"]["end_s"]
     dump_every = max(1, int(round(case["time"]["output_every_s"] / dt)))
     # whole dump intervals, so that the last dumped frame is the end time
     steps = int(math.ceil(end / dt / dump_every - 1e-9)) * dump_every
 
     numbers = {
-        "Re_paper": {"value": V0 * L / nu, "definition": f"V0 L / nu with L = {nums['reference_length']} "
-                     f"({L:g} m), the paper's eq. 8"},
-        "Fr_paper": {"value": g * L / V0 ** 2 if V0 > 0 else math.inf,
-                     "definition": f"g L / V0^2 with L = {nums['reference_length']} ({L:g} m), the paper's eq. 8"},
+        "Re_paper": {
+            "value": V0 * L / nu,
+            "definition": f"V0 L / nu with L = {nums['reference_length']} ({L:g} m), the paper's eq. 8",
+        },
+        "Fr_paper": {
+            "value": g * L / V0**2 if V0 > 0 else math.inf,
+            "definition": f"g L / V0^2 with L = {nums['reference_length']} ({L:g} m), the paper's eq. 8",
+        },
         "Re_D": {"value": V0 * 2 * R / nu, "definition": "V0 D / nu, D = droplet diameter (conventional)"},
-        "Fr_D": {"value": V0 ** 2 / (g * 2 * R) if g > 0 else math.inf,
-                 "definition": "V0^2 / (g D), D = droplet diameter (conventional: inertia over gravity)"},
+        "Fr_D": {
+            "value": V0**2 / (g * 2 * R) if g > 0 else math.inf,
+            "definition": "V0^2 / (g D), D = droplet diameter (conventional: inertia over gravity)",
+        },
         "Mach": {"value": v_max / c, "definition": "V_max / c, V_max = sqrt(V0^2 + 2 g D) (largest expected speed)"},
         "CFL": {"value": dt * (c + v_max) / h, "definition": "dt (c + V_max) / h"},
         "resolution_R_over_dx": {"value": R / dx, "definition": "droplet radius / particle spacing"},
     }
     if sigma_st is not None:
         D0 = 2.0 * R
-        numbers.update({
-            "We": {"value": rho0 * V0 ** 2 * D0 / sigma_st,
-                   "definition": "rho V0^2 D / sigma, D = droplet diameter (inertia over surface tension)"},
-            "Oh": {"value": mu / math.sqrt(rho0 * sigma_st * D0),
-                   "definition": "mu / sqrt(rho sigma D), D = droplet diameter (viscosity over inertia and capillarity)"},
-            "Ca": {"value": mu * V0 / sigma_st, "definition": "mu V0 / sigma (viscous over capillary forces)"},
-        })
+        numbers.update(
+            {
+                "We": {
+                    "value": rho0 * V0**2 * D0 / sigma_st,
+                    "definition": "rho V0^2 D / sigma, D = droplet diameter (inertia over surface tension)",
+                },
+                "Oh": {
+                    "value": mu / math.sqrt(rho0 * sigma_st * D0),
+                    "definition": "mu / sqrt(rho sigma D), D = droplet diameter (viscosity over inertia and capillarity)",
+                },
+                "Ca": {"value": mu * V0 / sigma_st, "definition": "mu V0 / sigma (viscous over capillary forces)"},
+            }
+        )
     if thermal:
         numbers.update(thermal.pop("numbers"))
     return {
@@ -331,27 +350,45 @@ def derive(case: dict) -> dict:
         # Monaghan's artificial viscosity standing in for the physical one (style stock-av): in
         # 2D it acts as a kinematic viscosity nu = alpha c h_s / 8 (h_s the Lucy support), in 3D
         # nu = alpha c h_s / 10, so alpha = 8 nu / (c h_s) or 10 nu / (c h_s)
-        "artificial_viscosity_alpha": ((8.0 if case["dimension"] == 2 else 10.0) * nu
-                                       / (c * case["sph"]["kernel_support_over_h"] * h)),
+        "artificial_viscosity_alpha": (
+            (8.0 if case["dimension"] == 2 else 10.0) * nu / (c * case["sph"]["kernel_support_over_h"] * h)
+        ),
         "particle_mass_kg": mass,
         # substrate particles carry rho0 times their own volume ds^d (used only by the no-slip
         # drag; the 12-4 repulsion is scaled with the fluid mass)
-        "substrate_particle_mass_kg": (case["fluid"]["density_kg_m3"]
-                                       * (case["wall"]["particle_spacing_over_spacing"] * dx) ** case["dimension"]),
-        "wall": {"model": model, "D_m2_s2": D, "r0_m": r0, "mie_epsilon_J": eps, "mie_sigma_m": sigma,
-                 "closest_approach_m": r_min, "standoff_m": r0,
-                 "particle_spacing_m": case["wall"]["particle_spacing_over_spacing"] * dx,
-                 "thickness_m": case["wall"]["thickness_over_spacing"] * dx},
+        "substrate_particle_mass_kg": (
+            case["fluid"]["density_kg_m3"] * (case["wall"]["particle_spacing_over_spacing"] * dx) ** case["dimension"]
+        ),
+        "wall": {
+            "model": model,
+            "D_m2_s2": D,
+            "r0_m": r0,
+            "mie_epsilon_J": eps,
+            "mie_sigma_m": sigma,
+            "closest_approach_m": r_min,
+            "standoff_m": r0,
+            "particle_spacing_m": case["wall"]["particle_spacing_over_spacing"] * dx,
+            "thickness_m": case["wall"]["thickness_over_spacing"] * dx,
+        },
         "dt_limits_s": limits,
         "dt_binding": binding,
-        "dt_source": "auto" if dt_given == "auto" else ("user" if dt <= dt_limit * (1 + 1e-9) else "user, forced above the limit"),
+        "dt_source": "auto"
+        if dt_given == "auto"
+        else ("user" if dt <= dt_limit * (1 + 1e-9) else "user, forced above the limit"),
         "dt_s": dt,
         # the run's own adaptation (fix dt/reset) below dt, with an automatic dt only: a user's
         # dt is run as given, so a forced one is caught by the watchdog rather than rescued
-        "adapt_dt": ({"max_dt_s": dt, "max_move_m": case["time"]["max_move_over_h"] * h, "every": 10,
-                      "definition": "dt = min(static limit, largest step in which no fluid particle moves "
-                                    "more than max_move_m (|v| dt + |f|/(2m) dt^2))"}
-                     if case["time"]["adapt_dt"] and dt_given == "auto" else None),
+        "adapt_dt": (
+            {
+                "max_dt_s": dt,
+                "max_move_m": case["time"]["max_move_over_h"] * h,
+                "every": 10,
+                "definition": "dt = min(static limit, largest step in which no fluid particle moves "
+                "more than max_move_m (|v| dt + |f|/(2m) dt^2))",
+            }
+            if case["time"]["adapt_dt"] and dt_given == "auto"
+            else None
+        ),
         "steps": steps,
         "dump_every_steps": dump_every,
         "numbers": numbers,
@@ -374,11 +411,18 @@ def thermal_numbers(case: dict, nu: float, h: float) -> dict:
     ratio = t["k_solid_W_mK"] / t["k_liquid_W_mK"]
     K = ja * ratio * alpha_l
     return {
-        "mode": t["mode"], "T_melt_K": t["T_melt_K"], "latent_J_kg": t["latent_J_kg"],
-        "k_liquid_W_mK": t["k_liquid_W_mK"], "k_solid_W_mK": t["k_solid_W_mK"],
-        "k_substrate_W_mK": t["k_substrate_W_mK"], "substrate": t["substrate"],
-        "T_substrate_K": t["T_substrate_K"], "T_initial_K": t["T_initial_K"],
-        "alpha_liquid_m2_s": alpha_l, "alpha_solid_m2_s": alpha_s, "alpha_substrate_m2_s": alpha_sub,
+        "mode": t["mode"],
+        "T_melt_K": t["T_melt_K"],
+        "latent_J_kg": t["latent_J_kg"],
+        "k_liquid_W_mK": t["k_liquid_W_mK"],
+        "k_solid_W_mK": t["k_solid_W_mK"],
+        "k_substrate_W_mK": t["k_substrate_W_mK"],
+        "substrate": t["substrate"],
+        "T_substrate_K": t["T_substrate_K"],
+        "T_initial_K": t["T_initial_K"],
+        "alpha_liquid_m2_s": alpha_l,
+        "alpha_solid_m2_s": alpha_s,
+        "alpha_substrate_m2_s": alpha_sub,
         "alpha_max_m2_s": max(alpha_l, alpha_s, alpha_sub if t["substrate"] == "conducting" else 0.0),
         "front_K_m2_s": K,
         "front_K_definition": "Ja (k_s/k_l) alpha_l = k_s (T_f - T_s) / (rho h_fs), eq. 6",
@@ -387,7 +431,9 @@ def thermal_numbers(case: dict, nu: float, h: float) -> dict:
             "Ja": {"value": ja, "definition": "cp (T_f - T_s) / h_fs (the paper's Jakob number)"},
             "Pr": {"value": nu / alpha_l, "definition": "nu / alpha_l, alpha_l = k_l / (rho cp)"},
             "ks_over_kl": {"value": ratio, "definition": "k_solid / k_liquid"},
-            "front_time_per_mm2_ms": {"value": 1e-6 / (2 * K) * 1e3,
-                                      "definition": "time for eq. 6's front to reach 1 mm: (1 mm)^2 / (2 K), ms"},
+            "front_time_per_mm2_ms": {
+                "value": 1e-6 / (2 * K) * 1e3,
+                "definition": "time for eq. 6's front to reach 1 mm: (1 mm)^2 / (2 K), ms",
+            },
         },
     }

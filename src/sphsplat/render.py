@@ -19,7 +19,7 @@ from .resources import templates_dir
 
 #: characters LAMMPS reads as syntax in an input line: continuation (&), variables ($),
 #: quotes, comments (#), and the braces of ${name}; free text in a deck never holds them
-LAMMPS_SIGNIFICANT = frozenset('&$"\'#{}\\`')
+LAMMPS_SIGNIFICANT = frozenset("&$\"'#{}\\`")
 #: free text in a comment line: at most this long
 COMMENT_MAX = 200
 _SAFE_WORD = re.compile(r"^[A-Za-z0-9._/+:=@%,-]+$")
@@ -30,7 +30,7 @@ def comment_text(value) -> str:
     characters become spaces, runs of spaces one, cut to COMMENT_MAX characters."""
     text = "".join(ch if ch.isprintable() and ch not in LAMMPS_SIGNIFICANT else " " for ch in str(value))
     text = " ".join(text.split())
-    return text if len(text) <= COMMENT_MAX else text[:COMMENT_MAX - 4] + " ..."
+    return text if len(text) <= COMMENT_MAX else text[: COMMENT_MAX - 4] + " ..."
 
 
 def safe_word(value, what: str) -> str:
@@ -38,8 +38,11 @@ def safe_word(value, what: str) -> str:
     text = str(value)
     if not _SAFE_WORD.match(text):
         from .config import CaseError, show
-        raise CaseError(f"{what} = {show(text)}: expected a path of letters, digits and ._/+:=@%,- only "
-                        "(a LAMMPS deck reads spaces, quotes, $, & and # as syntax)")
+
+        raise CaseError(
+            f"{what} = {show(text)}: expected a path of letters, digits and ._/+:=@%,- only "
+            "(a LAMMPS deck reads spaces, quotes, $, & and # as syntax)"
+        )
     return text
 
 
@@ -55,16 +58,23 @@ def _env() -> jinja2.Environment:
     return env
 
 
-def sph_pair(case: dict, derived: dict, boundary_types: list[int] | None = None,
-             thermal: dict | None = None, frozen_types: list[int] | None = None) -> tuple[str, str, str]:
+def sph_pair(
+    case: dict,
+    derived: dict,
+    boundary_types: list[int] | None = None,
+    thermal: dict | None = None,
+    frozen_types: list[int] | None = None,
+) -> tuple[str, str, str]:
     """(pair style, its settings, pair_coeff arguments) of the SPH interaction;
     ``boundary_types``: the wall types of a no-slip or conducting wall, if any;
     ``frozen_types``: solidified types (boundary particles that keep their pressure)."""
     style = case["sph"]["style"]
     sph = case["sph"]
     if style == "wcsph":
-        settings = (f"{sph['kernel']} eos {sph['eos']} viscosity {sph['viscosity']} density {sph['density']} "
-                    f"delta {sph['delta']!r} alpha {sph['alpha']!r}")
+        settings = (
+            f"{sph['kernel']} eos {sph['eos']} viscosity {sph['viscosity']} density {sph['density']} "
+            f"delta {sph['delta']!r} alpha {sph['alpha']!r}"
+        )
         if sph["tensile_correction"] > 0:
             settings += f" tensile {sph['tensile_correction']!r} {case['resolution']['spacing_m']!r}"
         if sph["pressure_floor_Pa"] is not None:
@@ -77,18 +87,24 @@ def sph_pair(case: dict, derived: dict, boundary_types: list[int] | None = None,
             settings += " frozen " + " ".join(str(t) for t in frozen_types)
         if thermal and thermal["mode"] == "enthalpy":
             settings += f" latent {thermal['latent_J_kg']!r} {thermal['T_melt_K']!r}"
-        args = (f"{case['fluid']['density_kg_m3']!r} {derived['sound_speed_m_s']!r} "
-                f"{derived['dynamic_viscosity_Pa_s']!r} {derived['smoothing_length_m']!r}")
+        args = (
+            f"{case['fluid']['density_kg_m3']!r} {derived['sound_speed_m_s']!r} "
+            f"{derived['dynamic_viscosity_Pa_s']!r} {derived['smoothing_length_m']!r}"
+        )
         # sph/wcsph/opt, the fused loop, unless the case asks for the reference loops
         return ("sph/wcsph" if sph["variant"] == "reference" else "sph/wcsph/opt"), settings, args
     if style == "stock":
-        args = (f"{case['fluid']['density_kg_m3']!r} {derived['sound_speed_m_s']!r} "
-                f"{derived['dynamic_viscosity_Pa_s']!r} {derived['kernel_support_m']!r}")
+        args = (
+            f"{case['fluid']['density_kg_m3']!r} {derived['sound_speed_m_s']!r} "
+            f"{derived['dynamic_viscosity_Pa_s']!r} {derived['kernel_support_m']!r}"
+        )
         return "sph/taitwater/morris", "", args
     if style == "stock-av":
         # Monaghan's artificial viscosity standing in for the physical one (physics.derive)
-        args = (f"{case['fluid']['density_kg_m3']!r} {derived['sound_speed_m_s']!r} "
-                f"{derived['artificial_viscosity_alpha']!r} {derived['kernel_support_m']!r}")
+        args = (
+            f"{case['fluid']['density_kg_m3']!r} {derived['sound_speed_m_s']!r} "
+            f"{derived['artificial_viscosity_alpha']!r} {derived['kernel_support_m']!r}"
+        )
         return "sph/taitwater", "", args
     raise ValueError(f"sph.style {style!r} has no deck partial")
 
@@ -115,8 +131,13 @@ def interaction_table(case: dict, derived: dict, types: dict[str, int], thermal:
     style, settings, args = sph_pair(case, derived, substrate if noslip else None, thermal, frozen)
     k = dict.fromkeys(types.values(), None)
     if heat:
-        k.update({types["liquid"]: thermal["k_liquid_W_mK"], types["solid"]: thermal["k_solid_W_mK"],
-                  types["substrate"]: thermal["k_substrate_W_mK"]})
+        k.update(
+            {
+                types["liquid"]: thermal["k_liquid_W_mK"],
+                types["solid"]: thermal["k_solid_W_mK"],
+                types["substrate"]: thermal["k_substrate_W_mK"],
+            }
+        )
         if "oxide" in types:
             k[types["oxide"]] = thermal["k_liquid_W_mK"]
 
@@ -156,8 +177,7 @@ def interaction_table(case: dict, derived: dict, types: dict[str, int], thermal:
     else:  # a single pair style: no sub-style names
         line = f"{style}{' ' + settings if settings else ''}"
         lines = [f"{a} {b} {c}" for a, b, _, c in coeffs]
-    return {"pair_style": line, "pair_coeffs": lines, "noslip": noslip,
-            "sph_pair_style": style, "wall_in_sph": fold}
+    return {"pair_style": line, "pair_coeffs": lines, "noslip": noslip, "sph_pair_style": style, "wall_in_sph": fold}
 
 
 #: Dynamic load balancing of the droplet scenes (fix balance, shift style): checked every
@@ -169,10 +189,20 @@ BALANCE_THRESHOLD = 1.1
 FLUID_WEIGHT = 10.0
 
 
-def context(case: dict, derived: dict, scene_info: dict, types: dict[str, int], files: dict[str, str],
-            case_file: str, plugin_library: Path | None = None, *, boundary: str | None = None,
-            body_force: tuple[float, tuple[float, float, float]] | None = None,
-            thermal: dict | None = None, stages: list[dict] | None = None) -> dict:
+def context(
+    case: dict,
+    derived: dict,
+    scene_info: dict,
+    types: dict[str, int],
+    files: dict[str, str],
+    case_file: str,
+    plugin_library: Path | None = None,
+    *,
+    boundary: str | None = None,
+    body_force: tuple[float, tuple[float, float, float]] | None = None,
+    thermal: dict | None = None,
+    stages: list[dict] | None = None,
+) -> dict:
     """Everything the deck template reads.  ``boundary`` (LAMMPS boundary flags) and
     ``body_force`` (magnitude, unit vector) default to a droplet scene's: fixed walls,
     gravity along -y.  ``thermal`` (a solidifying scene): mode, T_melt_K, latent_J_kg,
@@ -189,8 +219,8 @@ def context(case: dict, derived: dict, scene_info: dict, types: dict[str, int], 
         "case_file": case_file,
         "fluid_types": [types[k] for k in ("liquid", "oxide") if k in types],
         "boundary": boundary or ("f f p" if case["dimension"] == 2 else "f f f"),
-        "body_force": body_force or (case["gravity_m_s2"], (0.0, -1.0, 0.0) if case["dimension"] == 2
-                                     else (0.0, 0.0, -1.0)),
+        "body_force": body_force
+        or (case["gravity_m_s2"], (0.0, -1.0, 0.0) if case["dimension"] == 2 else (0.0, 0.0, -1.0)),
         "vertical": "xyz"[case["dimension"] - 1],
         "plugin_path": safe_word(plugin_library, "plugin library path") if plugin_library else None,
         "thermal": thermal,
@@ -201,9 +231,16 @@ def context(case: dict, derived: dict, scene_info: dict, types: dict[str, int], 
         "droplet_scene": droplet_scene,
         "adapt_dt": derived.get("adapt_dt"),
         "decomposition": (("* 1 1" if case["dimension"] == 2 else "* * 1") if droplet_scene else None),
-        "balance": ({"every": BALANCE_EVERY, "threshold": BALANCE_THRESHOLD,
-                     "dims": "x" if case["dimension"] == 2 else "xy",
-                     "fluid_weight": FLUID_WEIGHT} if droplet_scene else None),
+        "balance": (
+            {
+                "every": BALANCE_EVERY,
+                "threshold": BALANCE_THRESHOLD,
+                "dims": "x" if case["dimension"] == 2 else "xy",
+                "fluid_weight": FLUID_WEIGHT,
+            }
+            if droplet_scene
+            else None
+        ),
         "thermo_every": thermo_every,
         "watch_every": 10,
         **interaction_table(case, derived, types, thermal),

@@ -66,8 +66,10 @@ def check_runs_root(root: Path) -> None:
     try:
         if root.exists() or root.is_symlink():
             if not root.is_dir():
-                raise RunDirError(f"option --runs-dir = {shown}: exists and is not a folder; "
-                                  "expected a folder (or a path that can be created)")
+                raise RunDirError(
+                    f"option --runs-dir = {shown}: exists and is not a folder; "
+                    "expected a folder (or a path that can be created)"
+                )
             if not _probe(root):
                 raise RunDirError(f"option --runs-dir = {shown}: the folder is not writable")
             return
@@ -75,8 +77,7 @@ def check_runs_root(root: Path) -> None:
         while not parent.exists() and parent != parent.parent:
             parent = parent.parent
         if not parent.is_dir() or not _probe(parent):
-            raise RunDirError(f"option --runs-dir = {shown}: cannot be created ({parent} is not a "
-                              "writable folder)")
+            raise RunDirError(f"option --runs-dir = {shown}: cannot be created ({parent} is not a writable folder)")
     except OSError as exc:
         raise RunDirError(f"option --runs-dir = {shown}: cannot be used ({exc.strerror or exc})") from None
 
@@ -113,8 +114,9 @@ def new_run_dir(root: Path, name: str) -> Path:
                 continue
             return cand
     except OSError as exc:
-        raise RunDirError(f"option --runs-dir = {str(root)!r}: cannot create a run folder under {str(base)!r} "
-                          f"({exc.strerror or exc})") from None
+        raise RunDirError(
+            f"option --runs-dir = {str(root)!r}: cannot create a run folder under {str(base)!r} ({exc.strerror or exc})"
+        ) from None
     raise RunDirError(f"could not create a new run folder under {base}")
 
 
@@ -140,6 +142,7 @@ def point_last(run_dir: Path) -> None:
 
 # -- state --------------------------------------------------------------------------------------
 
+
 def write_status(run_dir: Path, state: str, **facts) -> None:
     """Replace the ``status`` file (written whole, then renamed: a reader never sees half)."""
     state = " ".join(str(state).split())  # one line
@@ -161,8 +164,12 @@ def _start_ticks(pid: int) -> str | None:
 
 
 def start_status(run_dir: Path) -> dict:
-    facts = {"pid": os.getpid(), "pid_start": _start_ticks(os.getpid()), "host": socket.gethostname(),
-             "started": f"{time.time():.3f}"}
+    facts = {
+        "pid": os.getpid(),
+        "pid_start": _start_ticks(os.getpid()),
+        "host": socket.gethostname(),
+        "started": f"{time.time():.3f}",
+    }
     write_status(run_dir, RUNNING, **facts)
     return facts
 

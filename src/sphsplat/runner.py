@@ -31,18 +31,17 @@ WATCHDOG_RE = re.compile(r"^SPHSPLAT_WATCHDOG (.*)$", re.M)
 WATCHDOG_ADVICE = {
     "finite": "a value became NaN or infinite: the integration diverged; reduce dt",
     "lost": "particles left the domain (lost atoms): the flow is unstable or leaves the box; "
-            "reduce dt or enlarge domain.half_width_m",
+    "reduce dt or enlarge domain.half_width_m",
     "density": "the density left its allowed band: raise the sound speed or reduce dt",
     "below": "a fluid particle passed through the substrate: stiffen the wall (wall.D_m2_s2) or reduce dt",
     "energy": "the fluid gained energy no force supplies: the integration is unstable; reduce dt",
 }
 DIAGNOSES = {
     "watch_lost": "fluid particles left the domain (lost atoms): the flow is unstable or leaves the box; "
-                  "reduce dt or enlarge domain.half_width_m",
+    "reduce dt or enlarge domain.half_width_m",
     "watch_finite": "a value became NaN or infinite: the integration diverged; reduce dt",
     "watch_density": "the density left its allowed band: raise the sound speed or reduce dt",
-    "watch_substrate": "fluid particles passed through the substrate: stiffen the wall (wall.D_m2_s2) or "
-                       "reduce dt",
+    "watch_substrate": "fluid particles passed through the substrate: stiffen the wall (wall.D_m2_s2) or reduce dt",
 }
 #: after SIGINT/SIGTERM, LAMMPS gets this long to stop before it is killed
 STOP_GRACE_S = 10.0
@@ -66,8 +65,9 @@ def plan(case: dict, case_file: str, plugin_library: Path | None = None) -> dict
     data += later
     if case["sph"]["style"] == "wcsph" and plugin_library is None:
         plugin_library = plugin.library()  # where the build step puts it; rendering builds nothing
-    ctx = render.context(case, derived, scene.info, types, FILES, case_file, plugin_library, thermal=derived["thermal"],
-                         stages=stages)
+    ctx = render.context(
+        case, derived, scene.info, types, FILES, case_file, plugin_library, thermal=derived["thermal"], stages=stages
+    )
     deck = render.render_deck(ctx)
     resolved = {
         **case,
@@ -81,18 +81,27 @@ def plan(case: dict, case_file: str, plugin_library: Path | None = None) -> dict
         "vertical_axis": case["dimension"] - 1,
         "dt_s": derived["dt_s"],
         "wall_r0_m": derived["wall"]["r0_m"],
-        "droplet": {**case["droplet"], "center_m": scene.info["droplet_center_m"],
-                    "velocity_m_s": [0.0, -derived["impact_velocity_m_s"], 0.0] if case["dimension"] == 2
-                    else [0.0, 0.0, -derived["impact_velocity_m_s"]]},
-        "substrate": {**case["substrate"], "surface_m": 0.0,
-                      "surface_polyline_m": scene.surface_polyline.tolist()},
+        "droplet": {
+            **case["droplet"],
+            "center_m": scene.info["droplet_center_m"],
+            "velocity_m_s": [0.0, -derived["impact_velocity_m_s"], 0.0]
+            if case["dimension"] == 2
+            else [0.0, 0.0, -derived["impact_velocity_m_s"]],
+        },
+        "substrate": {**case["substrate"], "surface_m": 0.0, "surface_polyline_m": scene.surface_polyline.tolist()},
         "output": {"dump_every_steps": derived["dump_every_steps"], "snapshot_ms": case["time"]["snapshot_ms"]},
         "thermal": derived["thermal"],
     }
     if droplets:
         resolved["droplets"] = droplets
-    return {"data": data, "deck": deck, "resolved": resolved, "rho0": case["fluid"]["density_kg_m3"],
-            "masses": masses, "ntypes": len(types)}
+    return {
+        "data": data,
+        "deck": deck,
+        "resolved": resolved,
+        "rho0": case["fluid"]["density_kg_m3"],
+        "masses": masses,
+        "ntypes": len(types),
+    }
 
 
 def write(p: dict, run_dir: Path) -> dict:
@@ -119,8 +128,15 @@ def insertion_stages(case: dict, derived: dict, scene, types: dict, masses: dict
     n1 = scene.info["droplet_particles"]
     if not case["more_droplets"]:
         return [{"upto": steps, "insert": []}], [], []
-    droplets = [{"id": 1, "center_m": scene.info["droplet_center_m"], "release_time_s": 0.0,
-                 "first_atom_id": 1, "last_atom_id": n1}]
+    droplets = [
+        {
+            "id": 1,
+            "center_m": scene.info["droplet_center_m"],
+            "release_time_s": 0.0,
+            "first_atom_id": 1,
+            "last_atom_id": n1,
+        }
+    ]
     stages, n_atoms, n_fluid = [], len(scene.types), n1  # stage: run up to `upto`, then insert
     later = []
     top = scene.info["substrate_top_m"]
@@ -137,17 +153,35 @@ def insertion_stages(case: dict, derived: dict, scene, types: dict, masses: dict
         # liquid or solid): within its radius plus the kernel support of its axis, its lowest
         # particle is bottom_height_m above the highest, as it was above the substrate
         reach = case["droplet"]["radius_m"] + derived["kernel_support_m"]
-        stages[-1]["after"].append({"file": name, "group": f"droplet{k}", "nfluid0": n_fluid,
-                                    "x_lo_m": spec["center_x_m"] - reach, "x_hi_m": spec["center_x_m"] + reach,
-                                    "bottom_m": top + spec["bottom_height_m"], "gap_m": spec["bottom_height_m"],
-                                    "ceiling_m": scene.box[1][1] - case["resolution"]["spacing_m"]})
-        droplets.append({"id": k, "center_m": drop.info["droplet_center_m"], "release_time_s": release_step * dt,
-                         "first_atom_id": n_atoms + 1, "last_atom_id": n_atoms + n})
+        stages[-1]["after"].append(
+            {
+                "file": name,
+                "group": f"droplet{k}",
+                "nfluid0": n_fluid,
+                "x_lo_m": spec["center_x_m"] - reach,
+                "x_hi_m": spec["center_x_m"] + reach,
+                "bottom_m": top + spec["bottom_height_m"],
+                "gap_m": spec["bottom_height_m"],
+                "ceiling_m": scene.box[1][1] - case["resolution"]["spacing_m"],
+            }
+        )
+        droplets.append(
+            {
+                "id": k,
+                "center_m": drop.info["droplet_center_m"],
+                "release_time_s": release_step * dt,
+                "first_atom_id": n_atoms + 1,
+                "last_atom_id": n_atoms + n,
+            }
+        )
         n_atoms += n
     stages.append({"upto": steps, "after": []})
     # the deck inserts a stage's droplets before running the next stage
-    return ([{"upto": st["upto"], "insert": stages[i - 1]["after"] if i else []} for i, st in enumerate(stages)],
-            droplets, later)
+    return (
+        [{"upto": st["upto"], "insert": stages[i - 1]["after"] if i else []} for i, st in enumerate(stages)],
+        droplets,
+        later,
+    )
 
 
 def lammps_command(np_: int, deck: str = FILES["deck"]) -> list[str]:
@@ -166,20 +200,28 @@ def read_ending(run_dir: Path, returncode: int) -> dict:
         f = dict(kv.split("=", 1) for kv in w.group(1).split() if "=" in kv)
         q = f.get("quantity", "unknown")
         where = f"atom {f.get('atom')} at ({f.get('x')}, {f.get('y')}, {f.get('z')}) m"
-        return {"status": f"failed: {q}",
-                "diagnosis": f"step {f.get('step')}, t = {f.get('time')} s: {q} tripped by {where}, "
-                             f"value {f.get('value')} (limit {f.get('limit')}); {WATCHDOG_ADVICE.get(q, '')}",
-                "failed_step": int(f["step"]) if f.get("step", "").isdigit() else None,
-                "watchdog": f}
+        return {
+            "status": f"failed: {q}",
+            "diagnosis": f"step {f.get('step')}, t = {f.get('time')} s: {q} tripped by {where}, "
+            f"value {f.get('value')} (limit {f.get('limit')}); {WATCHDOG_ADVICE.get(q, '')}",
+            "failed_step": int(f["step"]) if f.get("step", "").isdigit() else None,
+            "watchdog": f,
+        }
     m = HALT_RE.search(text)
     if m and m.group(1) == "solidified":
-        return {"status": "ok", "diagnosis": f"stopped at step {m.group(2)}: no liquid left (all solid)",
-                "failed_step": None}
+        return {
+            "status": "ok",
+            "diagnosis": f"stopped at step {m.group(2)}: no liquid left (all solid)",
+            "failed_step": None,
+        }
     if m:
         fix, step, value = m.groups()
         what = fix.removeprefix("watch_")
-        return {"status": f"failed: {what}", "diagnosis": f"step {step}: {fix} tripped with value {value}; "
-                f"{DIAGNOSES.get(fix, '')}", "failed_step": int(step)}
+        return {
+            "status": f"failed: {what}",
+            "diagnosis": f"step {step}: {fix} tripped with value {value}; {DIAGNOSES.get(fix, '')}",
+            "failed_step": int(step),
+        }
     err = re.search(r"^ERROR.*$", text, re.M)
     cause = _environment_failure(run_dir, returncode, text)
     if cause:
@@ -215,18 +257,30 @@ def _environment_failure(run_dir: Path, returncode: int, log_text: str) -> tuple
     both = log_text[-20000:] + out
     sig = _signal_of(returncode) if returncode else None
     if sig == signal.SIGXFSZ or "File size limit exceeded" in both:
-        return ("file size limit", "a file outgrew the file-size limit (ulimit -f; SIGXFSZ): the dump is cut short; "
-                "raise the limit or write fewer frames (time.output_every_s)")
+        return (
+            "file size limit",
+            "a file outgrew the file-size limit (ulimit -f; SIGXFSZ): the dump is cut short; "
+            "raise the limit or write fewer frames (time.output_every_s)",
+        )
     if "No space left on device" in both or (returncode != 0 and _disk_free(run_dir) < 1 << 20):
-        return ("disk full", f"the disk holding {run_dir} is full (No space left on device): free space or "
-                "write fewer frames (time.output_every_s)")
+        return (
+            "disk full",
+            f"the disk holding {run_dir} is full (No space left on device): free space or "
+            "write fewer frames (time.output_every_s)",
+        )
     if returncode != 0 and not (run_dir / FILES["log"]).exists():
         first = " ".join(out.split())[:200]
-        return ("no log", f"LAMMPS exited with code {returncode} before writing {FILES['log']}"
-                + (f"; {FILES['screen']}: {first}" if first else f"; {FILES['screen']} is empty"))
+        return (
+            "no log",
+            f"LAMMPS exited with code {returncode} before writing {FILES['log']}"
+            + (f"; {FILES['screen']}: {first}" if first else f"; {FILES['screen']} is empty"),
+        )
     if sig in (signal.SIGKILL, signal.SIGTERM, signal.SIGINT):
-        return ("killed", f"LAMMPS was stopped by {signal.Signals(sig).name} (exit code {returncode}) from outside "
-                "the driver, e.g. out of memory or by the batch system")
+        return (
+            "killed",
+            f"LAMMPS was stopped by {signal.Signals(sig).name} (exit code {returncode}) from outside "
+            "the driver, e.g. out of memory or by the batch system",
+        )
     return None
 
 
@@ -253,13 +307,20 @@ def run_facts(resolved: dict) -> dict:
     """What metrics.json reports of the set-up: time step and its limits, numbers, counts."""
     d = resolved["derived"]
     return {
-        "dt_s": d["dt_s"], "dt_binding": d["dt_binding"], "dt_source": d["dt_source"], "dt_limits_s": d["dt_limits_s"],
-        "sound_speed_m_s": d["sound_speed_m_s"], "impact_velocity_m_s": d["impact_velocity_m_s"],
+        "dt_s": d["dt_s"],
+        "dt_binding": d["dt_binding"],
+        "dt_source": d["dt_source"],
+        "dt_limits_s": d["dt_limits_s"],
+        "sound_speed_m_s": d["sound_speed_m_s"],
+        "impact_velocity_m_s": d["impact_velocity_m_s"],
         "kinematic_viscosity_m2_s": d["kinematic_viscosity_m2_s"],
-        "reference_length": resolved["numbers"]["reference_length"], "numbers": d["numbers"],
+        "reference_length": resolved["numbers"]["reference_length"],
+        "numbers": d["numbers"],
         "droplet_particles": resolved["scene"]["droplet_particles"],
-        "sph_style": resolved["sph"]["style"], "wall_slip": resolved["wall"]["slip"],
-        "end_s": resolved["time"]["end_s"], "rho0_kg_m3": resolved["rho0_kg_m3"],
+        "sph_style": resolved["sph"]["style"],
+        "wall_slip": resolved["wall"]["slip"],
+        "end_s": resolved["time"]["end_s"],
+        "rho0_kg_m3": resolved["rho0_kg_m3"],
     }
 
 
@@ -328,8 +389,14 @@ def figure(row: dict, rho0: float | None) -> str:
     return ""
 
 
-def progress_line(row: dict | None, end_s: float, rate_steps: float | None, rate_time: float | None,
-                  rho0: float | None, state: str = "running") -> str:
+def progress_line(
+    row: dict | None,
+    end_s: float,
+    rate_steps: float | None,
+    rate_time: float | None,
+    rho0: float | None,
+    state: str = "running",
+) -> str:
     """``state: t = 3.2 ms of 30 ms (10.7%), 1234 steps/s, 2 min left, <figure>``."""
     if row is None:
         return f"{state}: starting LAMMPS, t = 0 of {_fmt_time(end_s)} (0.0%)"
@@ -425,6 +492,7 @@ def describe(run_dir: Path) -> str:
 
 # -- supervised LAMMPS ----------------------------------------------------------------------------
 
+
 def _end_and_rho0(run_dir: Path, facts: dict) -> tuple[float, float | None]:
     """The end time and rest density of the run (from its facts, else its case.json)."""
     end, rho0 = facts.get("end_s"), facts.get("rho0_kg_m3")
@@ -433,8 +501,7 @@ def _end_and_rho0(run_dir: Path, facts: dict) -> tuple[float, float | None]:
             case = json.loads((run_dir / FILES["case"]).read_text())
             if end is None:  # a case's end time; a scene made without a case file: its steps
                 d = case.get("derived") or {}
-                end = (case["time"]["end_s"] if "case_file" in case or "steps" not in d
-                       else d["steps"] * d["dt_s"])
+                end = case["time"]["end_s"] if "case_file" in case or "steps" not in d else d["steps"] * d["dt_s"]
             rho0 = rho0 if rho0 is not None else case.get("rho0_kg_m3") or case["fluid"]["density_kg_m3"]
         except (OSError, ValueError, KeyError, TypeError):
             pass
@@ -467,8 +534,15 @@ def run_lammps(run_dir: Path, np_: int, facts: dict | None = None, progress: boo
     old = {}
     t0 = time.perf_counter()
     with open(run_dir / FILES["screen"], "w") as out:
-        proc = subprocess.Popen(cmd, cwd=run_dir, stdout=out, stderr=subprocess.STDOUT, env=env,
-                                start_new_session=True, preexec_fn=_die_with_parent)
+        proc = subprocess.Popen(
+            cmd,
+            cwd=run_dir,
+            stdout=out,
+            stderr=subprocess.STDOUT,
+            env=env,
+            start_new_session=True,
+            preexec_fn=_die_with_parent,
+        )
 
         def on_signal(signum, _frame):
             if stop["signal"] is None:
@@ -510,9 +584,15 @@ def run_lammps(run_dir: Path, np_: int, facts: dict | None = None, progress: boo
     info = {"np": np_, "wall_time_s": wall, "returncode": proc.returncode, "command": " ".join(cmd), **facts}
     if stop["signal"] is not None:
         name = signal.Signals(stop["signal"]).name
-        info.update({"status": rundir.INTERRUPTED, "signal": name,
-                     "diagnosis": f"stopped by {name}{' (Ctrl-C)' if stop['signal'] == signal.SIGINT else ''}; "
-                                  "the output so far is kept", "failed_step": None})
+        info.update(
+            {
+                "status": rundir.INTERRUPTED,
+                "signal": name,
+                "diagnosis": f"stopped by {name}{' (Ctrl-C)' if stop['signal'] == signal.SIGINT else ''}; "
+                "the output so far is kept",
+                "failed_step": None,
+            }
+        )
     else:
         info.update(read_ending(run_dir, proc.returncode))
     log = run_dir / FILES["log"]

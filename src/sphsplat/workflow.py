@@ -27,8 +27,9 @@ def plugin_library(case: dict) -> Path | None:
     return plugin.build() if case["sph"]["style"] == "wcsph" else None
 
 
-def run_case(case: dict, case_file: str, runs_dir: Path, np_: int, post: bool = True,
-             progress: bool = True) -> tuple[Path, dict]:
+def run_case(
+    case: dict, case_file: str, runs_dir: Path, np_: int, post: bool = True, progress: bool = True
+) -> tuple[Path, dict]:
     """Render, run and postprocess one case; returns (run folder, metrics).
 
     Everything is computed and checked before the run folder is made; ``last`` points at the
@@ -54,14 +55,28 @@ def analyze(run_dir: Path, info: dict, np_: int) -> dict:
     """Postprocess a run folder: in this process, or with several ranks under the venv's mpirun
     (frames split across them, the same metrics; sphsplat.postproc.parallel)."""
     if np_ > 1:
-        cmd = [str(runner.venv_bin() / "mpirun"), "-np", str(np_), sys.executable, "-m",
-               "sphsplat.postproc.analyze", str(run_dir), "--out", str(run_dir)]
-        proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                              env=dict(os.environ, OMP_NUM_THREADS="1"))
+        cmd = [
+            str(runner.venv_bin() / "mpirun"),
+            "-np",
+            str(np_),
+            sys.executable,
+            "-m",
+            "sphsplat.postproc.analyze",
+            str(run_dir),
+            "--out",
+            str(run_dir),
+        ]
+        proc = subprocess.run(
+            cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=dict(os.environ, OMP_NUM_THREADS="1")
+        )
         metrics_file = run_dir / rundir.FILES["metrics"]
         if proc.returncode == 0 and metrics_file.exists():
             return json.loads(metrics_file.read_text())
-        print(f"sphsplat: parallel postprocessing failed ({' '.join(cmd)}):\n{proc.stdout[-2000:]}\n"
-              "sphsplat: postprocessing again on one rank", file=sys.stderr)
+        print(
+            f"sphsplat: parallel postprocessing failed ({' '.join(cmd)}):\n{proc.stdout[-2000:]}\n"
+            "sphsplat: postprocessing again on one rank",
+            file=sys.stderr,
+        )
     from .postproc.analyze import analyze_run
+
     return analyze_run(run_dir, info)

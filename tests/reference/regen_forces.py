@@ -53,7 +53,8 @@ EPSILON_NOTE = (
     "regen_forces.py --check prints it). The bounds allow about 700 times that (another compiler, FMA "
     "contraction in a native build, another vector width, the growth of the round-off over the "
     "steps). The smallest term is caught too: the Morris viscosity of sph/wcsph times 1.0001 moved "
-    "f by 5e-9 to 7e-9 of its largest value at step 0, thousands of times the bound.")
+    "f by 5e-9 to 7e-9 of its largest value at step 0, thousands of times the bound."
+)
 
 
 def scene_atoms(spec: dict) -> list[list]:
@@ -75,8 +76,15 @@ def scene_atoms(spec: dict) -> list[list]:
         p[:dim] += rng.uniform(-0.1, 0.1, dim) * DX
         v = np.zeros(3)
         v[:dim] = rng.uniform(-0.2, 0.2, dim)
-        atoms.append([2 if idx[-1] == ny - 1 else 1, *map(float, p), *map(float, v),
-                      RHO + float(rng.uniform(-20, 20)), CV * (1000.0 + float(rng.uniform(-50, 50)))])
+        atoms.append(
+            [
+                2 if idx[-1] == ny - 1 else 1,
+                *map(float, p),
+                *map(float, v),
+                RHO + float(rng.uniform(-20, 20)),
+                CV * (1000.0 + float(rng.uniform(-50, 50))),
+            ]
+        )
     return [[k + 1, int(a[0]), *(float(v) for v in a[1:])] for k, a in enumerate(atoms)]
 
 
@@ -85,15 +93,19 @@ def pair_lines(spec: dict, style: str) -> list[str]:
     h = 1.3 * DX
     coeff = f"{RHO} {C} {MU} {h!r}" + (f" {spec['k']!r}" if spec["k"] else "")
     wall = f"wall {(0.5 * C) ** 2!r} {1.2 * DX!r}"
-    return [f"pair_style {style} {spec['kernel']} delta 0.1 boundary 3",
-            f"pair_coeff * * {coeff}", f"pair_coeff 1 3 {coeff} {wall}", f"pair_coeff 2 3 {coeff} {wall}"]
+    return [
+        f"pair_style {style} {spec['kernel']} delta 0.1 boundary 3",
+        f"pair_coeff * * {coeff}",
+        f"pair_coeff 1 3 {coeff} {wall}",
+        f"pair_coeff 2 3 {coeff} {wall}",
+    ]
 
 
 def run_scene(spec: dict, atoms: list[list], pair: list[str], plugin: str, workdir: Path) -> dict:
     """LAMMPS on the scene: {"lammps_version", "init": {...}, "run": {...}} with f (n x 3), drho,
     desph (per atom, in id order) and the pressure"""
     dim, (nx, ny) = spec["dim"], spec["n"]
-    m = RHO * DX ** dim
+    m = RHO * DX**dim
     L = nx * DX
     box = [(0.0, L), (-3 * DX, (ny + 6) * DX), (0.0, L) if dim == 3 else (-DX / 2, DX / 2)]
     lines = ["force reference scene", "", f"{len(atoms)} atoms", "3 atom types", ""]
@@ -180,23 +192,32 @@ def main(argv=None) -> int:
             got = run_scene(spec, atoms, pair_lines(spec, "sph/wcsph"), lib, Path(tmp))
         doc = {
             "description": f"sph/wcsph force reference, {spec['dim']}D, {spec['kernel']} kernel, "
-                           f"heat conduction {'on' if spec['k'] else 'off'}, no-slip boundary with eq. 13's wall",
+            f"heat conduction {'on' if spec['k'] else 'off'}, no-slip boundary with eq. 13's wall",
             "regenerate": ".venv/bin/python tests/reference/regen_forces.py",
             "date": date.today().isoformat(),
             "lammps_version": got["lammps_version"],
-            "dimension": spec["dim"], "kernel": spec["kernel"], "steps": STEPS, "timestep_s": DT,
+            "dimension": spec["dim"],
+            "kernel": spec["kernel"],
+            "steps": STEPS,
+            "timestep_s": DT,
             "pair": pair_lines(spec, "STYLE"),
-            "epsilon": dict(EPSILON), "epsilon_note": EPSILON_NOTE,
+            "epsilon": dict(EPSILON),
+            "epsilon_note": EPSILON_NOTE,
             "atoms_columns": "id type x y z vx vy vz rho esph",
             "atoms": atoms,
         }
         for stage in ("init", "run"):
             g = got[stage]
-            doc[stage] = {"pressure": float(g["pressure"]), "f": [[float(v) for v in row] for row in g["f"]],
-                          "drho": [float(v) for v in g["drho"]], "desph": [float(v) for v in g["desph"]]}
+            doc[stage] = {
+                "pressure": float(g["pressure"]),
+                "f": [[float(v) for v in row] for row in g["f"]],
+                "drho": [float(v) for v in g["drho"]],
+                "desph": [float(v) for v in g["desph"]],
+            }
         (HERE / f"{name}.yaml").write_text(
             "# written by tests/reference/regen_forces.py; do not edit by hand\n"
-            + yaml.safe_dump(doc, sort_keys=False, default_flow_style=None, width=200))
+            + yaml.safe_dump(doc, sort_keys=False, default_flow_style=None, width=200)
+        )
         print(f"wrote {HERE / (name + '.yaml')}: {len(atoms)} atoms")
     return 0
 

@@ -100,16 +100,26 @@ def build(force: bool = False, quiet: bool = True, native: bool | None = None) -
     out = subprocess.DEVNULL if quiet else None
     bdir = build_dir()
     steps = [
-        [cmake, "-S", str(SOURCE_DIR), "-B", str(bdir), f"-DLAMMPS_INCLUDE_DIR={lammps_include_dir()}",
-         f"-DMPI_CXX_COMPILER={mpicxx}", "-DCMAKE_BUILD_TYPE=Release",
-         f"-DSPHSPLAT_NATIVE={'ON' if native else 'OFF'}", f"-DSPHSPLAT_LAMMPS_VERSION={lammps_version()}",
-         # sph/wcsph/opt's vector lanes: SPHSPLAT_SIMD_LANES=0 builds the generic (scalar) path
-         f"-DSPHSPLAT_SIMD_LANES={os.environ.get('SPHSPLAT_SIMD_LANES', '')}"],
+        [
+            cmake,
+            "-S",
+            str(SOURCE_DIR),
+            "-B",
+            str(bdir),
+            f"-DLAMMPS_INCLUDE_DIR={lammps_include_dir()}",
+            f"-DMPI_CXX_COMPILER={mpicxx}",
+            "-DCMAKE_BUILD_TYPE=Release",
+            f"-DSPHSPLAT_NATIVE={'ON' if native else 'OFF'}",
+            f"-DSPHSPLAT_LAMMPS_VERSION={lammps_version()}",
+            # sph/wcsph/opt's vector lanes: SPHSPLAT_SIMD_LANES=0 builds the generic (scalar) path
+            f"-DSPHSPLAT_SIMD_LANES={os.environ.get('SPHSPLAT_SIMD_LANES', '')}",
+        ],
         [cmake, "--build", str(bdir), "-j", str(os.cpu_count() or 1)],
     ]
     for cmd in steps:
-        proc = subprocess.run(cmd, env=env, stdout=subprocess.PIPE if quiet else out, stderr=subprocess.STDOUT,
-                              text=True)
+        proc = subprocess.run(
+            cmd, env=env, stdout=subprocess.PIPE if quiet else out, stderr=subprocess.STDOUT, text=True
+        )
         if proc.returncode != 0:
             raise PluginBuildError(f"plugin build failed: {' '.join(cmd)}\n{proc.stdout or ''}")
     _version_stamp().write_text(lammps_version() + "\n")

@@ -96,6 +96,7 @@ def fresh_output_dir(run_dir: Path, runs_root: Path | None = None) -> Path:
             return cand
     return rundir.new_run_dir(Path(runs_root or "runs"), "analyses")
 
+
 #: Time at which the spread radius is compared with the paper.
 REFERENCE_TIME_S = 30e-3
 #: Relative slack on "within one dump interval", for float round-off of times.
@@ -111,9 +112,7 @@ def nearest_frame(times_s: Sequence[float], t_s: float, tolerance_s: float) -> i
     return i if abs(times[i] - t_s) <= tolerance_s * (1 + _TIME_SLACK) else None
 
 
-def select_snapshot_frames(
-    times_s: Sequence[float], snapshot_ms: Sequence[float], tolerance_s: float
-) -> list[int]:
+def select_snapshot_frames(times_s: Sequence[float], snapshot_ms: Sequence[float], tolerance_s: float) -> list[int]:
     """Frames for the snapshot panel, in time order, without repeats.
 
     For each requested time, the nearest frame if the run reached it (within
@@ -174,15 +173,20 @@ def solid_frame_metrics(a: FrameAnalysis, case: Case) -> dict[str, Any]:
     region = solid_region(a, case)
     origin = a.pos[region][:, list(case.horizontal_axes)].min(axis=0) if region.any() else None
     mean, peak = m.front_height(
-        a.pos[region & solid], case.surface_polyline_m, case.spacing_m, case.vertical_axis,
-        case.horizontal_axes, origin,
+        a.pos[region & solid],
+        case.surface_polyline_m,
+        case.spacing_m,
+        case.vertical_axis,
+        case.horizontal_axes,
+        origin,
     )
     liquid = a.types == case.types["liquid"]
     if case.multi_droplet:
         liquid_left = int(liquid.sum())
         present = set(np.unique(a.droplet).tolist())
-        eligible = (a.time_ms * 1e-3 >= max(d.release_time_s for d in case.droplets) * (1 - _TIME_SLACK)
-                    and all(d.id in present for d in case.droplets))
+        eligible = a.time_ms * 1e-3 >= max(d.release_time_s for d in case.droplets) * (1 - _TIME_SLACK) and all(
+            d.id in present for d in case.droplets
+        )
     else:
         liquid_left = int((liquid & a.pieces.largest).sum())
         eligible = True
@@ -216,12 +220,8 @@ def analyze_frame(frame: Frame, case: Case) -> FrameAnalysis:
         types=types,
         droplet=droplet,
         pieces=pieces,
-        spread_radius_m=m.spread_radius(
-            pos[pieces.largest], case.droplet_center_m, case.horizontal_axes
-        ),
-        penetrated=int(
-            m.penetrated_mask(pos, case.surface_polyline_m, case.vertical_axis, case.spacing_m).sum()
-        ),
+        spread_radius_m=m.spread_radius(pos[pieces.largest], case.droplet_center_m, case.horizontal_axes),
+        penetrated=int(m.penetrated_mask(pos, case.surface_polyline_m, case.vertical_axis, case.spacing_m).sum()),
         mass_kg={int(g): float(mass[droplet == g].sum()) for g in groups},
         volume_m3={int(g): float(volume[droplet == g].sum()) for g in groups},
     )
@@ -267,26 +267,38 @@ def final_frame_metrics(a: FrameAnalysis, case: Case, notes: list[str]) -> dict[
     }
     # the same over all droplet material of the frame (docs/long-runs.md)
     out["splashed_fraction"] = out["splashed_particles"] / len(a.pos) if len(a.pos) else 0.0
-    nn = m.nearest_neighbour_spacing(a.pos[:, :case.dimension], case.spacing_m)
+    nn = m.nearest_neighbour_spacing(a.pos[:, : case.dimension], case.spacing_m)
     out["nearest_neighbour_p5_over_dx"] = nn["p5"]
     out["nearest_neighbour_median_over_dx"] = nn["median"]
     if case.oxide_type is not None:
         out["oxide_front_fraction"] = m.oxide_front_fraction(
-            a.pos[splat], a.types[splat] == case.oxide_type,
-            case.droplet_center_m, case.horizontal_axes, a.spread_radius_m,
+            a.pos[splat],
+            a.types[splat] == case.oxide_type,
+            case.droplet_center_m,
+            case.horizontal_axes,
+            a.spread_radius_m,
         )
         if case.dimension == 3 and math.isfinite(a.spread_radius_m) and a.spread_radius_m > 0:
-            hist = m.oxide_radial_histogram(a.pos[splat], a.types[splat] == case.oxide_type,
-                                            case.droplet_center_m, case.horizontal_axes, a.spread_radius_m)
+            hist = m.oxide_radial_histogram(
+                a.pos[splat],
+                a.types[splat] == case.oxide_type,
+                case.droplet_center_m,
+                case.horizontal_axes,
+                a.spread_radius_m,
+            )
             out["oxide_radial_histogram"] = hist
             out["oxide_ring_peak_r_over_R"] = m.oxide_ring_peak_r_over_R(hist)
     if case.substrate_kind == "rough" and math.isfinite(a.spread_radius_m):
         if case.dimension == 2:
             xc = case.droplet_center_m[0]
             out["pore_area_fraction"] = m.pore_area_fraction(
-                case.surface_polyline_m, a.pos,
+                case.surface_polyline_m,
+                a.pos,
                 (xc - a.spread_radius_m, xc + a.spread_radius_m),
-                case.spacing_m, case.wall_r0_m, case.dimension, case.vertical_axis,
+                case.spacing_m,
+                case.wall_r0_m,
+                case.dimension,
+                case.vertical_axis,
             )
         else:
             notes.append("pore_area_fraction not computed: implemented for 2D only")
@@ -303,21 +315,36 @@ def final_solid_metrics(a: FrameAnalysis, case: Case, notes: list[str]) -> dict[
     multi-droplet runs, ``splat_boundaries`` (:func:`metrics.splat_boundaries`
     over all solid particles of the frame).
     """
-    out: dict[str, Any] = dict.fromkeys((
-        "contact_fraction", "contact_fraction_centre", "contact_fraction_edge",
-        "unbonded_edge_length_mm", "splat_boundaries"))
+    out: dict[str, Any] = dict.fromkeys(
+        (
+            "contact_fraction",
+            "contact_fraction_centre",
+            "contact_fraction_edge",
+            "unbonded_edge_length_mm",
+            "splat_boundaries",
+        )
+    )
     solid = a.types == case.solid_type
     region = solid_region(a, case)
-    c = m.contact_fraction(a.pos[region], solid[region], case.surface_polyline_m,
-                           case.spacing_m, case.vertical_axis, horizontal_axes=tuple(case.horizontal_axes))
-    out.update(contact_fraction=c.fraction, contact_fraction_centre=c.centre,
-               contact_fraction_edge=c.edge)
+    c = m.contact_fraction(
+        a.pos[region],
+        solid[region],
+        case.surface_polyline_m,
+        case.spacing_m,
+        case.vertical_axis,
+        horizontal_axes=tuple(case.horizontal_axes),
+    )
+    out.update(contact_fraction=c.fraction, contact_fraction_centre=c.centre, contact_fraction_edge=c.edge)
     if case.dimension == 2:
         if region.any():
             x0 = float(a.pos[region, 0].min())
             out["unbonded_edge_length_mm"] = 1e3 * m.unbonded_edge_length(
-                a.pos[region & solid], a.droplet[region & solid], case.surface_polyline_m,
-                case.spacing_m, case.vertical_axis, x0=x0,
+                a.pos[region & solid],
+                a.droplet[region & solid],
+                case.surface_polyline_m,
+                case.spacing_m,
+                case.vertical_axis,
+                x0=x0,
             )
     else:
         notes.append("unbonded_edge_length not computed: implemented for 2D only")
@@ -338,8 +365,7 @@ def log_metrics(log: ThermoLog, rho0: float) -> dict[str, Any]:
     None without rows.
     """
     if log.n_rows == 0:
-        return dict.fromkeys(("steps", "particles", "lost_particles", "max_density_variation", "min_dt_s",
-                              "max_dt_s"))
+        return dict.fromkeys(("steps", "particles", "lost_particles", "max_density_variation", "min_dt_s", "max_dt_s"))
     step, atoms, nfluid = log.column("Step"), log.column("Atoms"), log.column("v_nfluid")
     # max|rho/rho0 - 1| over {rhomax, rhomin} equals max(rhomax/rho0 - 1, 1 - rhomin/rho0)
     # whenever rhomin <= rhomax, so the array metric is reused on the extremes.
@@ -385,9 +411,7 @@ def _json_safe(value: Any) -> Any:
     return value
 
 
-def _mass_errors(
-    first: dict[int, float], first_volume: dict[int, float], last: FrameAnalysis | FrameRecord
-):
+def _mass_errors(first: dict[int, float], first_volume: dict[int, float], last: FrameAnalysis | FrameRecord):
     """Relative change of droplet mass and volume, each droplet against its first frame.
 
     ``sum_d last_d / sum_d first_d - 1`` over the droplets seen so far, where
@@ -409,28 +433,45 @@ def _solid_series(out: dict[str, Any], analyses: list[tuple[float, dict[str, Any
     times = [t for t, _ in analyses]
     out["first_solid_ms"] = next((t for t, s in analyses if s["n_solid"] > 0), None)
     out["solidification_time_ms"] = m.solidification_time(
-        times, [s["liquid_left"] for _, s in analyses], [s["eligible"] for _, s in analyses])
+        times, [s["liquid_left"] for _, s in analyses], [s["eligible"] for _, s in analyses]
+    )
 
 
 SOLID_KEYS = (
-    "solid_fraction", "front_height_mm", "front_height_max_mm", "first_solid_ms",
-    "solidification_time_ms", "contact_fraction", "contact_fraction_centre",
-    "contact_fraction_edge", "unbonded_edge_length_mm", "splat_boundaries",
+    "solid_fraction",
+    "front_height_mm",
+    "front_height_max_mm",
+    "first_solid_ms",
+    "solidification_time_ms",
+    "contact_fraction",
+    "contact_fraction_centre",
+    "contact_fraction_edge",
+    "unbonded_edge_length_mm",
+    "splat_boundaries",
 )
 
 
 def _empty_dump_metrics(case: Case) -> dict[str, Any]:
     """The dump metrics with no frame: empty series, null values."""
     out: dict[str, Any] = {
-        "frames": 0, "last_time_ms": None,
-        "spread_radius_mm": [], "fragments_series": [], "penetrated_series": [],
-        "spread_radius_final_mm": None, "spread_radius_30ms_mm": None,
-        "mass_error": None, "volume_error": None,
-        "fragments": None, "penetrated": None, "oxide_front_fraction": None, "pore_area_fraction": None,
+        "frames": 0,
+        "last_time_ms": None,
+        "spread_radius_mm": [],
+        "fragments_series": [],
+        "penetrated_series": [],
+        "spread_radius_final_mm": None,
+        "spread_radius_30ms_mm": None,
+        "mass_error": None,
+        "volume_error": None,
+        "fragments": None,
+        "penetrated": None,
+        "oxide_front_fraction": None,
+        "pore_area_fraction": None,
     }
     if case.solid_type is not None:
-        out.update({k: [] if k in ("solid_fraction", "front_height_mm", "front_height_max_mm") else None
-                    for k in SOLID_KEYS})
+        out.update(
+            {k: [] if k in ("solid_fraction", "front_height_mm", "front_height_max_mm") else None for k in SOLID_KEYS}
+        )
     return out
 
 
@@ -444,7 +485,10 @@ def _final_metrics(a: FrameAnalysis, case: Case) -> tuple[dict[str, Any], list[s
 
 
 def _analyze_frames(
-    traj: DumpTrajectory, indices: Sequence[int], case: Case, vtk: VtuSeriesWriter,
+    traj: DumpTrajectory,
+    indices: Sequence[int],
+    case: Case,
+    vtk: VtuSeriesWriter,
     keep: set[int],
 ) -> tuple[list[FrameRecord], tuple[dict[str, Any], list[str]] | None, dict[int, Frame]]:
     """Read, write as VTU and analyze the frames ``indices``, one at a time.
@@ -465,12 +509,21 @@ def _analyze_frames(
             a = analyze_frame(frame, case)
             if index == traj.n_frames - 1:
                 final = _final_metrics(a, case)
-        records.append(FrameRecord(
-            index=index, time_s=frame.time_s, time_ms=a.time_ms, spread_radius_m=a.spread_radius_m,
-            fragments=a.pieces.count, penetrated=a.penetrated, mass_kg=a.mass_kg,
-            volume_m3=a.volume_m3, solid=a.solid, vtu=vtu,
-            warnings=tuple(str(w.message) for w in caught),
-        ))
+        records.append(
+            FrameRecord(
+                index=index,
+                time_s=frame.time_s,
+                time_ms=a.time_ms,
+                spread_radius_m=a.spread_radius_m,
+                fragments=a.pieces.count,
+                penetrated=a.penetrated,
+                mass_kg=a.mass_kg,
+                volume_m3=a.volume_m3,
+                solid=a.solid,
+                vtu=vtu,
+                warnings=tuple(str(w.message) for w in caught),
+            )
+        )
         if index in keep:
             snapshots[index] = frame
         del frame, a  # the next frame is read with this one released
@@ -478,8 +531,12 @@ def _analyze_frames(
 
 
 def _dump_metrics(
-    out: dict[str, Any], records: Sequence[FrameRecord], final: tuple[dict[str, Any], list[str]],
-    times_s: Sequence[float], case: Case, notes: list[str],
+    out: dict[str, Any],
+    records: Sequence[FrameRecord],
+    final: tuple[dict[str, Any], list[str]],
+    times_s: Sequence[float],
+    case: Case,
+    notes: list[str],
 ) -> None:
     """Fill ``out`` from the records of all frames (in frame order) and the final-frame metrics."""
     first_mass: dict[int, float] = {}
@@ -507,7 +564,10 @@ def _dump_metrics(
 
 
 def _stream_dump(
-    dump_path: Path, case: Case, vtk_dir: Path, notes: list[str],
+    dump_path: Path,
+    case: Case,
+    vtk_dir: Path,
+    notes: list[str],
     comm: parallel.Comm | None = None,
 ) -> tuple[dict[str, Any] | None, list[Frame], list[str]]:
     """Single pass over the dump: per-frame series, first/last-frame metrics, VTU series.
@@ -579,8 +639,14 @@ def _draw_figures(run_dir: Path, case: Case, measured: Mapping[str, Any], snapsh
 
         last = snapshots[-1]  # the latest snapshot time reached (30 ms for case 5)
         f3.plot_views_3d(snapshots, case, run_dir / VIEWS_3D_PNG, title=case.name)
-        f3.plot_cross_section(last, case, run_dir / CROSS_SECTION_PNG, axis=0, value=case.droplet_center_m[0],
-                              title=f"{case.name}: cross-section x = {case.droplet_center_m[0] * 1e3:g} mm")
+        f3.plot_cross_section(
+            last,
+            case,
+            run_dir / CROSS_SECTION_PNG,
+            axis=0,
+            value=case.droplet_center_m[0],
+            title=f"{case.name}: cross-section x = {case.droplet_center_m[0] * 1e3:g} mm",
+        )
         if case.oxide_type is not None:
             f3.plot_liquid_oxide_apart(last, case, run_dir / APART_PNG, title=case.name)
         if measured.get("oxide_radial_histogram"):
@@ -589,13 +655,20 @@ def _draw_figures(run_dir: Path, case: Case, measured: Mapping[str, Any], snapsh
             f3.plot_quarter_cut(snapshots, case, run_dir / QUARTER_CUT_PNG, title=case.name)
     if case.solid_type is not None:
         plot_front_height(
-            measured["front_height_mm"], measured["front_height_max_mm"], measured["solid_fraction"],
-            run_dir / FRONT_PNG, case.front_K_m2_s, measured["first_solid_ms"], title=case.name,
+            measured["front_height_mm"],
+            measured["front_height_max_mm"],
+            measured["solid_fraction"],
+            run_dir / FRONT_PNG,
+            case.front_K_m2_s,
+            measured["first_solid_ms"],
+            title=case.name,
         )
 
 
 def analyze_run(
-    run_dir: str | Path, run_info: Mapping[str, Any], comm: parallel.Comm | None = None,
+    run_dir: str | Path,
+    run_info: Mapping[str, Any],
+    comm: parallel.Comm | None = None,
     out_dir: str | Path | None = None,
 ) -> dict[str, Any]:
     """Analyze ``run_dir``; write metrics.json, snapshots.png, spread_radius.png, vtk/
@@ -625,13 +698,16 @@ def analyze_run(
     notes: list[str] = []
     measured: dict[str, Any] = {}
     if comm.rank == 0:
-        measured.update({
-            "case": case.name,
-            "dimension": case.dimension,
-            "substrate": case.substrate_kind,
-            "measured_Ra_um": m.measured_Ra(case.surface_polyline_m) * 1e6
-            if case.substrate_kind == "rough" else None,
-        })
+        measured.update(
+            {
+                "case": case.name,
+                "dimension": case.dimension,
+                "substrate": case.substrate_kind,
+                "measured_Ra_um": m.measured_Ra(case.surface_polyline_m) * 1e6
+                if case.substrate_kind == "rough"
+                else None,
+            }
+        )
         log_path = run_dir / LOG_FILE
         log = read_thermo(log_path) if log_path.exists() else ThermoLog(log_path)
         if not log_path.exists():
@@ -642,7 +718,8 @@ def analyze_run(
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         dump_metrics, snapshots, frame_warnings = _stream_dump(
-            run_dir / DUMP_FILE, case, out_dir / VTK_DIR, notes, comm)
+            run_dir / DUMP_FILE, case, out_dir / VTK_DIR, notes, comm
+        )
 
     metrics = None
     if comm.rank == 0:
@@ -666,8 +743,10 @@ def analyze_run(
         state = run_state(run_dir, run_info)
         if state == rundir.OK and any(_CUT_DUMP in n for n in notes):
             state = "failed: dump cut short"
-            metrics["diagnosis"] = ((metrics.get("diagnosis") or "") + " the dump's last frame is cut short "
-                                    "(a file-size limit, a full disk or a kill while writing)").strip()
+            metrics["diagnosis"] = (
+                (metrics.get("diagnosis") or "") + " the dump's last frame is cut short "
+                "(a file-size limit, a full disk or a kill while writing)"
+            ).strip()
         if run_info.get("status") not in (None, state):
             notes.append(f"status {state!r} (the run folder's), not run_info's {run_info.get('status')!r}")
         metrics["status"] = state
@@ -678,16 +757,19 @@ def analyze_run(
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
-        prog="python -m sphsplat.postproc.analyze", description=__doc__.split("\n")[0],
+        prog="python -m sphsplat.postproc.analyze",
+        description=__doc__.split("\n")[0],
         epilog="In parallel: mpirun -np N python -m sphsplat.postproc.analyze RUN_DIR "
-               "(frames split across the N ranks; same metrics).",
+        "(frames split across the N ranks; same metrics).",
     )
+    parser.add_argument("run_dir", type=Path, help="run folder holding case.json, dump.lammpstrj, log.lammps")
     parser.add_argument(
-        "run_dir", type=Path, help="run folder holding case.json, dump.lammpstrj, log.lammps"
+        "--out",
+        type=Path,
+        default=None,
+        help="write the analysis here (default: the run folder for its first analysis, "
+        "else a fresh analysis-<timestamp> folder in it)",
     )
-    parser.add_argument("--out", type=Path, default=None,
-                        help="write the analysis here (default: the run folder for its first analysis, "
-                             "else a fresh analysis-<timestamp> folder in it)")
     args = parser.parse_args(argv)
     comm = parallel.world()
     with parallel.abort_on_error(comm):
@@ -707,9 +789,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         out_dir = comm.bcast(out_dir)
         metrics = analyze_run(args.run_dir, run_info, comm, out_dir)
     if comm.rank == 0:
-        print(f"wrote {out_dir / METRICS_FILE}: {metrics['frames']} frames, "
-              f"spread radius {metrics.get('spread_radius_final_mm')} mm at {metrics.get('last_time_ms')} ms"
-              + (f" ({comm.size} MPI ranks)" if comm.size > 1 else ""))
+        print(
+            f"wrote {out_dir / METRICS_FILE}: {metrics['frames']} frames, "
+            f"spread radius {metrics.get('spread_radius_final_mm')} mm at {metrics.get('last_time_ms')} ms"
+            + (f" ({comm.size} MPI ranks)" if comm.size > 1 else "")
+        )
         for note in metrics["notes"]:
             print(f"note: {note}", file=sys.stderr)
     return 0

@@ -122,9 +122,7 @@ def _polyline(value: Any, path: Path) -> np.ndarray:
     except (TypeError, ValueError) as exc:
         raise ValueError(f"{path}: field {name!r} is not a list of [x, height] pairs") from exc
     if line.ndim != 2 or line.shape[1] != 2 or line.shape[0] < 2:
-        raise ValueError(
-            f"{path}: field {name!r} must be at least two [x, height] pairs, got shape {line.shape}"
-        )
+        raise ValueError(f"{path}: field {name!r} must be at least two [x, height] pairs, got shape {line.shape}")
     if not np.all(np.isfinite(line)):
         raise ValueError(f"{path}: field {name!r} has non-finite values")
     # x must not decrease; a decrease within float round-off of the extent
@@ -135,8 +133,7 @@ def _polyline(value: Any, path: Path) -> np.ndarray:
     if back.size:
         i = int(back[0])
         raise ValueError(
-            f"{path}: field {name!r} x must be ascending, but x[{i + 1}]={float(x[i + 1])!r} "
-            f"< x[{i}]={float(x[i])!r}"
+            f"{path}: field {name!r} x must be ascending, but x[{i + 1}]={float(x[i + 1])!r} < x[{i}]={float(x[i])!r}"
         )
     line[:, 0] = np.maximum.accumulate(x)
     return line
@@ -164,8 +161,7 @@ def _droplets(data: dict, path: Path) -> tuple[Droplet, ...]:
             ints[key] = v
         if ints["last_atom_id"] < ints["first_atom_id"]:
             raise ValueError(
-                f"{path}: field '{name}': last_atom_id {ints['last_atom_id']} < first_atom_id "
-                f"{ints['first_atom_id']}"
+                f"{path}: field '{name}': last_atom_id {ints['last_atom_id']} < first_atom_id {ints['first_atom_id']}"
             )
         center = np.asarray(d["center_m"], dtype=float)
         if center.shape != (3,):
@@ -210,9 +206,7 @@ def load_case(path: str | Path) -> Case:
         raise ValueError(f"{path}: field 'dimension' must be 2 or 3, got {dimension!r}")
     vertical = _get(data, "vertical_axis", path)
     if vertical not in range(dimension):
-        raise ValueError(
-            f"{path}: field 'vertical_axis' must be in 0..{dimension - 1}, got {vertical!r}"
-        )
+        raise ValueError(f"{path}: field 'vertical_axis' must be in 0..{dimension - 1}, got {vertical!r}")
     droplets = _droplets(data, path)
     if droplets and "droplet" not in data:
         # Multi-droplet run without a "droplet" block: the first droplet stands in
@@ -247,9 +241,7 @@ def load_case(path: str | Path) -> Case:
         raise ValueError(f"{path}: field 'output.snapshot_ms' must be a list of numbers")
     every = _get(data, "output.dump_every_steps", path)
     if isinstance(every, bool) or not isinstance(every, int) or every < 1:
-        raise ValueError(
-            f"{path}: field 'output.dump_every_steps' must be a positive integer, got {every!r}"
-        )
+        raise ValueError(f"{path}: field 'output.dump_every_steps' must be a positive integer, got {every!r}")
     paper = data.get("paper") or {}
     if not isinstance(paper, dict):
         raise ValueError(f"{path}: field 'paper' must be an object, got {paper!r}")

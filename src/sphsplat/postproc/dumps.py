@@ -112,9 +112,7 @@ def _readline(f) -> str:
 def _expect(f, item: str, path: Path, offset: int) -> str:
     line = _readline(f)
     if not line.startswith(item):
-        raise ValueError(
-            f"{path}: frame at file position {offset}: expected {item!r}, got {line.strip()!r}"
-        )
+        raise ValueError(f"{path}: frame at file position {offset}: expected {item!r}, got {line.strip()!r}")
     return line
 
 
@@ -123,9 +121,7 @@ def _number(f, kind: type, item: str, path: Path, offset: int):
     try:
         return kind(line)
     except ValueError:
-        raise ValueError(
-            f"{path}: frame at file position {offset}: bad {item} value {line.strip()!r}"
-        ) from None
+        raise ValueError(f"{path}: frame at file position {offset}: bad {item} value {line.strip()!r}") from None
 
 
 def _read_header(f, path: Path, offset: int) -> FrameHeader:
@@ -141,10 +137,7 @@ def _read_header(f, path: Path, offset: int) -> FrameHeader:
         prefix_lines += 2
         line = _readline(f)
     if not line.startswith("ITEM: TIMESTEP"):
-        raise ValueError(
-            f"{path}: frame at file position {offset}: expected 'ITEM: TIMESTEP', "
-            f"got {line.strip()!r}"
-        )
+        raise ValueError(f"{path}: frame at file position {offset}: expected 'ITEM: TIMESTEP', got {line.strip()!r}")
     step = _number(f, int, "ITEM: TIMESTEP", path, offset)
     _expect(f, "ITEM: NUMBER OF ATOMS", path, offset)
     n_atoms = _number(f, int, "ITEM: NUMBER OF ATOMS", path, offset)
@@ -155,8 +148,7 @@ def _read_header(f, path: Path, offset: int) -> FrameHeader:
     missing = [c for c in REQUIRED_COLUMNS if c not in columns]
     if missing:
         raise ValueError(
-            f"{path}: frame at step {step} lacks column(s) {missing} "
-            f"(has {columns}; need {list(REQUIRED_COLUMNS)})"
+            f"{path}: frame at step {step} lacks column(s) {missing} (has {columns}; need {list(REQUIRED_COLUMNS)})"
         )
     for _ in range(n_atoms):
         _readline(f)
@@ -260,9 +252,7 @@ class DumpTrajectory:
             raise IndexError(f"{self.path}: start frame {start} out of range ({len(self.headers)} frames)")
         untimed = [h.step for h in self.headers if h.time_s is None]
         if untimed and dt_s is None:
-            raise ValueError(
-                f"{self.path}: frames without ITEM: TIME (steps {untimed[:3]}...) need dt_s"
-            )
+            raise ValueError(f"{self.path}: frames without ITEM: TIME (steps {untimed[:3]}...) need dt_s")
         self.dt_s = dt_s
         self._reader = _IndexedDumpReader(self.path, self.headers, start) if self.headers else None
 
@@ -325,9 +315,7 @@ class DumpTrajectory:
         self.close()
 
 
-def iter_frames(
-    path: str | Path, dt_s: float | None = None, indices: Iterable[int] | None = None
-) -> Iterator[Frame]:
+def iter_frames(path: str | Path, dt_s: float | None = None, indices: Iterable[int] | None = None) -> Iterator[Frame]:
     """Yield the frames of a dump (all, or only ``indices``), one in memory at a time."""
     with DumpTrajectory(path, dt_s) as traj:
         yield from traj.frames(indices)

@@ -95,8 +95,14 @@ def _draw_particles(ax, frame: Frame, case: Case, marker_pt: float) -> None:
         style = role_style(role, case.types)
         sel = mask & keep
         ax.scatter(
-            xy[sel, 0], xy[sel, 1], s=(style.diameter * marker_pt) ** 2, c=style.color,
-            marker="o", linewidths=0, zorder=style.zorder, rasterized=True,
+            xy[sel, 0],
+            xy[sel, 1],
+            s=(style.diameter * marker_pt) ** 2,
+            c=style.color,
+            marker="o",
+            linewidths=0,
+            zorder=style.zorder,
+            rasterized=True,
         )
 
 
@@ -111,9 +117,7 @@ def _snapshot_limits(frames: Sequence[Frame], case: Case) -> tuple[np.ndarray, n
     padded by 2 spacings."""
     planes = [_plane(f, case) for f in frames]
     every = np.concatenate([xy[keep] for keep, xy in planes])
-    fluid = np.concatenate(
-        [xy[keep & np.isin(f.types, case.droplet_types)] for f, (keep, xy) in zip(frames, planes)]
-    )
+    fluid = np.concatenate([xy[keep & np.isin(f.types, case.droplet_types)] for f, (keep, xy) in zip(frames, planes)])
     ref = fluid if len(fluid) else every
     spacing = case.spacing_m * MM
     pad = max(10 * spacing, 0.1 * np.ptp(ref[:, 0]))
@@ -179,14 +183,20 @@ def plot_spread_radius(
     ax = fig.add_subplot()
     data = np.asarray(series, dtype=float).reshape(-1, 2)
     if len(data):
-        ax.plot(data[:, 0], data[:, 1], "-o", color=ROLE_STYLE["substrate"].color,
-                markersize=2.5, linewidth=1.2, label="simulation")
+        ax.plot(
+            data[:, 0],
+            data[:, 1],
+            "-o",
+            color=ROLE_STYLE["substrate"].color,
+            markersize=2.5,
+            linewidth=1.2,
+            label="simulation",
+        )
     else:
         _no_data(ax, "no frames in the dump")
     for t_ms, r_mm in paper_spread_points(paper or {}):
         ax.axhline(r_mm, color="tab:red", linestyle="--", linewidth=0.8)
-        ax.plot([t_ms], [r_mm], "*", color="tab:red", markersize=10,
-                label=f"paper: {r_mm:g} mm at {t_ms:g} ms")
+        ax.plot([t_ms], [r_mm], "*", color="tab:red", markersize=10, label=f"paper: {r_mm:g} mm at {t_ms:g} ms")
     ax.set_xlabel("time (ms)")
     ax.set_ylabel("spread radius (mm)")
     ax.set_xlim(left=0)
@@ -222,17 +232,30 @@ def plot_front_height(
     frac = np.asarray(solid_fraction, dtype=float).reshape(-1, 2)
     dark = ROLE_STYLE["substrate"].color
     if np.isfinite(mean[:, 1]).any():
-        ax_h.plot(mean[:, 0], mean[:, 1], "-o", color=dark, markersize=2.5, linewidth=1.2,
-                  label="front height, mean over columns")
+        ax_h.plot(
+            mean[:, 0],
+            mean[:, 1],
+            "-o",
+            color=dark,
+            markersize=2.5,
+            linewidth=1.2,
+            label="front height, mean over columns",
+        )
         ax_h.plot(peak[:, 0], peak[:, 1], "-", color="0.55", linewidth=1.0, label="front height, max")
     else:
         _no_data(ax_h, "no solid particle in the dump")
     if front_K_m2_s is not None and contact_ms is not None and len(mean):
         t = np.linspace(contact_ms, float(np.nanmax(mean[:, 0])), 200)
         s_mm = np.sqrt(2.0 * front_K_m2_s * (t - contact_ms) / MS) * MM
-        ax_h.plot(t, s_mm, "--", color="tab:red", linewidth=1.2,
-                  label=f"s = sqrt(2 K (t - t$_c$)), K = {front_K_m2_s:.3g} m$^2$/s, "
-                        f"t$_c$ = {contact_ms:.3g} ms (first solid)")
+        ax_h.plot(
+            t,
+            s_mm,
+            "--",
+            color="tab:red",
+            linewidth=1.2,
+            label=f"s = sqrt(2 K (t - t$_c$)), K = {front_K_m2_s:.3g} m$^2$/s, "
+            f"t$_c$ = {contact_ms:.3g} ms (first solid)",
+        )
     ax_h.set_ylabel("front height (mm)")
     ax_h.set_ylim(bottom=0)
     ax_h.grid(alpha=0.3)

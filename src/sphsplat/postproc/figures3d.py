@@ -107,8 +107,7 @@ def _limits_3d(frames: Sequence[Frame], case: Case) -> tuple[np.ndarray, np.ndar
         z_hi = z_lo + 2 * case.droplet_radius_m
     else:
         reach = [np.abs(p[:, axes] - centre[axes]).max(axis=1) for p in material]
-        splat_half = max(float(r[m.find_pieces(p, m.LINK_FACTOR * s).largest].max())
-                         for p, r in zip(material, reach))
+        splat_half = max(float(r[m.find_pieces(p, m.LINK_FACTOR * s).largest].max()) for p, r in zip(material, reach))
         shown = np.concatenate([p[r <= SPLASH_WINDOW * splat_half] for p, r in zip(material, reach)])
         half = float(np.abs(shown[:, axes] - centre[axes]).max())
         z_lo = min(float(np.min(case.surface_polyline_m[:, 1])), float(shown[:, v].min()))
@@ -158,20 +157,19 @@ def _substrate_plane(ax, case: Case, lo: np.ndarray, hi: np.ndarray) -> None:
     y_axis = case.horizontal_axes[1]
     X, Y = np.meshgrid(x * MM, np.array([lo[y_axis], hi[y_axis]]) * MM, indexing="ij")
     Z = np.repeat(h[:, None] * MM, 2, axis=1)
-    ax.plot_surface(X, Y, Z, color=PLANE_COLOR, shade=False, linewidth=0, antialiased=False,
-                    zorder=0, alpha=0.8)
+    ax.plot_surface(X, Y, Z, color=PLANE_COLOR, shade=False, linewidth=0, antialiased=False, zorder=0, alpha=0.8)
 
 
-def _panel_3d(ax, frame: Frame, case: Case, draw: np.ndarray, lo, hi, marker_pt: float,
-              title: str, view: tuple[float, float]) -> int:
+def _panel_3d(
+    ax, frame: Frame, case: Case, draw: np.ndarray, lo, hi, marker_pt: float, title: str, view: tuple[float, float]
+) -> int:
     """One 3D panel: the ``draw`` particles (non-substrate, inside the box); returns how many."""
     inside = np.all((frame.pos >= lo) & (frame.pos <= hi), axis=1)
     index, colours, sizes = _style_arrays(frame, case, draw & inside, marker_pt)
     _substrate_plane(ax, case, lo, hi)
     if index.size:
         p = frame.pos[index] * MM
-        ax.scatter(p[:, 0], p[:, 1], p[:, 2], c=colours, s=sizes, marker="o", linewidths=0,
-                   depthshade=False, zorder=1)
+        ax.scatter(p[:, 0], p[:, 1], p[:, 2], c=colours, s=sizes, marker="o", linewidths=0, depthshade=False, zorder=1)
     ax.set_xlim(lo[0] * MM, hi[0] * MM)
     ax.set_ylim(lo[1] * MM, hi[1] * MM)
     ax.set_zlim(lo[2] * MM, hi[2] * MM)
@@ -203,8 +201,10 @@ def _grid_3d(
         _no_data(fig.add_subplot(), "no frames in the dump")
         return _save(fig, path)
     if case.dimension != 3 or case.vertical_axis != 2:
-        raise ValueError(f"3D figures need a 3D case with z vertical, got dimension={case.dimension}, "
-                         f"vertical_axis={case.vertical_axis}")
+        raise ValueError(
+            f"3D figures need a 3D case with z vertical, got dimension={case.dimension}, "
+            f"vertical_axis={case.vertical_axis}"
+        )
     lo, hi = _limits_3d(limit_frames, case)
     ncols = max(1, min(ncols, len(panels)))
     nrows = -(-len(panels) // ncols)
@@ -218,8 +218,7 @@ def _grid_3d(
     # its box and labels inside the axes cell anyway, and constrained layout would
     # measure every 3D tick label (about half the drawing time).
     fig = Figure(figsize=(FIG_WIDTH_IN, height_in), dpi=DPI)
-    fig.subplots_adjust(left=0.02, right=0.96, bottom=0.02, top=1.0 - head_in / height_in,
-                        wspace=0.08, hspace=0.12)
+    fig.subplots_adjust(left=0.02, right=0.96, bottom=0.02, top=1.0 - head_in / height_in, wspace=0.08, hspace=0.12)
     marker_pt = _marker_pt_3d(case, lo, hi, panel_w)
     for k, (frame, draw, panel_title) in enumerate(panels):
         ax = fig.add_subplot(nrows, ncols, k + 1, projection="3d", computed_zorder=False)
@@ -282,8 +281,7 @@ def plot_quarter_cut(
     liquid (grey) shows on the two cut faces. Limits are those of the whole
     splats (:func:`_limits_3d`), the same in every panel. Returns the PNG path.
     """
-    panels = [(f, quarter_cut_mask(f.pos, case.droplet_center_m, case.horizontal_axes), _time_title(f))
-              for f in frames]
+    panels = [(f, quarter_cut_mask(f.pos, case.droplet_center_m, case.horizontal_axes), _time_title(f)) for f in frames]
     return _grid_3d(panels, case, path, frames, view, ncols, title)
 
 
@@ -341,8 +339,16 @@ def plot_cross_section(
         if not sel.any():
             continue
         style = role_style(role, case.types)
-        ax.scatter(frame.pos[sel, across] * MM, frame.pos[sel, v] * MM, s=(style.diameter * marker_pt) ** 2,
-                   c=style.color, marker="o", linewidths=0, zorder=style.zorder, rasterized=True)
+        ax.scatter(
+            frame.pos[sel, across] * MM,
+            frame.pos[sel, v] * MM,
+            s=(style.diameter * marker_pt) ** 2,
+            c=style.color,
+            marker="o",
+            linewidths=0,
+            zorder=style.zorder,
+            rasterized=True,
+        )
     if not material.any():
         _no_data(ax, "no droplet particle in the slab")
     # Surface under the section: the polyline varies along x, so along y (a cut at
@@ -350,8 +356,11 @@ def plot_cross_section(
     if across == case.horizontal_axes[0]:
         ax.plot(line[:, 0] * MM, line[:, 1] * MM, color=role_style("substrate", case.types).color, linewidth=1.0)
     else:
-        ax.axhline(float(m.surface_height(line, [value])[0]) * MM,
-                   color=role_style("substrate", case.types).color, linewidth=1.0)
+        ax.axhline(
+            float(m.surface_height(line, [value])[0]) * MM,
+            color=role_style("substrate", case.types).color,
+            linewidth=1.0,
+        )
     names = "xyz"
     ax.set_xlim(lo[0] * MM, hi[0] * MM)
     ax.set_ylim(lo[1] * MM, hi[1] * MM)

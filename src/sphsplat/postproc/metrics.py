@@ -110,9 +110,7 @@ def find_pieces(pos: np.ndarray, link: float) -> Pieces:
     return Pieces(labels=rank[raw], sizes=counts[order])
 
 
-def horizontal_distance(
-    pos: np.ndarray, center: Sequence[float], horizontal_axes: Sequence[int]
-) -> np.ndarray:
+def horizontal_distance(pos: np.ndarray, center: Sequence[float], horizontal_axes: Sequence[int]) -> np.ndarray:
     """Distance of each particle from the vertical impact axis through ``center``.
 
     2D: ``|x - xc|``; 3D (vertical z): ``sqrt((x - xc)^2 + (y - yc)^2)``.
@@ -122,9 +120,7 @@ def horizontal_distance(
     return np.sqrt(np.sum(delta * delta, axis=1))
 
 
-def spread_radius(
-    splat_pos: np.ndarray, center: Sequence[float], horizontal_axes: Sequence[int]
-) -> float:
+def spread_radius(splat_pos: np.ndarray, center: Sequence[float], horizontal_axes: Sequence[int]) -> float:
     """Spread radius: max horizontal distance of the splat particle centres from the impact axis.
 
     Pass the positions of the splat only (the largest piece, see
@@ -453,9 +449,7 @@ def _contact_fraction_cells(
     occupied = np.zeros(shape, dtype=bool)
     occupied[keys[:, 0], keys[:, 1]] = True
     footprint = binary_fill_holes(occupied)
-    close = solid & (
-        pos[:, vertical_axis] - surface_height(polyline, pos[:, axes[0]]) <= contact * spacing
-    )
+    close = solid & (pos[:, vertical_axis] - surface_height(polyline, pos[:, axes[0]]) <= contact * spacing)
     touching = np.zeros(shape, dtype=bool)
     touching[keys[close, 0], keys[close, 1]] = True
     i, j = np.nonzero(footprint)
@@ -673,9 +667,7 @@ def oxide_ring_peak_r_over_R(
     return float(0.5 * (edges[k] + edges[k + 1]))
 
 
-def splashed_particles(
-    pieces: Pieces | np.ndarray, spacing: float | None = None, link: float = LINK_FACTOR
-) -> int:
+def splashed_particles(pieces: Pieces | np.ndarray, spacing: float | None = None, link: float = LINK_FACTOR) -> int:
     """Droplet particles not in the splat: ``sum of the sizes of all pieces but the largest``.
 
     ``pieces`` is the :class:`Pieces` of the droplet material (liquid, oxide,

@@ -104,8 +104,9 @@ def world() -> Comm:
     try:
         from mpi4py import MPI
     except ImportError as exc:
-        raise RuntimeError(f"started by an MPI launcher with {launched} ranks, but mpi4py "
-                           f"cannot be imported ({exc})") from exc
+        raise RuntimeError(
+            f"started by an MPI launcher with {launched} ranks, but mpi4py cannot be imported ({exc})"
+        ) from exc
     comm = Mpi(MPI.COMM_WORLD)
     if comm.size != launched:
         raise RuntimeError(

@@ -118,9 +118,13 @@ ACCURACY_T_S = 0.004
 #: case 1's spread radius at 4 ms, converged: the finest level (12.5 um) of `make study-error`'s
 #: plugin-cubic/dt1 ladder 100 / 50 / 25 / 12.5 um = 1.786 / 1.761 / 1.751 / 1.742 mm, with Roache's
 #: GCI for an unreliable order (3 |finest - next|) as the uncertainty (README, "Error against run time").
-REFERENCE_R4MS = {"time_s": 0.004, "value_m": 1.742e-3, "uncertainty_m": 0.025e-3,
-                  "source": "make study-error: case 1 r(4 ms) at 100/50/25/12.5 um, plugin cubic, no-slip; "
-                            "the finest level, +- 3 |finest - next| (Roache's GCI)"}
+REFERENCE_R4MS = {
+    "time_s": 0.004,
+    "value_m": 1.742e-3,
+    "uncertainty_m": 0.025e-3,
+    "source": "make study-error: case 1 r(4 ms) at 100/50/25/12.5 um, plugin cubic, no-slip; "
+    "the finest level, +- 3 |finest - next| (Roache's GCI)",
+}
 
 LOOP_RE = re.compile(r"^Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms", re.M)
 CPU_RE = re.compile(r"^(\S+)% CPU use with (\d+) MPI tasks x (\d+) OpenMP threads", re.M)
@@ -132,6 +136,7 @@ TIMER_ROW_RE = re.compile(r"^(\w+)\s*\|(.*)$")
 # ---------------------------------------------------------------------------------------------
 # reading a LAMMPS log
 # ---------------------------------------------------------------------------------------------
+
 
 def _float(text: str) -> float | None:
     text = text.strip()
@@ -160,12 +165,20 @@ def parse_timer_table(text: str) -> dict[str, dict]:
 
 def parse_log(text: str) -> dict:
     """Timing facts of the (single) run of a log; a key is None when its line is missing."""
-    out = {"loop_time_s": None, "log_np": None, "log_steps": None, "log_atoms": None, "cpu_use_pct": None,
-           "lammps_memory_mb": None, "neighbor_list_builds": None,
-           "lammps_version": text.splitlines()[0].strip() if text.startswith("LAMMPS") else None}
+    out = {
+        "loop_time_s": None,
+        "log_np": None,
+        "log_steps": None,
+        "log_atoms": None,
+        "cpu_use_pct": None,
+        "lammps_memory_mb": None,
+        "neighbor_list_builds": None,
+        "lammps_version": text.splitlines()[0].strip() if text.startswith("LAMMPS") else None,
+    }
     if m := LOOP_RE.search(text):
-        out.update(loop_time_s=float(m.group(1)), log_np=int(m.group(2)), log_steps=int(m.group(3)),
-                   log_atoms=int(m.group(4)))
+        out.update(
+            loop_time_s=float(m.group(1)), log_np=int(m.group(2)), log_steps=int(m.group(3)), log_atoms=int(m.group(4))
+        )
     if m := CPU_RE.search(text):
         out["cpu_use_pct"] = float(m.group(1))
     if m := MEM_RE.search(text):
@@ -179,6 +192,7 @@ def parse_log(text: str) -> dict:
 # ---------------------------------------------------------------------------------------------
 # one repetition: a wrapper process per run, so RUSAGE_CHILDREN is this run's LAMMPS alone
 # ---------------------------------------------------------------------------------------------
+
 
 def binary_command(np_: int, deck: str = rundir.FILES["deck"]) -> tuple[list[str], dict]:
     """``runner.lammps_command`` with the venv's Python launcher replaced by the LAMMPS binary it
@@ -266,8 +280,12 @@ def run_repetition(run_dir: Path, np_: int, steps: int, rheo_run: dict | None = 
     run_dir = run_dir.resolve()
     cmd, env = binary_command(np_, rheo.DECK if rheo_run else rundir.FILES["deck"])
     t0 = time.perf_counter()
-    proc = subprocess.run([sys.executable, "-S", "-c", WRAPPER, str(run_dir), str(run_dir / rundir.FILES["screen"]),
-                           *cmd], env=env, capture_output=True, text=True)
+    proc = subprocess.run(
+        [sys.executable, "-S", "-c", WRAPPER, str(run_dir), str(run_dir / rundir.FILES["screen"]), *cmd],
+        env=env,
+        capture_output=True,
+        text=True,
+    )
     wall = time.perf_counter() - t0
     try:
         child = json.loads(proc.stdout.strip().splitlines()[-1])
@@ -275,19 +293,30 @@ def run_repetition(run_dir: Path, np_: int, steps: int, rheo_run: dict | None = 
         child = {"returncode": proc.returncode, "maxrss_kb": None, "floor_kb": None}
         print(f"bench: the wrapper in {run_dir} failed:\n{proc.stderr}", file=sys.stderr)
     log = run_dir / rundir.FILES["log"]
-    rep = {"wall_time_s": wall, "returncode": child["returncode"], "command": " ".join(cmd),
-           "peak_rss_mb": _mb(child["maxrss_kb"]), "rss_floor_mb": _mb(child["floor_kb"]),
-           **runner.read_ending(run_dir, child["returncode"]),
-           **parse_log(log.read_text(errors="replace") if log.exists() else "")}
-    rep["fluid_atoms"] = (rheo_run["fluid_atoms"] if rheo_run else
-                          json.loads((run_dir / "case.json").read_text())["scene"]["droplet_particles"])
+    rep = {
+        "wall_time_s": wall,
+        "returncode": child["returncode"],
+        "command": " ".join(cmd),
+        "peak_rss_mb": _mb(child["maxrss_kb"]),
+        "rss_floor_mb": _mb(child["floor_kb"]),
+        **runner.read_ending(run_dir, child["returncode"]),
+        **parse_log(log.read_text(errors="replace") if log.exists() else ""),
+    }
+    rep["fluid_atoms"] = (
+        rheo_run["fluid_atoms"]
+        if rheo_run
+        else json.loads((run_dir / "case.json").read_text())["scene"]["droplet_particles"]
+    )
     if rep["status"] == "ok" and rep["log_steps"] != steps:
         rep.update(status="failed: steps", diagnosis=f"ran {rep['log_steps']} steps, {steps} were asked for")
     if rep["status"] == "ok" and (rep["loop_time_s"] is None or rep["log_atoms"] is None):
         rep.update(status="failed: no loop time", diagnosis="the log has no 'Loop time of' line")
     if rep["peak_rss_mb"] is not None and rep["peak_rss_mb"] <= (rep["rss_floor_mb"] or 0):
-        print(f"bench: warning: the peak RSS in {run_dir} is not above the wrapper's own "
-              f"({rep['rss_floor_mb']:.1f} MB): it may be the wrapper's, not LAMMPS's", file=sys.stderr)
+        print(
+            f"bench: warning: the peak RSS in {run_dir} is not above the wrapper's own "
+            f"({rep['rss_floor_mb']:.1f} MB): it may be the wrapper's, not LAMMPS's",
+            file=sys.stderr,
+        )
     rep.update(flow_facts(run_dir, 1.0 if rheo_run else None))
     rep["spread_radius_m"] = final_spread_radius(run_dir, rheo_run)
     if rep["status"] == "ok":
@@ -300,6 +329,7 @@ def run_repetition(run_dir: Path, np_: int, steps: int, rheo_run: dict | None = 
 # ---------------------------------------------------------------------------------------------
 # variants: identical particles, dt and steps
 # ---------------------------------------------------------------------------------------------
+
 
 def variant_overrides(variant: str, user: list[str]) -> list[str]:
     return COMMON + user + VARIANTS[variant]
@@ -322,8 +352,9 @@ def load_variant(case_file: str, variant: str, user: list[str], dt: float, steps
     case["name"] = f"bench-{variant}"
     derived = physics.derive(case)
     if derived["steps"] != steps or derived["dt_s"] != dt:
-        raise RuntimeError(f"variant {variant}: {derived['steps']} steps of {derived['dt_s']} s, "
-                           f"expected {steps} of {dt} s")
+        raise RuntimeError(
+            f"variant {variant}: {derived['steps']} steps of {derived['dt_s']} s, expected {steps} of {dt} s"
+        )
     return case, derived
 
 
@@ -344,8 +375,12 @@ def parallel_efficiency(entries: list[dict]) -> dict | None:
     base = next((e for e in entries if e["np"] == 1 and e["status"] == "ok"), None)
     if base is None:
         return None
-    return {str(e["np"]): (e["fluid_steps_per_s_per_core"] / base["fluid_steps_per_s_per_core"]
-                           if e["status"] == "ok" else None) for e in entries}
+    return {
+        str(e["np"]): (
+            e["fluid_steps_per_s_per_core"] / base["fluid_steps_per_s_per_core"] if e["status"] == "ok" else None
+        )
+        for e in entries
+    }
 
 
 def load_accuracy(case_file: str, user: list[str], t_s: float) -> dict[str, tuple[dict, dict]]:
@@ -368,20 +403,42 @@ def _sha256(path: Path) -> str:
 def machine_info() -> dict:
     cpu = None
     try:
-        cpu = next((ln.split(":", 1)[1].strip() for ln in Path("/proc/cpuinfo").read_text().splitlines()
-                    if ln.startswith("model name")), None)
+        cpu = next(
+            (
+                ln.split(":", 1)[1].strip()
+                for ln in Path("/proc/cpuinfo").read_text().splitlines()
+                if ln.startswith("model name")
+            ),
+            None,
+        )
     except OSError:
         pass
-    return {"nproc": os.cpu_count(), "cpu_model": cpu, "platform": platform.platform(),
-            "python": platform.python_version(), "hostname": platform.node()}
+    return {
+        "nproc": os.cpu_count(),
+        "cpu_model": cpu,
+        "platform": platform.platform(),
+        "python": platform.python_version(),
+        "hostname": platform.node(),
+    }
 
 
 # ---------------------------------------------------------------------------------------------
 # summary of a variant at one np
 # ---------------------------------------------------------------------------------------------
 
-def summarize(variant: str, case: dict, derived: dict, scene: str, fluid: int, np_: int, steps: int,
-              reps: list[dict], reps_asked: int, rheo_run: dict | None = None) -> dict:
+
+def summarize(
+    variant: str,
+    case: dict,
+    derived: dict,
+    scene: str,
+    fluid: int,
+    np_: int,
+    steps: int,
+    reps: list[dict],
+    reps_asked: int,
+    rheo_run: dict | None = None,
+) -> dict:
     """One bench.json entry: median throughput over the ok repetitions, or the failure.
     The headline is fluid_steps_per_s_per_core (droplet particles x steps / loop time / np)."""
     ok = [r for r in reps if r["status"] == "ok"]
@@ -395,24 +452,39 @@ def summarize(variant: str, case: dict, derived: dict, scene: str, fluid: int, n
         kernel = case["sph"]["kernel"] if plugin else "lucy"  # the stock styles have only Lucy
         support = 2.0 * derived["smoothing_length_m"] if plugin else derived["kernel_support_m"]
     entry = {
-        "scene": scene, "style": variant, "sph_style": sph_style, "kernel": kernel,
-        "lammps_pair_style": style, "np": np_, "wall": ("RHEO solid particles (no-slip, reconstructed)" if rheo_run
-                                                       else f"{case['wall']['slip']}"),
-        "atoms": None, "fluid_atoms": fluid, "steps": steps, "dt_s": derived["dt_s"],
+        "scene": scene,
+        "style": variant,
+        "sph_style": sph_style,
+        "kernel": kernel,
+        "lammps_pair_style": style,
+        "np": np_,
+        "wall": ("RHEO solid particles (no-slip, reconstructed)" if rheo_run else f"{case['wall']['slip']}"),
+        "atoms": None,
+        "fluid_atoms": fluid,
+        "steps": steps,
+        "dt_s": derived["dt_s"],
         "physical_time_s": steps * derived["dt_s"],
-        "dt_source": derived["dt_source"], "smoothing_length_m": derived["smoothing_length_m"],
+        "dt_source": derived["dt_source"],
+        "smoothing_length_m": derived["smoothing_length_m"],
         "kernel_support_m": support,
         "status": "ok" if not failed and len(ok) == reps_asked else (failed[0]["status"] if failed else "incomplete"),
         "diagnosis": failed[0]["diagnosis"] if failed else "",
-        "fluid_steps_per_s_per_core": None, "fluid_steps_per_s_per_core_min": None,
+        "fluid_steps_per_s_per_core": None,
+        "fluid_steps_per_s_per_core_min": None,
         "fluid_steps_per_s_per_core_max": None,
-        "atom_steps_per_s_per_core": None, "fluid_atom_steps_per_s_per_core": None,
-        "atom_steps_per_s_per_core_min": None, "atom_steps_per_s_per_core_max": None,
-        "loop_time_s": None, "timer": None, "cpu_use_pct": None, "neighbor_list_builds": None,
+        "atom_steps_per_s_per_core": None,
+        "fluid_atom_steps_per_s_per_core": None,
+        "atom_steps_per_s_per_core_min": None,
+        "atom_steps_per_s_per_core_max": None,
+        "loop_time_s": None,
+        "timer": None,
+        "cpu_use_pct": None,
+        "neighbor_list_builds": None,
         "spread_radius_m": None,
         "peak_rss_mb": max((r["peak_rss_mb"] for r in reps if r["peak_rss_mb"]), default=None),
-        "max_density_variation": max((r["max_density_variation"] for r in reps
-                                      if r["max_density_variation"] is not None), default=None),
+        "max_density_variation": max(
+            (r["max_density_variation"] for r in reps if r["max_density_variation"] is not None), default=None
+        ),
         "rss_floor_mb": max((r["rss_floor_mb"] for r in reps if r["rss_floor_mb"]), default=None),
         "lammps_memory_mb": max((r["lammps_memory_mb"] for r in reps if r["lammps_memory_mb"]), default=None),
         "repetitions": reps,
@@ -424,14 +496,22 @@ def summarize(variant: str, case: dict, derived: dict, scene: str, fluid: int, n
         median_rep = min(ok, key=lambda r: abs(r["fluid_steps_per_s_per_core"] - speeds[(len(speeds) - 1) // 2]))
         med = statistics.median(speeds)
         atom_speeds = sorted(r["atom_steps_per_s_per_core"] for r in ok)
-        entry.update(atoms=median_rep["log_atoms"], fluid_steps_per_s_per_core=med,
-                     fluid_steps_per_s_per_core_min=speeds[0], fluid_steps_per_s_per_core_max=speeds[-1],
-                     atom_steps_per_s_per_core=statistics.median(atom_speeds),
-                     fluid_atom_steps_per_s_per_core=med,
-                     atom_steps_per_s_per_core_min=atom_speeds[0], atom_steps_per_s_per_core_max=atom_speeds[-1],
-                     loop_time_s=median_rep["loop_time_s"], timer=median_rep["timer"],
-                     cpu_use_pct=median_rep["cpu_use_pct"], neighbor_list_builds=median_rep["neighbor_list_builds"],
-                     spread_radius_m=median_rep.get("spread_radius_m"), median_rep=median_rep["rep"])
+        entry.update(
+            atoms=median_rep["log_atoms"],
+            fluid_steps_per_s_per_core=med,
+            fluid_steps_per_s_per_core_min=speeds[0],
+            fluid_steps_per_s_per_core_max=speeds[-1],
+            atom_steps_per_s_per_core=statistics.median(atom_speeds),
+            fluid_atom_steps_per_s_per_core=med,
+            atom_steps_per_s_per_core_min=atom_speeds[0],
+            atom_steps_per_s_per_core_max=atom_speeds[-1],
+            loop_time_s=median_rep["loop_time_s"],
+            timer=median_rep["timer"],
+            cpu_use_pct=median_rep["cpu_use_pct"],
+            neighbor_list_builds=median_rep["neighbor_list_builds"],
+            spread_radius_m=median_rep.get("spread_radius_m"),
+            median_rep=median_rep["rep"],
+        )
     elif reps and reps[0]["log_atoms"]:
         entry["atoms"] = reps[0]["log_atoms"]
     return entry
@@ -441,6 +521,7 @@ def compare_to_stock(entries: list[dict]) -> None:
     """Add speedup_vs_stock, speedup_vs_rheo (fluid-steps/s/core, per peer, same np) and
     memory_ratio_vs_stock to the plugin entries; None where either side failed (an early stop
     says nothing of speed or peak memory)."""
+
     def ratio(a: dict, b: dict, key: str) -> float | None:
         return a[key] / b[key] if a["status"] == b["status"] == "ok" and a[key] and b[key] else None
 
@@ -460,6 +541,7 @@ def compare_to_stock(entries: list[dict]) -> None:
 # report
 # ---------------------------------------------------------------------------------------------
 
+
 def _pct(e: dict, section: str) -> float | None:
     t = e["timer"] or {}
     return t.get(section, {}).get("total_pct")
@@ -470,9 +552,12 @@ def _data_share_note(entries: list[dict]) -> list[str]:
     shares = [e["lammps_memory_mb"] / e["peak_rss_mb"] for e in entries if e["lammps_memory_mb"] and e["peak_rss_mb"]]
     if not shares or max(shares) >= 0.5:
         return []
-    return [f"LAMMPS's data is at most {max(shares):.0%} of the peak RSS here: the memory ratio mostly compares "
-            "code and libraries, and a finer spacing (--set resolution.spacing_m=2.5e-5) weighs the data "
-            "more.", ""]
+    return [
+        f"LAMMPS's data is at most {max(shares):.0%} of the peak RSS here: the memory ratio mostly compares "
+        "code and libraries, and a finer spacing (--set resolution.spacing_m=2.5e-5) weighs the data "
+        "more.",
+        "",
+    ]
 
 
 def _fmt_rate(v: float | None) -> str | None:
@@ -486,20 +571,52 @@ def _mm(v: float | None) -> str | None:
 def cost_rows(entries: list[dict], base: dict | None) -> list[list]:
     rows = []
     for e in entries:
-        rel = (e["fluid_steps_per_s_per_core"] / base["fluid_steps_per_s_per_core"]
-               if base and e["fluid_steps_per_s_per_core"] and base["fluid_steps_per_s_per_core"] else None)
-        rows.append([e["style"], e["lammps_pair_style"], e["wall"], e["np"], _fmt_rate(e["fluid_steps_per_s_per_core"]),
-                     None if e["fluid_steps_per_s_per_core"] is None else
-                     f"{e['fluid_steps_per_s_per_core_min']:.3g}-{e['fluid_steps_per_s_per_core_max']:.3g}",
-                     None if rel is None else f"{rel:.3f}", e["peak_rss_mb"], e["fluid_atoms"], e["atoms"],
-                     _fmt_rate(e["atom_steps_per_s_per_core"]), e["loop_time_s"], _mm(e["spread_radius_m"]),
-                     e["max_density_variation"], e["status"]])
+        rel = (
+            e["fluid_steps_per_s_per_core"] / base["fluid_steps_per_s_per_core"]
+            if base and e["fluid_steps_per_s_per_core"] and base["fluid_steps_per_s_per_core"]
+            else None
+        )
+        rows.append(
+            [
+                e["style"],
+                e["lammps_pair_style"],
+                e["wall"],
+                e["np"],
+                _fmt_rate(e["fluid_steps_per_s_per_core"]),
+                None
+                if e["fluid_steps_per_s_per_core"] is None
+                else f"{e['fluid_steps_per_s_per_core_min']:.3g}-{e['fluid_steps_per_s_per_core_max']:.3g}",
+                None if rel is None else f"{rel:.3f}",
+                e["peak_rss_mb"],
+                e["fluid_atoms"],
+                e["atoms"],
+                _fmt_rate(e["atom_steps_per_s_per_core"]),
+                e["loop_time_s"],
+                _mm(e["spread_radius_m"]),
+                e["max_density_variation"],
+                e["status"],
+            ]
+        )
     return rows
 
 
-COST_HEADER = ["variant", "LAMMPS pair style", "wall", "np", "fluid-steps/s/core (median)", "range over reps",
-               "over the plugin (cubic)", "peak RSS/rank (MB)", "fluid particles", "atoms", "atom-steps/s/core",
-               "loop time (s)", "spread radius at the end (mm)", "max density variation", "status"]
+COST_HEADER = [
+    "variant",
+    "LAMMPS pair style",
+    "wall",
+    "np",
+    "fluid-steps/s/core (median)",
+    "range over reps",
+    "over the plugin (cubic)",
+    "peak RSS/rank (MB)",
+    "fluid particles",
+    "atoms",
+    "atom-steps/s/core",
+    "loop time (s)",
+    "spread radius at the end (mm)",
+    "max density variation",
+    "status",
+]
 
 
 def under_load(bench: dict) -> bool:
@@ -511,75 +628,141 @@ def write_report(path: Path, bench: dict) -> None:
     entries = bench["entries"]
     s = bench["settings"]
     base = next((e for e in entries if e["style"] == DT_FROM and e["np"] == min(s["np"])), None)
-    timer_rows = [[e["scene"].split()[0], e["style"], e["np"]] + [_pct(e, sec) for sec in TIMER_SECTIONS]
-                  + [(e["timer"] or {}).get("Pair", {}).get("avg_s"), e["neighbor_list_builds"], e["cpu_use_pct"]]
-                  for e in entries + ((bench.get("scene_3d") or {}).get("entries") or [])]
+    timer_rows = [
+        [e["scene"].split()[0], e["style"], e["np"]]
+        + [_pct(e, sec) for sec in TIMER_SECTIONS]
+        + [(e["timer"] or {}).get("Pair", {}).get("avg_s"), e["neighbor_list_builds"], e["cpu_use_pct"]]
+        for e in entries + ((bench.get("scene_3d") or {}).get("entries") or [])
+    ]
     cmp_rows = []
     for e in entries + ((bench.get("scene_3d") or {}).get("entries") or []):
-        for peer, sp in list((e.get("speedup_vs_stock") or {}).items()) + list((e.get("speedup_vs_rheo") or {}).items()):
+        for peer, sp in list((e.get("speedup_vs_stock") or {}).items()) + list(
+            (e.get("speedup_vs_rheo") or {}).items()
+        ):
             ratio = (e.get("memory_ratio_vs_stock") or {}).get(peer)
-            cmp_rows.append([e["scene"].split()[0], e["style"], peer, e["np"], None if sp is None else f"{sp:.3f}",
-                             None if ratio is None else f"{ratio:.3f}"])
+            cmp_rows.append(
+                [
+                    e["scene"].split()[0],
+                    e["style"],
+                    peer,
+                    e["np"],
+                    None if sp is None else f"{sp:.3f}",
+                    None if ratio is None else f"{ratio:.3f}",
+                ]
+            )
     m = bench["machine"]
-    load = (f"Load average (1/5/15 min) {'/'.join(f'{x:.2f}' for x in bench['load_average_start'])} at the start, "
-            f"{'/'.join(f'{x:.2f}' for x in bench['load_average_end'])} at the end, on {m['nproc']} cores")
+    load = (
+        f"Load average (1/5/15 min) {'/'.join(f'{x:.2f}' for x in bench['load_average_start'])} at the start, "
+        f"{'/'.join(f'{x:.2f}' for x in bench['load_average_end'])} at the end, on {m['nproc']} cores"
+    )
     lines = [
-        "# Benchmark: the plugin's sph/wcsph against the stock SPH styles and LAMMPS RHEO", "",
-        ("**Run under load**: " if under_load(bench) else "") + load + ".", "",
+        "# Benchmark: the plugin's sph/wcsph against the stock SPH styles and LAMMPS RHEO",
+        "",
+        ("**Run under load**: " if under_load(bench) else "") + load + ".",
+        "",
         "Headline: fluid-steps/s/core = droplet (fluid) particles x steps / loop time / np, from LAMMPS's "
         "'Loop time' line. Wall particles are not counted: they are work each code spends on its boundary, "
-        "not the flow. atom-steps/s/core (all atoms) is given beside it.", "",
-        f"## 2D: {bench['scene']}", "",
+        "not the flow. atom-steps/s/core (all atoms) is given beside it.",
+        "",
+        f"## 2D: {bench['scene']}",
+        "",
         f"{s['case_file']}, overrides: {', '.join(s['overrides']) or 'none'}. {s['steps']} steps of dt = "
         f"{s['dt_s']:.4g} s ({s['steps'] * s['dt_s'] * 1e3:.3g} ms; the plugin's auto dt, {s['dt_binding']}-limited) "
         f"for every variant, the same droplet particles; median of {s['reps']} repetition(s), run interleaved. "
         "The plugin and the stock styles run on the free-slip wall (the only one the stock styles have: dense "
         "Mie wall particles); RHEO on its own wall, solid RHEO particles. Kernel support 2h = "
         f"{2 * s['smoothing_length_over_spacing']:.3g} dx for all (the stock Lucy support "
-        f"{s['kernel_support_over_h']} h, RHEO's quintic cut at 2h): the same neighbours.", "",
-        markdown_table(COST_HEADER, cost_rows(entries, base)), "",
+        f"{s['kernel_support_over_h']} h, RHEO's quintic cut at 2h): the same neighbours.",
+        "",
+        markdown_table(COST_HEADER, cost_rows(entries, base)),
+        "",
     ]
     if bench.get("rheo_note"):
         lines += [bench["rheo_note"], ""]
     s3 = bench.get("scene_3d")
     if s3:
         b3 = next((e for e in s3["entries"] if e["style"] == DT_FROM and e["np"] == 1), None)
-        lines += [f"## 3D: {s3['case_file']}", "",
-                  f"{s3['steps']} steps of dt = {s3['dt_s']:.4g} s ({s3['steps'] * s3['dt_s'] * 1e3:.3g} ms, impact "
-                  "and spreading). `wcsph-cubic-noslip` is the case as the workflow runs it (no-slip wall, "
-                  "fix balance) at np 1 and 2; the peers run at np 1 on the same droplet particles, the plugin "
-                  "and the stock style on the free-slip wall, RHEO on its own. Parallel efficiency = "
-                  f"{s3['parallel_efficiency_definition']}: {s3['parallel_efficiency']}.", "",
-                  markdown_table(COST_HEADER, cost_rows(s3["entries"], b3)), ""]
+        lines += [
+            f"## 3D: {s3['case_file']}",
+            "",
+            f"{s3['steps']} steps of dt = {s3['dt_s']:.4g} s ({s3['steps'] * s3['dt_s'] * 1e3:.3g} ms, impact "
+            "and spreading). `wcsph-cubic-noslip` is the case as the workflow runs it (no-slip wall, "
+            "fix balance) at np 1 and 2; the peers run at np 1 on the same droplet particles, the plugin "
+            "and the stock style on the free-slip wall, RHEO on its own. Parallel efficiency = "
+            f"{s3['parallel_efficiency_definition']}: {s3['parallel_efficiency']}.",
+            "",
+            markdown_table(COST_HEADER, cost_rows(s3["entries"], b3)),
+            "",
+        ]
     acc = bench.get("accuracy")
     if acc:
         ref = acc["reference"]
-        rows = [[a["style"], a["wall"], a["np"], a["steps"], _fmt_rate(a["fluid_steps_per_s_per_core"]),
-                 a["loop_time_s"], _mm(a["spread_radius_m"]),
-                 None if a.get("error") is None else f"{100 * a['error']:.2f}%", a["status"]] for a in acc["entries"]]
-        lines += [f"## Error and cost: case 1 to {acc['time_s'] * 1e3:g} ms", "",
-                  f"Each code runs paper case 1 (2D, {acc['spacing_m'] * 1e6:g} um, its dt) to "
-                  f"{acc['time_s'] * 1e3:g} ms once, on the best wall it has (the plugin: the workflow's no-slip "
-                  "wall; the stock styles: free slip; RHEO: its reconstructed no-slip solid particles). Error = "
-                  f"|r - r_ref| / r_ref against the converged spread radius r_ref = {ref['value_m'] * 1e3:.3f} "
-                  f"+- {ref['uncertainty_m'] * 1e3:.3f} mm ({ref['source']}).", "",
-                  markdown_table(["variant", "wall", "np", "steps", "fluid-steps/s/core", "loop time (s)",
-                                  "spread radius (mm)", "error", "status"], rows), ""]
+        rows = [
+            [
+                a["style"],
+                a["wall"],
+                a["np"],
+                a["steps"],
+                _fmt_rate(a["fluid_steps_per_s_per_core"]),
+                a["loop_time_s"],
+                _mm(a["spread_radius_m"]),
+                None if a.get("error") is None else f"{100 * a['error']:.2f}%",
+                a["status"],
+            ]
+            for a in acc["entries"]
+        ]
+        lines += [
+            f"## Error and cost: case 1 to {acc['time_s'] * 1e3:g} ms",
+            "",
+            f"Each code runs paper case 1 (2D, {acc['spacing_m'] * 1e6:g} um, its dt) to "
+            f"{acc['time_s'] * 1e3:g} ms once, on the best wall it has (the plugin: the workflow's no-slip "
+            "wall; the stock styles: free slip; RHEO: its reconstructed no-slip solid particles). Error = "
+            f"|r - r_ref| / r_ref against the converged spread radius r_ref = {ref['value_m'] * 1e3:.3f} "
+            f"+- {ref['uncertainty_m'] * 1e3:.3f} mm ({ref['source']}).",
+            "",
+            markdown_table(
+                [
+                    "variant",
+                    "wall",
+                    "np",
+                    "steps",
+                    "fluid-steps/s/core",
+                    "loop time (s)",
+                    "spread radius (mm)",
+                    "error",
+                    "status",
+                ],
+                rows,
+            ),
+            "",
+        ]
     lines += [
-        "## Plugin against its peers (fluid-steps/s/core ratio; memory: peak RSS ratio)", "",
-        markdown_table(["scene", "plugin", "peer", "np", "speedup", "memory ratio"], cmp_rows), "",
-        "## LAMMPS timer breakdown (median repetition, % of the loop time)", "",
-        markdown_table(["scene", "variant", "np"] + [f"{sec} %" for sec in TIMER_SECTIONS]
-                       + ["Pair avg (s)", "neighbour list builds", "CPU use %"], timer_rows), "",
+        "## Plugin against its peers (fluid-steps/s/core ratio; memory: peak RSS ratio)",
+        "",
+        markdown_table(["scene", "plugin", "peer", "np", "speedup", "memory ratio"], cmp_rows),
+        "",
+        "## LAMMPS timer breakdown (median repetition, % of the loop time)",
+        "",
+        markdown_table(
+            ["scene", "variant", "np"]
+            + [f"{sec} %" for sec in TIMER_SECTIONS]
+            + ["Pair avg (s)", "neighbour list builds", "CPU use %"],
+            timer_rows,
+        ),
+        "",
         "Peak RSS: ru_maxrss of the LAMMPS binary (the largest rank) per repetition, the maximum over the "
         "repetitions; it includes the code and shared libraries (liblammps, MPI), which is most of it. "
         "Spread radius: the largest connected piece of droplet particles in the final state, its particles' "
-        "largest distance from the impact axis (as metrics.json's).", "",
+        "largest distance from the impact axis (as metrics.json's).",
+        "",
         *_data_share_note(entries),
         f"Machine: {m['nproc']} cores, {m['cpu_model']}; {bench['lammps_version']}.",
     ]
-    failed = [e for e in entries + ((s3 or {}).get("entries") or []) + ((acc or {}).get("entries") or [])
-              if e["status"] != "ok"]
+    failed = [
+        e
+        for e in entries + ((s3 or {}).get("entries") or []) + ((acc or {}).get("entries") or [])
+        if e["status"] != "ok"
+    ]
     if failed:
         lines += ["", "## Failed runs", ""]
         lines += [f"- {e['style']} (np {e['np']}): {e['status']}: {e['diagnosis']}" for e in failed]
@@ -587,6 +770,7 @@ def write_report(path: Path, bench: dict) -> None:
 
 
 # ---------------------------------------------------------------------------------------------
+
 
 def _positive_int(text: str) -> int:
     if not text.isdigit() or int(text) < 1:
@@ -608,8 +792,17 @@ def rheo_available() -> bool:
 class Job:
     """One variant at one np: its prepared folders (one per repetition) and what it runs."""
 
-    def __init__(self, variant: str, scene: str, case_file: str, case: dict, derived: dict, np_: int, steps: int,
-                 rheo_: bool = False):
+    def __init__(
+        self,
+        variant: str,
+        scene: str,
+        case_file: str,
+        case: dict,
+        derived: dict,
+        np_: int,
+        steps: int,
+        rheo_: bool = False,
+    ):
         self.variant, self.scene, self.case_file, self.case, self.derived = variant, scene, case_file, case, derived
         self.np, self.steps, self.rheo = np_, steps, rheo_
         self.folders: list[Path] = []
@@ -622,8 +815,17 @@ class Job:
             d = root / self.variant / f"np{self.np}" / f"rep{k}"
             d.mkdir(parents=True)
             res = runner.prepare(self.case, self.case_file, d, plugin_library(self.case))
-            rr = rheo.write_rheo_run(d, res, self.steps, self.derived["dt_s"],
-                                     {"kernel_support_m": 2.0 * self.derived["smoothing_length_m"]}) if self.rheo else None
+            rr = (
+                rheo.write_rheo_run(
+                    d,
+                    res,
+                    self.steps,
+                    self.derived["dt_s"],
+                    {"kernel_support_m": 2.0 * self.derived["smoothing_length_m"]},
+                )
+                if self.rheo
+                else None
+            )
             self.fluid = rr["fluid_atoms"] if rr else res["scene"]["droplet_particles"]
             self.folders.append(d)
             self.rheo_runs.append(rr)
@@ -635,41 +837,90 @@ class Job:
         rep.update(rep=k + 1, run_dir=str(self.folders[k].relative_to(out)))
         self.reps.append(rep)
         speed = rep.get("fluid_steps_per_s_per_core")
-        print(f"rep {k + 1} {self.scene.split()[0]:6s} {self.variant:20s} np {self.np}: "
-              + (f"{speed:.4g} fluid-steps/s/core, loop {rep['loop_time_s']:.3g} s, peak RSS "
-                 f"{rep['peak_rss_mb']:.1f} MB" if speed else f"{rep['status']} ({rep['diagnosis']})"), flush=True)
+        print(
+            f"rep {k + 1} {self.scene.split()[0]:6s} {self.variant:20s} np {self.np}: "
+            + (
+                f"{speed:.4g} fluid-steps/s/core, loop {rep['loop_time_s']:.3g} s, peak RSS {rep['peak_rss_mb']:.1f} MB"
+                if speed
+                else f"{rep['status']} ({rep['diagnosis']})"
+            ),
+            flush=True,
+        )
 
     def summary(self) -> dict:
-        return summarize(self.variant, self.case, self.derived, self.scene, self.fluid, self.np, self.steps,
-                         self.reps, len(self.folders), self.rheo_runs[0] if self.rheo else None)
+        return summarize(
+            self.variant,
+            self.case,
+            self.derived,
+            self.scene,
+            self.fluid,
+            self.np,
+            self.steps,
+            self.reps,
+            len(self.folders),
+            self.rheo_runs[0] if self.rheo else None,
+        )
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--np", type=_positive_int, nargs="+", default=[1],
-                    help="MPI rank counts of the 2D scene, e.g. --np 1 2 (default: 1)")
+    ap.add_argument(
+        "--np",
+        type=_positive_int,
+        nargs="+",
+        default=[1],
+        help="MPI rank counts of the 2D scene, e.g. --np 1 2 (default: 1)",
+    )
     ap.add_argument("--reps", type=_positive_int, default=3, help="repetitions per variant (default: 3)")
-    ap.add_argument("--steps", type=_positive_int, default=DEFAULT_STEPS,
-                    help=f"steps per run (default: {DEFAULT_STEPS})")
+    ap.add_argument(
+        "--steps", type=_positive_int, default=DEFAULT_STEPS, help=f"steps per run (default: {DEFAULT_STEPS})"
+    )
     ap.add_argument("--runs-dir", default="runs")
-    ap.add_argument("--set", dest="overrides", action="append", default=[], metavar="FIELD=VALUE",
-                    help="override a case field for every variant of the 2D scene (repeatable)")
+    ap.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="FIELD=VALUE",
+        help="override a case field for every variant of the 2D scene (repeatable)",
+    )
     ap.add_argument("--case", default=str(shipped_case("case1")))
-    ap.add_argument("--steps-3d", type=int, default=STEPS_3D,
-                    help=f"steps of the 3D case 5 scene (default: {STEPS_3D}; 0: skip it)")
-    ap.add_argument("--set-3d", dest="overrides_3d", action="append", default=[], metavar="FIELD=VALUE",
-                    help="override a case field of the 3D scene (repeatable)")
-    ap.add_argument("--accuracy-ms", type=float, default=ACCURACY_T_S * 1e3,
-                    help=f"physical time of the error-and-cost runs of case 1 (default {ACCURACY_T_S * 1e3:g}, "
-                         "the converged reference's; 0: skip them)")
+    ap.add_argument(
+        "--steps-3d", type=int, default=STEPS_3D, help=f"steps of the 3D case 5 scene (default: {STEPS_3D}; 0: skip it)"
+    )
+    ap.add_argument(
+        "--set-3d",
+        dest="overrides_3d",
+        action="append",
+        default=[],
+        metavar="FIELD=VALUE",
+        help="override a case field of the 3D scene (repeatable)",
+    )
+    ap.add_argument(
+        "--accuracy-ms",
+        type=float,
+        default=ACCURACY_T_S * 1e3,
+        help=f"physical time of the error-and-cost runs of case 1 (default {ACCURACY_T_S * 1e3:g}, "
+        "the converged reference's; 0: skip them)",
+    )
     ap.add_argument("--no-rheo", action="store_true", help="leave LAMMPS RHEO out")
-    ap.add_argument("--reps-rheo-3d", type=_positive_int, default=REPS_RHEO_3D,
-                    help=f"repetitions of RHEO on the 3D scene (default {REPS_RHEO_3D}: minutes each)")
+    ap.add_argument(
+        "--reps-rheo-3d",
+        type=_positive_int,
+        default=REPS_RHEO_3D,
+        help=f"repetitions of RHEO on the 3D scene (default {REPS_RHEO_3D}: minutes each)",
+    )
     args = ap.parse_args(argv)
     has_rheo = rheo_available() and not args.no_rheo
-    rheo_note = None if has_rheo else (
-        "LAMMPS RHEO: left out by --no-rheo." if args.no_rheo else
-        "LAMMPS RHEO: this LAMMPS has no RHEO package (`lmp -h` lists none), so RHEO has no row.")
+    rheo_note = (
+        None
+        if has_rheo
+        else (
+            "LAMMPS RHEO: left out by --no-rheo."
+            if args.no_rheo
+            else "LAMMPS RHEO: this LAMMPS has no RHEO package (`lmp -h` lists none), so RHEO has no row."
+        )
+    )
     try:
         dt = shared_dt(args.case, args.overrides)
         cases = {v: load_variant(args.case, v, args.overrides, dt, args.steps) for v in VARIANTS}
@@ -686,13 +937,18 @@ def main(argv: list[str] | None = None) -> int:
     out = study_dir(Path(args.runs_dir), "bench")
     load_start = os.getloadavg()
     if load_start[0] > LOAD_WARN * (os.cpu_count() or 1):
-        print(f"bench: warning: load average {load_start[0]:.2f} on {os.cpu_count()} cores; "
-              "other jobs will slow the runs (the report says so)", file=sys.stderr)
+        print(
+            f"bench: warning: load average {load_start[0]:.2f} on {os.cpu_count()} cores; "
+            "other jobs will slow the runs (the report says so)",
+            file=sys.stderr,
+        )
     scene = Path(args.case).stem + (f" ({', '.join(args.overrides)})" if args.overrides else "")
     jobs2d = [Job(v, scene, args.case, *cases[v], n, args.steps) for n in dict.fromkeys(args.np) for v in VARIANTS]
     if has_rheo:
-        jobs2d += [Job(RHEO_VARIANT, scene, args.case, *cases[DT_FROM], n, args.steps, rheo_=True)
-                   for n in dict.fromkeys(args.np)]
+        jobs2d += [
+            Job(RHEO_VARIANT, scene, args.case, *cases[DT_FROM], n, args.steps, rheo_=True)
+            for n in dict.fromkeys(args.np)
+        ]
     jobs3d = []
     if case3d:
         scene3 = f"{SCENE_3D.stem} (3D)"
@@ -721,8 +977,11 @@ def main(argv: list[str] | None = None) -> int:
 
     accuracy = None
     if acc_cases:
-        acc_jobs = [Job(v, "case1", args.case, c, d, 1, d["steps"], rheo_=(v == RHEO_VARIANT))
-                    for v, (c, d) in acc_cases.items() if v != RHEO_VARIANT or has_rheo]
+        acc_jobs = [
+            Job(v, "case1", args.case, c, d, 1, d["steps"], rheo_=(v == RHEO_VARIANT))
+            for v, (c, d) in acc_cases.items()
+            if v != RHEO_VARIANT or has_rheo
+        ]
         for j in acc_jobs:
             j.prepare(out / "accuracy", 1)
             j.run(0, out)
@@ -733,32 +992,47 @@ def main(argv: list[str] | None = None) -> int:
             r = e["spread_radius_m"] if e["status"] == "ok" else None
             e["error"] = abs(r - ref["value_m"]) / ref["value_m"] if r is not None else None
             acc_entries.append(e)
-        accuracy = {"time_s": args.accuracy_ms * 1e-3, "spacing_m": acc_cases[DT_FROM][0]["resolution"]["spacing_m"],
-                    "reference": ref, "entries": acc_entries,
-                    "reference_applies": abs(args.accuracy_ms * 1e-3 - ref["time_s"]) < 1e-12 and not args.overrides}
+        accuracy = {
+            "time_s": args.accuracy_ms * 1e-3,
+            "spacing_m": acc_cases[DT_FROM][0]["resolution"]["spacing_m"],
+            "reference": ref,
+            "entries": acc_entries,
+            "reference_applies": abs(args.accuracy_ms * 1e-3 - ref["time_s"]) < 1e-12 and not args.overrides,
+        }
         if not accuracy["reference_applies"]:
             for e in acc_entries:
                 e["error"] = None
 
-    first_log = next((d / rundir.FILES["log"] for j in jobs2d for d in j.folders
-                      if (d / rundir.FILES["log"]).exists()), None)
+    first_log = next(
+        (d / rundir.FILES["log"] for j in jobs2d for d in j.folders if (d / rundir.FILES["log"]).exists()), None
+    )
     case0, d0 = cases[DT_FROM]
     bench = {
         "created": datetime.now().isoformat(timespec="seconds"),
         "scene": scene,
         "headline": "fluid_steps_per_s_per_core: droplet (fluid) particles x steps / loop time / np",
-        "settings": {"case_file": args.case, "overrides": args.overrides, "common_overrides": COMMON,
-                     "variants": {**VARIANTS, **({RHEO_VARIANT: "LAMMPS RHEO deck (sphsplat.studies.rheo)"}
-                                                if has_rheo else {})},
-                     "np": args.np, "reps": args.reps, "steps": args.steps,
-                     "dt_s": dt, "dt_binding": d0["dt_binding"], "dt_from": DT_FROM,
-                     "spacing_m": case0["resolution"]["spacing_m"],
-                     "smoothing_length_over_spacing": case0["resolution"]["smoothing_length_over_spacing"],
-                     "kernel_support_over_h": case0["sph"]["kernel_support_over_h"],
-                     "throughput": "fluid particles x steps / loop time / np (headline); atom-steps: all atoms",
-                     "peak_rss": "ru_maxrss (RUSAGE_CHILDREN) of a wrapper process per repetition that runs "
-                                 "mpirun with the LAMMPS binary; the largest rank, max over repetitions",
-                     "memory_goal_ratio": MEMORY_GOAL_RATIO},
+        "settings": {
+            "case_file": args.case,
+            "overrides": args.overrides,
+            "common_overrides": COMMON,
+            "variants": {
+                **VARIANTS,
+                **({RHEO_VARIANT: "LAMMPS RHEO deck (sphsplat.studies.rheo)"} if has_rheo else {}),
+            },
+            "np": args.np,
+            "reps": args.reps,
+            "steps": args.steps,
+            "dt_s": dt,
+            "dt_binding": d0["dt_binding"],
+            "dt_from": DT_FROM,
+            "spacing_m": case0["resolution"]["spacing_m"],
+            "smoothing_length_over_spacing": case0["resolution"]["smoothing_length_over_spacing"],
+            "kernel_support_over_h": case0["sph"]["kernel_support_over_h"],
+            "throughput": "fluid particles x steps / loop time / np (headline); atom-steps: all atoms",
+            "peak_rss": "ru_maxrss (RUSAGE_CHILDREN) of a wrapper process per repetition that runs "
+            "mpirun with the LAMMPS binary; the largest rank, max over repetitions",
+            "memory_goal_ratio": MEMORY_GOAL_RATIO,
+        },
         "rheo_available": has_rheo,
         "rheo_note": rheo_note,
         "machine": machine_info(),
@@ -767,12 +1041,19 @@ def main(argv: list[str] | None = None) -> int:
         "load_average_end": list(os.getloadavg()),
         "particles_sha256": shas.pop(),
         "entries": entries,
-        "scene_3d": ({"case_file": str(SCENE_3D), "steps": args.steps_3d, "dt_s": case3d[1]["dt_s"],
-                      "np": list(NP_3D), "entries": entries3d,
-                      "parallel_efficiency": parallel_efficiency(noslip),
-                      "parallel_efficiency_definition": "fluid-steps/s/core at np N over that at np 1 "
-                                                        "(wcsph-cubic-noslip)"}
-                     if case3d else None),
+        "scene_3d": (
+            {
+                "case_file": str(SCENE_3D),
+                "steps": args.steps_3d,
+                "dt_s": case3d[1]["dt_s"],
+                "np": list(NP_3D),
+                "entries": entries3d,
+                "parallel_efficiency": parallel_efficiency(noslip),
+                "parallel_efficiency_definition": "fluid-steps/s/core at np N over that at np 1 (wcsph-cubic-noslip)",
+            }
+            if case3d
+            else None
+        ),
         "accuracy": accuracy,
     }
     bench["under_load"] = under_load(bench)
@@ -780,26 +1061,34 @@ def main(argv: list[str] | None = None) -> int:
     write_report(out / "report.md", bench)
     for e in entries + entries3d:
         if e["sph_style"] == "wcsph" and e.get("speedup_vs_stock") is not None:
-            print(f"{e['scene'].split()[0]} {e['style']} np {e['np']}: fluid-steps/s/core "
-                  f"{_fmt_rate(e['fluid_steps_per_s_per_core'])}; speedup vs stock {e['speedup_vs_stock']}, "
-                  f"vs RHEO {e['speedup_vs_rheo']}, memory ratio {e['memory_ratio_vs_stock']}")
+            print(
+                f"{e['scene'].split()[0]} {e['style']} np {e['np']}: fluid-steps/s/core "
+                f"{_fmt_rate(e['fluid_steps_per_s_per_core'])}; speedup vs stock {e['speedup_vs_stock']}, "
+                f"vs RHEO {e['speedup_vs_rheo']}, memory ratio {e['memory_ratio_vs_stock']}"
+            )
     if rheo_note:
         print(rheo_note)
     if accuracy:
         for e in accuracy["entries"]:
-            print(f"case1 to {accuracy['time_s'] * 1e3:g} ms {e['style']}: r = {_mm(e['spread_radius_m'])} mm, "
-                  f"error {e['error']}, {e['status']}")
+            print(
+                f"case1 to {accuracy['time_s'] * 1e3:g} ms {e['style']}: r = {_mm(e['spread_radius_m'])} mm, "
+                f"error {e['error']}, {e['status']}"
+            )
     if case3d:
         print(f"case5-3d parallel efficiency: {bench['scene_3d']['parallel_efficiency']}")
     if bench["under_load"]:
-        print(f"bench: run under load (load average {load_start[0]:.2f} at the start, "
-              f"{bench['load_average_end'][0]:.2f} at the end, {os.cpu_count()} cores)")
+        print(
+            f"bench: run under load (load average {load_start[0]:.2f} at the start, "
+            f"{bench['load_average_end'][0]:.2f} at the end, {os.cpu_count()} cores)"
+        )
     print(f"bench folder: {out}")
     # a peer that cannot run a scene is a result (its row says why); the bench fails if the plugin does
     failed = [e for e in entries + entries3d + ((accuracy or {}).get("entries") or []) if e["status"] != "ok"]
     for e in failed:
-        print(f"bench: {e['scene'].split()[0]} {e['style']} np {e['np']}: {e['status']} ({e['diagnosis']})",
-              file=sys.stderr)
+        print(
+            f"bench: {e['scene'].split()[0]} {e['style']} np {e['np']}: {e['status']} ({e['diagnosis']})",
+            file=sys.stderr,
+        )
     return EXIT_RUN if any(e["sph_style"] == "wcsph" for e in failed) else 0
 
 

@@ -43,6 +43,7 @@ def markdown_table(header: list[str], rows: list[list]) -> str:
         if isinstance(v, float):
             return f"{v:.3g}"
         return str(v)
+
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     lines += ["| " + " | ".join(fmt(v) for v in r) + " |" for r in rows]
     return "\n".join(lines)

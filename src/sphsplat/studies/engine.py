@@ -71,8 +71,9 @@ def _require():
     try:
         import distributed  # noqa: F401
     except ImportError as exc:
-        raise SystemExit("the studies run on Dask distributed: install sphsplat's cluster extra "
-                         "(pip install -e '.[cluster]')") from exc
+        raise SystemExit(
+            "the studies run on Dask distributed: install sphsplat's cluster extra (pip install -e '.[cluster]')"
+        ) from exc
 
 
 @contextmanager
@@ -93,8 +94,9 @@ def engine(cfg: EngineConfig) -> Iterator[Any]:
         cluster = SLURMCluster(**slurm_options(cfg))
         cluster.scale(jobs=cfg.workers or 1)
     elif cfg.kind == "local":
-        cluster = LocalCluster(n_workers=cfg.local_workers(), threads_per_worker=1, processes=True,
-                               dashboard_address=None)
+        cluster = LocalCluster(
+            n_workers=cfg.local_workers(), threads_per_worker=1, processes=True, dashboard_address=None
+        )
     else:
         raise ValueError(f"engine kind {cfg.kind!r}: expected local, slurm or address")
     try:
@@ -128,8 +130,9 @@ def _save(done: Path, key: str, row: dict) -> None:
     os.replace(tmp, p)
 
 
-def run_tasks(client, tasks: list[Task], done: Path,
-              resources: dict | None = None) -> Iterator[tuple[Task, dict, bool]]:
+def run_tasks(
+    client, tasks: list[Task], done: Path, resources: dict | None = None
+) -> Iterator[tuple[Task, dict, bool]]:
     """Yield (task, row, ran) for every task: first the ones whose row is saved (ran False), then
     the others as the engine finishes them (ran True), each saved before it is yielded."""
     from distributed import as_completed
@@ -142,8 +145,11 @@ def run_tasks(client, tasks: list[Task], done: Path,
     for t in tasks:
         if t.key in have:
             yield t, have[t.key], False
-    todo = {client.submit(t.fn, *t.args, key=f"sphsplat-{t.key}", pure=False, resources=resources): t
-            for t in tasks if t.key not in have}
+    todo = {
+        client.submit(t.fn, *t.args, key=f"sphsplat-{t.key}", pure=False, resources=resources): t
+        for t in tasks
+        if t.key not in have
+    }
     for fut in as_completed(list(todo)):
         t = todo[fut]
         row = fut.result()

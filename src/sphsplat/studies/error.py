@@ -63,9 +63,27 @@ from .common import markdown_table, study_dir, write_json
 from .engine import EngineConfig, Task, engine, run_tasks
 
 STUDY = "study-error"
-CSV_COLUMNS = ["problem", "setting", "spacing_um", "particles", "steps", "dt_s", "np", "wall_time_s", "error",
-               "quantity", "value", "reference", "resolution", "dt_factor", "cpu_time_s", "cpu_share", "load_1min",
-               "status", "run_dir"]
+CSV_COLUMNS = [
+    "problem",
+    "setting",
+    "spacing_um",
+    "particles",
+    "steps",
+    "dt_s",
+    "np",
+    "wall_time_s",
+    "error",
+    "quantity",
+    "value",
+    "reference",
+    "resolution",
+    "dt_factor",
+    "cpu_time_s",
+    "cpu_share",
+    "load_1min",
+    "status",
+    "run_dir",
+]
 THRESHOLDS = (0.05, 0.01)
 #: cpu_share = CPU time / (ranks x wall time): about 1 for a run that had its cores to itself (MPI ranks
 #: keep their core busy); below this, another job shared the cores and --retime runs it again
@@ -89,16 +107,16 @@ PLUGIN = [s for s in SETTINGS if s.startswith("plugin")]
 #: why the stock styles cannot run a problem
 STOCK_CANNOT = {
     "poiseuille": "needs no-slip plates: sph/taitwater/morris has no viscous boundary particles "
-                  "(sph/wcsph keyword boundary, the extrapolated wall velocity)",
+    "(sph/wcsph keyword boundary, the extrapolated wall velocity)",
     "stefan_St0.5": "needs heat conduction with latent heat and the enthalpy capture: the stock styles "
-                    "carry no enthalpy model (fix sph/capture and the conduction of sph/wcsph are the plugin's)",
+    "carry no enthalpy model (fix sph/capture and the conduction of sph/wcsph are the plugin's)",
     "case1_r4ms": "case 1 has a no-slip substrate (config refuses wall.slip: no-slip with sph.style: stock); "
-                  "on the only wall the stock styles have, free slip, the splat is a different problem "
-                  "(6.85 mm at 30 ms, docs/validation.md), and the stock style goes unstable on this scene after "
-                  "about 3,900 steps (docs/performance.md, bench)",
+    "on the only wall the stock styles have, free slip, the splat is a different problem "
+    "(6.85 mm at 30 ms, docs/validation.md), and the stock style goes unstable on this scene after "
+    "about 3,900 steps (docs/performance.md, bench)",
     "case1_r30ms": "as case1_r4ms",
     "case3_small_cold": "solidification needs the plugin (fix sph/capture, frozen boundary particles) and a "
-                        "no-slip wall; config refuses a thermal section with sph.style: stock",
+    "no-slip wall; config refuses a thermal section with sph.style: stock",
 }
 
 
@@ -150,26 +168,41 @@ def _levels(settings, levels):
 
 EXACT = [
     ExactProblem(
-        "poiseuille", "poiseuille", _poiseuille,
+        "poiseuille",
+        "poiseuille",
+        _poiseuille,
         "centre-line speed: worst relative error at t = 0.0225, 0.045, 0.1125, 0.225 s and steady state",
-        "particles across the channel", _levels(PLUGIN, (10, 20, 40, 80)),
+        "particles across the channel",
+        _levels(PLUGIN, (10, 20, 40, 80)),
         _levels(["plugin-cubic/dt1", "plugin-lucy/dt1"], (10, 20, 40)),
         "Poiseuille start-up between no-slip plates (Morris et al. 1997), series solution; "
-        "dt limit: viscous, 0.125 h^2/nu"),
+        "dt limit: viscous, 0.125 h^2/nu",
+    ),
     ExactProblem(
-        "elliptical_drop", "elliptical_drop", _ellipse,
+        "elliptical_drop",
+        "elliptical_drop",
+        _ellipse,
         "semi-major axis at 7.6 ms: relative error against the ODE",
-        "particles per radius", _levels(PLUGIN + ["stock/dt1", "stock/dt0.5"], (5, 10, 20, 40)),
+        "particles per radius",
+        _levels(PLUGIN + ["stock/dt1", "stock/dt0.5"], (5, 10, 20, 40)),
         {"plugin-cubic/dt1": (5, 10, 20), "stock/dt0.5": (5, 10, 20)},
-        "inviscid elliptical drop (Monaghan 1994), c = 1400 m/s; dt limit: acoustic, 0.25 h/(c + V)"),
+        "inviscid elliptical drop (Monaghan 1994), c = 1400 m/s; dt limit: acoustic, 0.25 h/(c + V)",
+    ),
     ExactProblem(
-        "stefan_St0.5", "stefan_St0.5", _stefan,
+        "stefan_St0.5",
+        "stefan_St0.5",
+        _stefan,
         "solid depth: worst relative error against the Neumann solution over the last 3/4 of the run",
         "particles over the final solid depth",
-        {"plugin-cubic/dt1": (12, 25, 50, 100), "plugin-lucy/dt1": (12, 25, 50, 100),
-         "plugin-cubic/dt0.5": (6, 12, 25, 50), "plugin-lucy/dt0.5": (6, 12, 25, 50)},
+        {
+            "plugin-cubic/dt1": (12, 25, 50, 100),
+            "plugin-lucy/dt1": (12, 25, 50, 100),
+            "plugin-cubic/dt0.5": (6, 12, 25, 50),
+            "plugin-lucy/dt0.5": (6, 12, 25, 50),
+        },
         {"plugin-cubic/dt1": (6, 12, 25)},
-        "one-phase Stefan problem (Neumann), enthalpy capture, St = 0.5; dt limit: conduction, 0.1 h^2/alpha"),
+        "one-phase Stefan problem (Neumann), enthalpy capture, St = 0.5; dt limit: conduction, 0.1 h^2/alpha",
+    ),
 ]
 
 #: case 1's spread radius compared across settings is taken at this time (s): a 12.5 um run to 4 ms
@@ -182,35 +215,52 @@ CASE3_VARIANT = ["droplet.radius_m=5.0e-4", "thermal.T_substrate_K=293.0"]
 
 PAPER = [
     PaperProblem(
-        "case1_r4ms", "case1.yaml",
+        "case1_r4ms",
+        "case1.yaml",
         [f"time.end_s={CASE1_T_S!r}", "time.output_every_s=5.0e-4"],
-        f"spread_radius_{CASE1_T_S * 1e3:g}ms_mm", "mm",
+        f"spread_radius_{CASE1_T_S * 1e3:g}ms_mm",
+        "mm",
         _levels(["plugin-cubic/dt1", "plugin-lucy/dt1", "plugin-cubic/dt0.5"], (100.0, 50.0, 25.0, 12.5)),
         _levels(["plugin-cubic/dt1"], (200.0, 100.0, 50.0)),
         f"paper case 1 (2D, oxide, smooth no-slip substrate, R = 1 mm, Re = 10, Fr = 0.2 with L = R): "
         f"spread radius of the splat (largest connected piece, particle centres) at {CASE1_T_S * 1e3:g} ms, "
         "linearly interpolated between the dumped frames either side (every 0.5 ms)",
-        None, "the paper gives r at 30 ms only (2.91 mm); this is the spreading at 4 ms",
-        measure="spread", at_s=CASE1_T_S),
+        None,
+        "the paper gives r at 30 ms only (2.91 mm); this is the spreading at 4 ms",
+        measure="spread",
+        at_s=CASE1_T_S,
+    ),
     PaperProblem(
-        "case1_r30ms", "case1.yaml", ["time.end_s=0.030", "time.output_every_s=1.0e-3"],
-        "spread_radius_30ms_mm", "mm",
-        _levels(["plugin-cubic/dt1"], (200.0, 100.0, 50.0, 25.0, 12.5)), {},
+        "case1_r30ms",
+        "case1.yaml",
+        ["time.end_s=0.030", "time.output_every_s=1.0e-3"],
+        "spread_radius_30ms_mm",
+        "mm",
+        _levels(["plugin-cubic/dt1"], (200.0, 100.0, 50.0, 25.0, 12.5)),
+        {},
         "paper case 1 as above, spread radius at 30 ms (the paper's quantity), with the default setting only "
         "(the 12.5 um run takes about 16 minutes on 2 idle cores)",
-        2.91, "paper Fig. 3: 2.91 mm", measure="spread", at_s=0.030),
+        2.91,
+        "paper Fig. 3: 2.91 mm",
+        measure="spread",
+        at_s=0.030,
+    ),
     PaperProblem(
-        "case3_small_cold", "case3.yaml",
+        "case3_small_cold",
+        "case3.yaml",
         CASE3_VARIANT + ["time.end_s=0.030", "time.output_every_s=5.0e-4"],
-        "solidification_time_ms", "ms",
+        "solidification_time_ms",
+        "ms",
         _levels(PLUGIN, (100.0, 50.0, 25.0, 12.5)),
         _levels(["plugin-cubic/dt1"], (100.0, 50.0)),
         "paper case 3 (2D tin, front capture eqs. 5-6, no-slip substrate) with R = 0.5 mm (R/dx = 5, 10, 20, 40) "
         "and the substrate at 293 K (Ja = 0.86, K = 3.1e-5 m^2/s); solidification time = the first thermo row "
         "(every <= 20 steps) with no liquid particle left",
-        110.0, "paper Fig. 6: 110 ms, for a 1 mm droplet and thermal numbers the paper does not give; "
-               "not the same quantity (case 3 as in inputs/ takes 198 ms at 100 um and 212 ms at 50 um, docs/validation.md)",
-        measure="solidification"),
+        110.0,
+        "paper Fig. 6: 110 ms, for a 1 mm droplet and thermal numbers the paper does not give; "
+        "not the same quantity (case 3 as in inputs/ takes 198 ms at 100 um and 212 ms at 50 um, docs/validation.md)",
+        measure="solidification",
+    ),
 ]
 PROBLEM_NAMES = [p.name for p in EXACT] + [p.name for p in PAPER]
 
@@ -218,6 +268,7 @@ PROBLEM_NAMES = [p.name for p in EXACT] + [p.name for p in PAPER]
 # ---------------------------------------------------------------------------------------------
 # running
 # ---------------------------------------------------------------------------------------------
+
 
 def _children_cpu() -> float:
     r = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -235,11 +286,24 @@ def run_exact(p: ExactProblem, setting: str, level, scratch: Path) -> dict:
     cpu = _children_cpu() - cpu0
     (r,) = [x for x in results if x.name == p.result_name]
     return {
-        "problem": p.name, "setting": setting, "spacing_um": r.spacing_m * 1e6, "particles": r.particles,
-        "steps": r.steps, "dt_s": r.dt_s, "np": 1, "wall_time_s": r.wall_time_s, "error": r.error,
-        "quantity": p.quantity, "value": None, "reference": "exact", "resolution": level, "dt_factor": f,
-        "cpu_time_s": cpu, "load_1min": os.getloadavg()[0],
-        "status": "ok" if r.error is not None else r.detail, "run_dir": str(scratch / p.name / _slug(setting)),
+        "problem": p.name,
+        "setting": setting,
+        "spacing_um": r.spacing_m * 1e6,
+        "particles": r.particles,
+        "steps": r.steps,
+        "dt_s": r.dt_s,
+        "np": 1,
+        "wall_time_s": r.wall_time_s,
+        "error": r.error,
+        "quantity": p.quantity,
+        "value": None,
+        "reference": "exact",
+        "resolution": level,
+        "dt_factor": f,
+        "cpu_time_s": cpu,
+        "load_1min": os.getloadavg()[0],
+        "status": "ok" if r.error is not None else r.detail,
+        "run_dir": str(scratch / p.name / _slug(setting)),
         "detail": r.detail,
     }
 
@@ -248,8 +312,11 @@ def paper_case(p: PaperProblem, setting: str, spacing_um: float, extra: list[str
     """The validated case of one run (with its time step set for the setting)."""
     style, kernel, f = SETTINGS[setting]
     case_file = str(shipped_case(p.case_file.removesuffix(".yaml")))
-    ov = p.overrides + (extra or []) + [f"resolution.spacing_m={spacing_um:g}e-6", f"sph.style={style}",
-                                        f"sph.kernel={kernel}"]
+    ov = (
+        p.overrides
+        + (extra or [])
+        + [f"resolution.spacing_m={spacing_um:g}e-6", f"sph.style={style}", f"sph.kernel={kernel}"]
+    )
     if f != 1.0:
         limit = physics.derive(config.load(case_file, ov))["dt_s"]
         ov.append(f"time.dt_s={f * limit:.16e}")
@@ -306,19 +373,33 @@ def run_paper(p: PaperProblem, setting: str, spacing_um: float, scratch: Path, n
         if th.n_rows:
             steps, particles = int(th.column("Step")[-1]), int(th.column("Atoms")[0])
     return {
-        "problem": p.name, "setting": setting, "spacing_um": spacing_um, "particles": particles, "steps": steps,
-        "dt_s": derived["dt_s"], "np": np_, "wall_time_s": info["wall_time_s"], "error": None,
-        "quantity": p.quantity, "value": value, "reference": None,
-        "resolution": case["droplet"]["radius_m"] / (spacing_um * 1e-6), "dt_factor": SETTINGS[setting][2],
-        "cpu_time_s": cpu, "load_1min": os.getloadavg()[0],
-        "status": info["status"] if value is not None or not ok else f"no value: {why}", "run_dir": str(run_dir),
-        "detail": why or info.get("diagnosis", ""), "dt_binding": derived["dt_binding"],
+        "problem": p.name,
+        "setting": setting,
+        "spacing_um": spacing_um,
+        "particles": particles,
+        "steps": steps,
+        "dt_s": derived["dt_s"],
+        "np": np_,
+        "wall_time_s": info["wall_time_s"],
+        "error": None,
+        "quantity": p.quantity,
+        "value": value,
+        "reference": None,
+        "resolution": case["droplet"]["radius_m"] / (spacing_um * 1e-6),
+        "dt_factor": SETTINGS[setting][2],
+        "cpu_time_s": cpu,
+        "load_1min": os.getloadavg()[0],
+        "status": info["status"] if value is not None or not ok else f"no value: {why}",
+        "run_dir": str(run_dir),
+        "detail": why or info.get("diagnosis", ""),
+        "dt_binding": derived["dt_binding"],
     }
 
 
 # ---------------------------------------------------------------------------------------------
 # analysis: observed orders, Richardson extrapolation, cheapest settings
 # ---------------------------------------------------------------------------------------------
+
 
 def ls_order(resolutions, errors) -> float | None:
     """Least-squares slope of log(error) against log(resolution) (positive: error falls)."""
@@ -344,10 +425,17 @@ def richardson(spacings, values) -> dict:
     J. Fluids Eng. 130, 078001: fixed-point iteration on p for any refinement ratios).
 
     ``spacings`` and ``values`` of one setting, any order; None values are skipped."""
-    pts = sorted(((h, v) for h, v in zip(spacings, values) if v is not None and math.isfinite(v)),
-                 key=lambda t: -t[0])
-    out = {"levels_um": [h for h, _ in pts], "values": [v for _, v in pts], "order": None, "order_coarse": None,
-           "extrapolated": None, "uncertainty": None, "method": None, "monotone": None}
+    pts = sorted(((h, v) for h, v in zip(spacings, values) if v is not None and math.isfinite(v)), key=lambda t: -t[0])
+    out = {
+        "levels_um": [h for h, _ in pts],
+        "values": [v for _, v in pts],
+        "order": None,
+        "order_coarse": None,
+        "extrapolated": None,
+        "uncertainty": None,
+        "method": None,
+        "monotone": None,
+    }
     if len(pts) < 3:
         out["method"] = f"only {len(pts)} level(s) with a value: no extrapolation"
         if pts:
@@ -364,7 +452,7 @@ def richardson(spacings, values) -> dict:
         sgn = 1.0 if ratio > 0 else -1.0
         p = abs(math.log(abs(ratio))) / math.log(r21)
         for _ in range(100):
-            q = math.log((r21 ** p - sgn) / (r32 ** p - sgn)) if (r21 ** p - sgn) / (r32 ** p - sgn) > 0 else 0.0
+            q = math.log((r21**p - sgn) / (r32**p - sgn)) if (r21**p - sgn) / (r32**p - sgn) > 0 else 0.0
             p_new = abs(math.log(abs(ratio)) + q) / math.log(r21)
             if abs(p_new - p) < 1e-12:
                 break
@@ -381,16 +469,25 @@ def richardson(spacings, values) -> dict:
     out.update(order=p if monotone else None, order_magnitude=p, monotone=monotone)
     if p is not None and monotone and P_RANGE[0] <= p <= P_RANGE[1]:
         r21 = h2 / h1
-        ext = f1 + (f1 - f2) / (r21 ** p - 1)
-        out.update(extrapolated=ext, uncertainty=GCI_SAFETY * abs(ext - f1),
-                   method=f"Richardson with the observed order; uncertainty = {GCI_SAFETY} |extrapolated - finest| (GCI)")
+        ext = f1 + (f1 - f2) / (r21**p - 1)
+        out.update(
+            extrapolated=ext,
+            uncertainty=GCI_SAFETY * abs(ext - f1),
+            method=f"Richardson with the observed order; uncertainty = {GCI_SAFETY} |extrapolated - finest| (GCI)",
+        )
     else:
-        why = ("the differences change sign (oscillating convergence)" if monotone is False
-               else f"observed order {p if p is None else round(p, 2)} outside {P_RANGE}")
+        why = (
+            "the differences change sign (oscillating convergence)"
+            if monotone is False
+            else f"observed order {p if p is None else round(p, 2)} outside {P_RANGE}"
+        )
         r21 = h2 / h1
-        out.update(extrapolated=f1, uncertainty=FS_UNRELIABLE * abs(f1 - f2) / (r21 ** P_FORMAL - 1),
-                   method=f"not extrapolated: {why}; reference = finest value, uncertainty = "
-                          f"{FS_UNRELIABLE:g} |finest - next| / (r^{P_FORMAL:g} - 1) (two-level GCI)")
+        out.update(
+            extrapolated=f1,
+            uncertainty=FS_UNRELIABLE * abs(f1 - f2) / (r21**P_FORMAL - 1),
+            method=f"not extrapolated: {why}; reference = finest value, uncertainty = "
+            f"{FS_UNRELIABLE:g} |finest - next| / (r^{P_FORMAL:g} - 1) (two-level GCI)",
+        )
     return out
 
 
@@ -400,16 +497,25 @@ def analyse(rows: list[dict]) -> dict:
     for p in EXACT:
         per = {}
         for s in SETTINGS:
-            rr = sorted((r for r in rows if r["problem"] == p.name and r["setting"] == s), key=lambda r: r["resolution"])
+            rr = sorted(
+                (r for r in rows if r["problem"] == p.name and r["setting"] == s), key=lambda r: r["resolution"]
+            )
             if not rr:
                 continue
             errs = [r["error"] for r in rr]
             ok = [(r["resolution"], r["error"]) for r in rr if r["error"] is not None]
-            last = (math.log(ok[-2][1] / ok[-1][1]) / math.log(ok[-1][0] / ok[-2][0])
-                    if len(ok) >= 2 and ok[-1][1] > 0 else None)
-            per[s] = {"levels": [r["resolution"] for r in rr], "errors": errs,
-                      "order_ls": ls_order([r["resolution"] for r in rr], errs), "order_finest_pair": last,
-                      "decreasing": all(b < a for (_, a), (_, b) in zip(ok, ok[1:])) if len(ok) >= 2 else None}
+            last = (
+                math.log(ok[-2][1] / ok[-1][1]) / math.log(ok[-1][0] / ok[-2][0])
+                if len(ok) >= 2 and ok[-1][1] > 0
+                else None
+            )
+            per[s] = {
+                "levels": [r["resolution"] for r in rr],
+                "errors": errs,
+                "order_ls": ls_order([r["resolution"] for r in rr], errs),
+                "order_finest_pair": last,
+                "decreasing": all(b < a for (_, a), (_, b) in zip(ok, ok[1:])) if len(ok) >= 2 else None,
+            }
         out["exact"][p.name] = per
     for p in PAPER:
         per = {}
@@ -421,39 +527,57 @@ def analyse(rows: list[dict]) -> dict:
         ref = per[ref_setting] if ref_setting else None
         refval = ref["extrapolated"] if ref else None
         extrapolated = bool(ref and ref["method"] and ref["method"].startswith("Richardson"))
-        finest = min((r["spacing_um"] for r in rows if r["problem"] == p.name and r["setting"] == ref_setting
-                      and r["value"] is not None), default=None)
+        finest = min(
+            (
+                r["spacing_um"]
+                for r in rows
+                if r["problem"] == p.name and r["setting"] == ref_setting and r["value"] is not None
+            ),
+            default=None,
+        )
         for r in rows:
             if r["problem"] == p.name:
                 r["reference"] = refval
-                r["error"] = (abs(r["value"] - refval) / abs(refval)
-                              if r["value"] is not None and refval else None)
+                r["error"] = abs(r["value"] - refval) / abs(refval) if r["value"] is not None and refval else None
                 # not extrapolated: the reference is this run's own value, its error 0 by definition
-                r["is_reference"] = (not extrapolated and r["setting"] == ref_setting and r["spacing_um"] == finest)
+                r["is_reference"] = not extrapolated and r["setting"] == ref_setting and r["spacing_um"] == finest
         others = [v["extrapolated"] for s, v in per.items() if v["extrapolated"] is not None]
         out["paper"][p.name] = {
-            "settings": per, "reference_setting": ref_setting, "reference": refval,
+            "settings": per,
+            "reference_setting": ref_setting,
+            "reference": refval,
             "reference_uncertainty": ref["uncertainty"] if ref else None,
             "spread_of_extrapolations": (max(others) - min(others)) if len(others) > 1 else None,
-            "paper_value": p.paper_value, "paper_note": p.paper_note, "unit": p.unit, "quantity": p.quantity,
+            "paper_value": p.paper_value,
+            "paper_note": p.paper_note,
+            "unit": p.unit,
+            "quantity": p.quantity,
         }
         for s, v in per.items():
-            rr = sorted((r for r in rows if r["problem"] == p.name and r["setting"] == s and r["error"] is not None),
-                        key=lambda r: -r["spacing_um"])
+            rr = sorted(
+                (r for r in rows if r["problem"] == p.name and r["setting"] == s and r["error"] is not None),
+                key=lambda r: -r["spacing_um"],
+            )
             v["errors"] = [r["error"] for r in rr]
     for name in PROBLEM_NAMES:
         urel = 0.0
         if name in out["paper"] and out["paper"][name]["reference"]:
             pp = out["paper"][name]
             urel = (pp["reference_uncertainty"] or 0.0) / abs(pp["reference"])
-        if name in out["paper"] and out["paper"][name]["reference"] and out["paper"][name]["reference_uncertainty"] is None:
+        if (
+            name in out["paper"]
+            and out["paper"][name]["reference"]
+            and out["paper"][name]["reference_uncertainty"] is None
+        ):
             urel = math.inf  # no uncertainty known (fewer than three levels)
         best = {}
         for thr in THRESHOLDS:
             hits = []
             for s in SETTINGS:
-                rr = sorted((r for r in rows if r["problem"] == name and r["setting"] == s and not r.get("is_reference")),
-                            key=lambda r: r["resolution"])
+                rr = sorted(
+                    (r for r in rows if r["problem"] == name and r["setting"] == s and not r.get("is_reference")),
+                    key=lambda r: r["resolution"],
+                )
                 # the coarsest level from which on every finer level of the setting is within the threshold
                 for k, r in enumerate(rr):
                     if all(x["error"] is not None and x["error"] <= thr for x in rr[k:]):
@@ -462,11 +586,17 @@ def analyse(rows: list[dict]) -> dict:
             if hits:
                 # a tie in wall time (within TIE of the least) goes to the smaller error
                 fastest = min(r["wall_time_s"] for r in hits)
-                r = min((r for r in hits if r["wall_time_s"] <= fastest * (1 + TIE[0]) + TIE[1]),
-                        key=lambda r: r["error"])
-                best[f"{thr:g}"] = {"setting": r["setting"], "spacing_um": r["spacing_um"],
-                                    "resolution": r["resolution"], "wall_time_s": r["wall_time_s"],
-                                    "error": r["error"], "sure": r["error"] + urel <= thr}
+                r = min(
+                    (r for r in hits if r["wall_time_s"] <= fastest * (1 + TIE[0]) + TIE[1]), key=lambda r: r["error"]
+                )
+                best[f"{thr:g}"] = {
+                    "setting": r["setting"],
+                    "spacing_um": r["spacing_um"],
+                    "resolution": r["resolution"],
+                    "wall_time_s": r["wall_time_s"],
+                    "error": r["error"],
+                    "sure": r["error"] + urel <= thr,
+                }
             else:
                 best[f"{thr:g}"] = None
         out["cheapest"][name] = best
@@ -476,6 +606,7 @@ def analyse(rows: list[dict]) -> dict:
 # ---------------------------------------------------------------------------------------------
 # output
 # ---------------------------------------------------------------------------------------------
+
 
 def cpu_share(r: dict) -> float | None:
     return (r["cpu_time_s"] / (r["np"] * r["wall_time_s"])) if r.get("cpu_time_s") and r["wall_time_s"] > 0 else None
@@ -487,8 +618,12 @@ def write_csv(rows: list[dict], path: Path) -> None:
         w.writeheader()
         for r in rows:
             r = {**r, "cpu_share": cpu_share(r)}
-            w.writerow({k: ("" if r.get(k) is None else (f"{r[k]:.6g}" if isinstance(r[k], float) else r[k]))
-                        for k in CSV_COLUMNS})
+            w.writerow(
+                {
+                    k: ("" if r.get(k) is None else (f"{r[k]:.6g}" if isinstance(r[k], float) else r[k]))
+                    for k in CSV_COLUMNS
+                }
+            )
 
 
 STYLE = {"plugin-cubic": ("tab:blue", "o"), "plugin-lucy": ("tab:orange", "s"), "stock": ("tab:green", "^")}
@@ -510,17 +645,33 @@ def plot(rows: list[dict], path: Path, uncertainty: dict[str, float] | None = No
         ax = fig.add_subplot(nrow, ncol, k + 1)
         paper = name in [p.name for p in PAPER]
         for s in SETTINGS:
-            pts = sorted((r["resolution"], r["wall_time_s"], r["error"], r["spacing_um"]) for r in rows
-                         if r["problem"] == name and r["setting"] == s and r["error"] is not None and r["error"] > 0)
+            pts = sorted(
+                (r["resolution"], r["wall_time_s"], r["error"], r["spacing_um"])
+                for r in rows
+                if r["problem"] == name and r["setting"] == s and r["error"] is not None and r["error"] > 0
+            )
             if not pts:
                 continue
             colour, marker = STYLE[s.split("/")[0]]
-            ax.loglog([p[1] for p in pts], [p[2] for p in pts], marker=marker, color=colour,
-                      ls="-" if s.endswith("dt1") else "--", mfc=colour if s.endswith("dt1") else "white", label=s)
+            ax.loglog(
+                [p[1] for p in pts],
+                [p[2] for p in pts],
+                marker=marker,
+                color=colour,
+                ls="-" if s.endswith("dt1") else "--",
+                mfc=colour if s.endswith("dt1") else "white",
+                label=s,
+            )
             if s == REFERENCE_SETTING:  # label the default setting's points with their resolution
                 for res_, wall, err, dx in pts:
-                    ax.annotate(f"{dx:g} um" if paper else f"{res_:g}", (wall, err), fontsize=6,
-                                xytext=(3, 3), textcoords="offset points", color=colour)
+                    ax.annotate(
+                        f"{dx:g} um" if paper else f"{res_:g}",
+                        (wall, err),
+                        fontsize=6,
+                        xytext=(3, 3),
+                        textcoords="offset points",
+                        color=colour,
+                    )
         lo, hi = ax.get_ylim() if ax.lines else (1e-3, 0.1)
         lo, hi = min(lo, 0.5 * min(THRESHOLDS)), max(hi, 1.5 * max(THRESHOLDS))
         if paper and uncertainty and uncertainty.get(name):
@@ -554,58 +705,97 @@ def report(rows: list[dict], res: dict, args, total_s: float, out: Path, retimed
     loads = [r["load_1min"] for r in rows] or [0.0]
     retimed = [r for r in rows if r.get("first_timing")]
     shared = [r for r in rows if (cpu_share(r) or 1.0) < MIN_CPU_SHARE]
-    lines = ["# Error against run time", "",
-             f"`python -m sphsplat.studies.error{' --quick' if args.quick else ''} --np {args.np}`; "
-             f"total wall time {total_s / 60:.1f} min on {os.cpu_count()} cores "
-             f"(LAMMPS runs: {sum(r['wall_time_s'] for r in rows) / 60:.1f} min, the rest set-up and measuring). "
-             f"1-minute load average after the runs: {min(loads):.2f} to {max(loads):.2f}; a load above the "
-             "runs' own ranks means the machine was shared and the wall times are longer than on an idle one "
-             "(`cpu_time_s` in the CSV is each run's CPU time). "
-             f"`cpu_share` = CPU time / (ranks x wall time) is about 1 for a run that had its cores to itself "
-             f"(MPI ranks keep their core busy); {len(retimed)} run(s) with a share below {MIN_CPU_SHARE} (another "
-             "job on the cores) were run again with `--retime`"
-             + (f" ({retimed_s / 60:.1f} min; same values), and their wall times are the second run's: "
-                + ", ".join(f"{r['problem']} {r['setting']} {r['spacing_um']:.4g} um {r['first_timing']['wall_time_s']:.3g} "
-                            f"-> {r['wall_time_s']:.3g} s" for r in retimed) if retimed else "")
-             + f". Runs whose share is still below {MIN_CPU_SHARE}: "
-             + (", ".join(f"{r['problem']} {r['setting']} {r['spacing_um']:.4g} um ({cpu_share(r):.2f})" for r in shared)
-                or "none") + ".", "",
-             "Files: `error_vs_runtime.csv` (one row per run), `error_vs_runtime.json` (also the orders and "
-             "extrapolations), `error_vs_runtime.png`, and every run's folder under `runs/`.", "",
-             "## Problems, settings, levels", ""]
+    lines = [
+        "# Error against run time",
+        "",
+        f"`python -m sphsplat.studies.error{' --quick' if args.quick else ''} --np {args.np}`; "
+        f"total wall time {total_s / 60:.1f} min on {os.cpu_count()} cores "
+        f"(LAMMPS runs: {sum(r['wall_time_s'] for r in rows) / 60:.1f} min, the rest set-up and measuring). "
+        f"1-minute load average after the runs: {min(loads):.2f} to {max(loads):.2f}; a load above the "
+        "runs' own ranks means the machine was shared and the wall times are longer than on an idle one "
+        "(`cpu_time_s` in the CSV is each run's CPU time). "
+        f"`cpu_share` = CPU time / (ranks x wall time) is about 1 for a run that had its cores to itself "
+        f"(MPI ranks keep their core busy); {len(retimed)} run(s) with a share below {MIN_CPU_SHARE} (another "
+        "job on the cores) were run again with `--retime`"
+        + (
+            f" ({retimed_s / 60:.1f} min; same values), and their wall times are the second run's: "
+            + ", ".join(
+                f"{r['problem']} {r['setting']} {r['spacing_um']:.4g} um {r['first_timing']['wall_time_s']:.3g} "
+                f"-> {r['wall_time_s']:.3g} s"
+                for r in retimed
+            )
+            if retimed
+            else ""
+        )
+        + f". Runs whose share is still below {MIN_CPU_SHARE}: "
+        + (
+            ", ".join(f"{r['problem']} {r['setting']} {r['spacing_um']:.4g} um ({cpu_share(r):.2f})" for r in shared)
+            or "none"
+        )
+        + ".",
+        "",
+        "Files: `error_vs_runtime.csv` (one row per run), `error_vs_runtime.json` (also the orders and "
+        "extrapolations), `error_vs_runtime.png`, and every run's folder under `runs/`.",
+        "",
+        "## Problems, settings, levels",
+        "",
+    ]
     prob_rows = []
     for p in EXACT:
         lv = {s: v for s, v in (p.quick_levels if args.quick else p.levels).items()}
-        prob_rows.append([p.name, p.what, p.quantity, "exact",
-                          "; ".join(f"{s}: {', '.join(map(str, v))}" for s, v in lv.items()) + f" ({p.resolution})",
-                          STOCK_CANNOT.get(p.name, "runs")])
+        prob_rows.append(
+            [
+                p.name,
+                p.what,
+                p.quantity,
+                "exact",
+                "; ".join(f"{s}: {', '.join(map(str, v))}" for s, v in lv.items()) + f" ({p.resolution})",
+                STOCK_CANNOT.get(p.name, "runs"),
+            ]
+        )
     for p in PAPER:
         lv = p.quick_spacings_um if args.quick else p.spacings_um
         if not lv:
             continue
-        prob_rows.append([p.name, p.what, p.quantity,
-                          f"Richardson extrapolation of {REFERENCE_SETTING}, 3 finest levels",
-                          "; ".join(f"{s}: {', '.join(f'{x:g}' for x in v)} um" for s, v in lv.items()),
-                          STOCK_CANNOT.get(p.name, "runs")])
-    lines += [markdown_table(["problem", "what", "error norm / quantity", "reference", "levels per setting",
-                              "stock styles"], prob_rows), ""]
-    lines += ["Settings: `plugin-cubic` and `plugin-lucy` are the plugin's `sph/wcsph` (cubic B-spline, eq. 10, "
-              "or Lucy; support 2h, h = 1.3 dx, delta-SPH 0.1 except in the Stefan column, which is pure "
-              "conduction); `stock` is LAMMPS's `sph/taitwater/morris` (Lucy, support 2h, Tait EOS, no density "
-              "diffusion). `dt1` runs at the time-step limit the problem computes (the binding one is named "
-              "in the problem's row; the paper cases: wall, `physics.derive`, with the workflow's adaptive step "
-              "below it), `dt0.5` at half of it. "
-              "case1_r4ms ran with plugin-cubic at 1x and 0.5x dt and plugin-lucy at 1x (plugin-lucy/dt0.5 "
-              "left out for the time budget: about 5 more minutes), case1_r30ms with the default setting only "
-              "(its 12.5 um run alone takes about 18 minutes), case3_small_cold with all four plugin settings.", ""]
+        prob_rows.append(
+            [
+                p.name,
+                p.what,
+                p.quantity,
+                f"Richardson extrapolation of {REFERENCE_SETTING}, 3 finest levels",
+                "; ".join(f"{s}: {', '.join(f'{x:g}' for x in v)} um" for s, v in lv.items()),
+                STOCK_CANNOT.get(p.name, "runs"),
+            ]
+        )
+    lines += [
+        markdown_table(
+            ["problem", "what", "error norm / quantity", "reference", "levels per setting", "stock styles"], prob_rows
+        ),
+        "",
+    ]
+    lines += [
+        "Settings: `plugin-cubic` and `plugin-lucy` are the plugin's `sph/wcsph` (cubic B-spline, eq. 10, "
+        "or Lucy; support 2h, h = 1.3 dx, delta-SPH 0.1 except in the Stefan column, which is pure "
+        "conduction); `stock` is LAMMPS's `sph/taitwater/morris` (Lucy, support 2h, Tait EOS, no density "
+        "diffusion). `dt1` runs at the time-step limit the problem computes (the binding one is named "
+        "in the problem's row; the paper cases: wall, `physics.derive`, with the workflow's adaptive step "
+        "below it), `dt0.5` at half of it. "
+        "case1_r4ms ran with plugin-cubic at 1x and 0.5x dt and plugin-lucy at 1x (plugin-lucy/dt0.5 "
+        "left out for the time budget: about 5 more minutes), case1_r30ms with the default setting only "
+        "(its 12.5 um run alone takes about 18 minutes), case3_small_cold with all four plugin settings.",
+        "",
+    ]
     v = variant_numbers()
-    lines += [f"Case 3 variant (case3_small_cold): the paper's case 3 needs about 200 ms of simulated time to "
-              f"solidify (212 ms at 50 um, docs/validation.md), which at 12.5 um would take hours. Here the droplet has "
-              f"R = {v['R_mm']:g} mm (Re = 10 and Fr = 0.2 with L = R as in case 3, so V0 = {v['V0']:.3g} m/s and "
-              f"nu = {v['nu']:.3g} m^2/s) and lands on a substrate at {v['Ts']:g} K (room temperature) instead of "
-              f"497 K: Ja = {v['Ja']:.3g} (case 3: {v['Ja3']:.3g}), eq. 6's K = {v['K']:.3g} m^2/s (case 3: "
-              f"{v['K3']:.3g}). The spacings 100 ... 12.5 um are R/dx = 5 ... 40. Its solidification time is not "
-              "the paper's 110 ms, which is set beside it only for scale.", ""]
+    lines += [
+        f"Case 3 variant (case3_small_cold): the paper's case 3 needs about 200 ms of simulated time to "
+        f"solidify (212 ms at 50 um, docs/validation.md), which at 12.5 um would take hours. Here the droplet has "
+        f"R = {v['R_mm']:g} mm (Re = 10 and Fr = 0.2 with L = R as in case 3, so V0 = {v['V0']:.3g} m/s and "
+        f"nu = {v['nu']:.3g} m^2/s) and lands on a substrate at {v['Ts']:g} K (room temperature) instead of "
+        f"497 K: Ja = {v['Ja']:.3g} (case 3: {v['Ja3']:.3g}), eq. 6's K = {v['K']:.3g} m^2/s (case 3: "
+        f"{v['K3']:.3g}). The spacings 100 ... 12.5 um are R/dx = 5 ... 40. Its solidification time is not "
+        "the paper's 110 ms, which is set beside it only for scale.",
+        "",
+    ]
 
     lines += ["## Results", ""]
     for name in PROBLEM_NAMES:
@@ -614,74 +804,179 @@ def report(rows: list[dict], res: dict, args, total_s: float, out: Path, retimed
             continue
         pp = res["paper"].get(name)
         unit = pp["unit"] if pp else ""
-        hdr = ["setting", "spacing (um)", "level" if not pp else "R/dx", "particles", "steps", "dt (s)", "np",
-               "wall time (s)"]
+        hdr = [
+            "setting",
+            "spacing (um)",
+            "level" if not pp else "R/dx",
+            "particles",
+            "steps",
+            "dt (s)",
+            "np",
+            "wall time (s)",
+        ]
         hdr += ([f"{pp['quantity']}", "error", "dt limit"] if pp else ["error"]) + ["status"]
         body = []
         for r in sorted(rr, key=lambda r: (list(SETTINGS).index(r["setting"]), r["resolution"])):
-            row = [r["setting"], f"{r['spacing_um']:.4g}", f"{r['resolution']:.3g}", r["particles"], r["steps"],
-                   f"{r['dt_s']:.3g}", r["np"], f"{r['wall_time_s']:.3g}"]
+            row = [
+                r["setting"],
+                f"{r['spacing_um']:.4g}",
+                f"{r['resolution']:.3g}",
+                r["particles"],
+                r["steps"],
+                f"{r['dt_s']:.3g}",
+                r["np"],
+                f"{r['wall_time_s']:.3g}",
+            ]
             err = "0 (the reference)" if r.get("is_reference") else _pct(r["error"])
-            row += ([_fmt(r["value"]), err, r.get("dt_binding", "")] if pp else [err])
+            row += [_fmt(r["value"]), err, r.get("dt_binding", "")] if pp else [err]
             row.append(r["status"] if len(str(r["status"])) < 60 else str(r["status"])[:57] + "...")
             body.append(row)
         lines += [f"### {name}", "", markdown_table(hdr, body), ""]
 
-    lines += ["## Observed orders", "", "Exact problems: least-squares slope of log(error) against "
-              "log(level) over all levels, and the order between the two finest levels.", ""]
+    lines += [
+        "## Observed orders",
+        "",
+        "Exact problems: least-squares slope of log(error) against "
+        "log(level) over all levels, and the order between the two finest levels.",
+        "",
+    ]
     body = []
     for name, per in res["exact"].items():
         for s, v in per.items():
-            body.append([name, s, ", ".join(map(str, v["levels"])), ", ".join(_pct(e) for e in v["errors"]),
-                         _fmt(v["order_ls"]), _fmt(v["order_finest_pair"]),
-                         {True: "yes", False: "no", None: "n/a"}[v["decreasing"]]])
-    lines += [markdown_table(["problem", "setting", "levels", "errors", "order (all levels)", "order (finest pair)",
-                              "error falls at every refinement"], body), ""]
-    lines += ["Paper cases: observed order p from the three finest levels (Celik et al. 2008), and from the next "
-              "three coarser ones when there are more; 'osc.' where the differences change sign (no order). "
-              "Extrapolated value with its uncertainty: Richardson with p and " + f"{GCI_SAFETY} x |extrapolated - "
-              f"finest| (Roache's GCI) when the differences keep their sign and p is within {P_RANGE}; otherwise "
-              f"the finest value, with {FS_UNRELIABLE:g} |finest - next| / (2^{P_FORMAL:g} - 1) (Roache's GCI "
-              "for an unreliable order, formal order 1).", ""]
+            body.append(
+                [
+                    name,
+                    s,
+                    ", ".join(map(str, v["levels"])),
+                    ", ".join(_pct(e) for e in v["errors"]),
+                    _fmt(v["order_ls"]),
+                    _fmt(v["order_finest_pair"]),
+                    {True: "yes", False: "no", None: "n/a"}[v["decreasing"]],
+                ]
+            )
+    lines += [
+        markdown_table(
+            [
+                "problem",
+                "setting",
+                "levels",
+                "errors",
+                "order (all levels)",
+                "order (finest pair)",
+                "error falls at every refinement",
+            ],
+            body,
+        ),
+        "",
+    ]
+    lines += [
+        "Paper cases: observed order p from the three finest levels (Celik et al. 2008), and from the next "
+        "three coarser ones when there are more; 'osc.' where the differences change sign (no order). "
+        "Extrapolated value with its uncertainty: Richardson with p and " + f"{GCI_SAFETY} x |extrapolated - "
+        f"finest| (Roache's GCI) when the differences keep their sign and p is within {P_RANGE}; otherwise "
+        f"the finest value, with {FS_UNRELIABLE:g} |finest - next| / (2^{P_FORMAL:g} - 1) (Roache's GCI "
+        "for an unreliable order, formal order 1).",
+        "",
+    ]
     body = []
     for name, pp in res["paper"].items():
         for s, v in pp["settings"].items():
             osc = lambda o, m: "osc." if m is False else _fmt(o)  # noqa: E731
-            body.append([name, s, ", ".join(f"{x:g}" for x in v["levels_um"]),
-                         ", ".join(f"{x:.4g}" for x in v["values"]), osc(v["order"], v["monotone"]),
-                         osc(v["order_coarse"], v.get("monotone_coarse")),
-                         f"{_fmt(v['extrapolated'])} +- {_fmt(v['uncertainty'])} {pp['unit']}",
-                         "reference" if s == pp["reference_setting"] else "",
-                         _fmt(pp["paper_value"], pp["unit"]) if pp["paper_value"] else "n/a", v["method"]])
-    lines += [markdown_table(["problem", "setting", "spacings (um)", "values", "p (finest three)",
-                              "p (next coarser three)", "extrapolated", "role", "paper", "how"], body), ""]
+            body.append(
+                [
+                    name,
+                    s,
+                    ", ".join(f"{x:g}" for x in v["levels_um"]),
+                    ", ".join(f"{x:.4g}" for x in v["values"]),
+                    osc(v["order"], v["monotone"]),
+                    osc(v["order_coarse"], v.get("monotone_coarse")),
+                    f"{_fmt(v['extrapolated'])} +- {_fmt(v['uncertainty'])} {pp['unit']}",
+                    "reference" if s == pp["reference_setting"] else "",
+                    _fmt(pp["paper_value"], pp["unit"]) if pp["paper_value"] else "n/a",
+                    v["method"],
+                ]
+            )
+    lines += [
+        markdown_table(
+            [
+                "problem",
+                "setting",
+                "spacings (um)",
+                "values",
+                "p (finest three)",
+                "p (next coarser three)",
+                "extrapolated",
+                "role",
+                "paper",
+                "how",
+            ],
+            body,
+        ),
+        "",
+    ]
     for name, pp in res["paper"].items():
         if pp["reference"] is None:
             continue
         spread = pp["spread_of_extrapolations"]
-        lines.append(f"- {name}: reference {_fmt(pp['reference'])} +- {_fmt(pp['reference_uncertainty'])} "
-                     f"{pp['unit']} ({pp['reference_setting']})"
-                     + (f"; the settings' reference values span {_fmt(spread)} {pp['unit']} "
-                        f"({_pct(spread / abs(pp['reference']))})" if spread is not None else "")
-                     + (f"; paper {pp['paper_value']:g} {pp['unit']} ({pp['paper_note']})" if pp["paper_value"]
-                        else f" ({pp['paper_note']})") + ".")
+        lines.append(
+            f"- {name}: reference {_fmt(pp['reference'])} +- {_fmt(pp['reference_uncertainty'])} "
+            f"{pp['unit']} ({pp['reference_setting']})"
+            + (
+                f"; the settings' reference values span {_fmt(spread)} {pp['unit']} "
+                f"({_pct(spread / abs(pp['reference']))})"
+                if spread is not None
+                else ""
+            )
+            + (
+                f"; paper {pp['paper_value']:g} {pp['unit']} ({pp['paper_note']})"
+                if pp["paper_value"]
+                else f" ({pp['paper_note']})"
+            )
+            + "."
+        )
     lines.append("")
     if res.get("dt_checks"):
         lines += ["Time-step check of the paper cases (plugin-cubic at half the time step, one level):", ""]
-        body = [[c["problem"], c["spacing_um"], _fmt(c["value_dt1"]), _fmt(c["value_dt05"]),
-                 _pct(c["relative_change"]), _fmt(c.get("wall_time_dt1_s")), f"{c['wall_time_s']:.3g}"]
-                for c in res["dt_checks"]]
-        lines += [markdown_table(["problem", "spacing (um)", "value at dt1", "value at dt0.5", "change",
-                                  "wall time at dt1 (s)", "wall time at dt0.5 (s)"], body), ""]
+        body = [
+            [
+                c["problem"],
+                c["spacing_um"],
+                _fmt(c["value_dt1"]),
+                _fmt(c["value_dt05"]),
+                _pct(c["relative_change"]),
+                _fmt(c.get("wall_time_dt1_s")),
+                f"{c['wall_time_s']:.3g}",
+            ]
+            for c in res["dt_checks"]
+        ]
+        lines += [
+            markdown_table(
+                [
+                    "problem",
+                    "spacing (um)",
+                    "value at dt1",
+                    "value at dt0.5",
+                    "change",
+                    "wall time at dt1 (s)",
+                    "wall time at dt0.5 (s)",
+                ],
+                body,
+            ),
+            "",
+        ]
 
-    lines += ["## Cheapest setting reaching 5% and 1%", "",
-              "For each setting, the coarsest level from which on every finer level run is within the threshold "
-              "(a coarse level that lands near the answer by chance in oscillating convergence does not count); "
-              "of those, the one with the least wall time. For the paper cases the error is against the "
-              "extrapolated reference, and '(not sure)' marks a run whose error plus the reference's relative "
-              "uncertainty exceeds the threshold; a reference that is a run's own value (not extrapolated) does "
-              "not count for that run. Runs under about 1 s are mostly LAMMPS and MPI start-up (about 0.2 s), so "
-              f"wall times within {TIE[0]:.0%} + {TIE[1]:g} s of the least count as a tie, won by the smaller error.", ""]
+    lines += [
+        "## Cheapest setting reaching 5% and 1%",
+        "",
+        "For each setting, the coarsest level from which on every finer level run is within the threshold "
+        "(a coarse level that lands near the answer by chance in oscillating convergence does not count); "
+        "of those, the one with the least wall time. For the paper cases the error is against the "
+        "extrapolated reference, and '(not sure)' marks a run whose error plus the reference's relative "
+        "uncertainty exceeds the threshold; a reference that is a run's own value (not extrapolated) does "
+        "not count for that run. Runs under about 1 s are mostly LAMMPS and MPI start-up (about 0.2 s), so "
+        f"wall times within {TIE[0]:.0%} + {TIE[1]:g} s of the least count as a tie, won by the smaller error.",
+        "",
+    ]
     body = []
     for name, best in res["cheapest"].items():
         if not any(r["problem"] == name for r in rows):
@@ -689,17 +984,26 @@ def report(rows: list[dict], res: dict, args, total_s: float, out: Path, retimed
         cells = [name]
         for thr in THRESHOLDS:
             b = best[f"{thr:g}"]
-            cells.append("not reached at the levels run" if b is None else
-                         f"{b['setting']} at {b['spacing_um']:.4g} um (level {b['resolution']:.3g}): "
-                         f"{_pct(b['error'])}, {b['wall_time_s']:.3g} s" + ("" if b["sure"] else " (not sure)"))
+            cells.append(
+                "not reached at the levels run"
+                if b is None
+                else f"{b['setting']} at {b['spacing_um']:.4g} um (level {b['resolution']:.3g}): "
+                f"{_pct(b['error'])}, {b['wall_time_s']:.3g} s" + ("" if b["sure"] else " (not sure)")
+            )
         body.append(cells)
     lines += [markdown_table(["problem", "5%", "1%"], body), ""]
-    lines += ["## The plot", "", "![error against wall time](error_vs_runtime.png)", "",
-              "Each panel is one problem; each line one setting, its points the resolutions (finer to the right: "
-              "more wall time). Colour and marker: kernel and style (blue circles plugin cubic, orange squares "
-              "plugin Lucy, green triangles stock); solid lines and filled markers dt at the limit, dashed lines "
-              "and open markers half of it. Dotted lines: 5% and 1%. The cheapest setting for an accuracy is the "
-              "leftmost point below its line. Runs with no error (failed, or no value) are not drawn.", ""]
+    lines += [
+        "## The plot",
+        "",
+        "![error against wall time](error_vs_runtime.png)",
+        "",
+        "Each panel is one problem; each line one setting, its points the resolutions (finer to the right: "
+        "more wall time). Colour and marker: kernel and style (blue circles plugin cubic, orange squares "
+        "plugin Lucy, green triangles stock); solid lines and filled markers dt at the limit, dashed lines "
+        "and open markers half of it. Dotted lines: 5% and 1%. The cheapest setting for an accuracy is the "
+        "leftmost point below its line. Runs with no error (failed, or no value) are not drawn.",
+        "",
+    ]
     return "\n".join(lines)
 
 
@@ -708,11 +1012,23 @@ def finish(out: Path, rows: list[dict], checks: list[dict], args, total: float, 
     res = analyse(rows)
     res["dt_checks"] = checks
     write_csv(rows, out / "error_vs_runtime.csv")
-    write_json(out / "error_vs_runtime.json", {"quick": args.quick, "np": args.np, "total_wall_time_s": total,
-                                               "retime_wall_time_s": retimed_s, "columns": CSV_COLUMNS,
-                                               "rows": [{**r, "cpu_share": cpu_share(r)} for r in rows], **res})
-    unc = {n: pp["reference_uncertainty"] / abs(pp["reference"]) for n, pp in res["paper"].items()
-           if pp["reference"] and pp["reference_uncertainty"]}
+    write_json(
+        out / "error_vs_runtime.json",
+        {
+            "quick": args.quick,
+            "np": args.np,
+            "total_wall_time_s": total,
+            "retime_wall_time_s": retimed_s,
+            "columns": CSV_COLUMNS,
+            "rows": [{**r, "cpu_share": cpu_share(r)} for r in rows],
+            **res,
+        },
+    )
+    unc = {
+        n: pp["reference_uncertainty"] / abs(pp["reference"])
+        for n, pp in res["paper"].items()
+        if pp["reference"] and pp["reference_uncertainty"]
+    }
     plot(rows, out / "error_vs_runtime.png", unc)
     (out / "report.md").write_text(report(rows, res, args, total, out, retimed_s))
     return res
@@ -724,10 +1040,16 @@ def variant_numbers() -> dict:
     d3 = physics.derive(config.load(case_file))
     c = config.load(case_file, CASE3_VARIANT)
     dv = physics.derive(c)
-    return {"R_mm": c["droplet"]["radius_m"] * 1e3, "V0": dv["impact_velocity_m_s"],
-            "nu": dv["kinematic_viscosity_m2_s"], "Ts": c["thermal"]["T_substrate_K"],
-            "Ja": dv["numbers"]["Ja"]["value"], "Ja3": d3["numbers"]["Ja"]["value"],
-            "K": dv["thermal"]["front_K_m2_s"], "K3": d3["thermal"]["front_K_m2_s"]}
+    return {
+        "R_mm": c["droplet"]["radius_m"] * 1e3,
+        "V0": dv["impact_velocity_m_s"],
+        "nu": dv["kinematic_viscosity_m2_s"],
+        "Ts": c["thermal"]["T_substrate_K"],
+        "Ja": dv["numbers"]["Ja"]["value"],
+        "Ja3": d3["numbers"]["Ja"]["value"],
+        "K": dv["thermal"]["front_K_m2_s"],
+        "K3": d3["thermal"]["front_K_m2_s"],
+    }
 
 
 def retime(out: Path, args) -> int:
@@ -756,9 +1078,12 @@ def retime(out: Path, args) -> int:
         if not same:
             r["status"] = f"{r['status']}; value of the timing re-run differs"
         write_json(out / "rows.json", saved)  # as it goes
-        print(f"retimed {r['problem']} {r['setting']} {r['spacing_um']:g} um: {first['wall_time_s']:.2f} s "
-              f"(cpu share {share:.2f}) -> {r['wall_time_s']:.2f} s (cpu share {cpu_share(r):.2f})"
-              + ("" if same else "  VALUE DIFFERS"), flush=True)
+        print(
+            f"retimed {r['problem']} {r['setting']} {r['spacing_um']:g} um: {first['wall_time_s']:.2f} s "
+            f"(cpu share {share:.2f}) -> {r['wall_time_s']:.2f} s (cpu share {cpu_share(r):.2f})"
+            + ("" if same else "  VALUE DIFFERS"),
+            flush=True,
+        )
     saved["retime_wall_time_s"] = saved.get("retime_wall_time_s", 0.0) + time.perf_counter() - t0
     write_json(out / "rows.json", saved)
     finish(out, rows, saved["checks"], args, saved["total_wall_time_s"], saved["retime_wall_time_s"])
@@ -783,46 +1108,83 @@ def study_tasks(args, scratch: Path) -> tuple[list, list]:
         if args.only and p.name not in args.only:
             continue
         for s, levels in (p.quick_levels if args.quick else p.levels).items():
-            for lev in levels[:args.first_levels]:
+            for lev in levels[: args.first_levels]:
                 tasks.append(Task(f"{p.name}/{_slug(s)}/{lev:g}", task_exact, (p.name, s, lev, str(scratch))))
     for p in PAPER:
         if args.only and p.name not in args.only:
             continue
         for s, spacings in (p.quick_spacings_um if args.quick else p.spacings_um).items():
-            for dx in spacings[:args.first_levels]:
+            for dx in spacings[: args.first_levels]:
                 tasks.append(Task(f"{p.name}/{_slug(s)}/{dx:g}um", task_paper, (p.name, s, dx, str(scratch), args.np)))
         if p.dt_check_um and not args.quick:
-            checks.append(Task(f"dtcheck/{p.name}/{p.dt_check_um:g}um", task_paper,
-                               (p.name, "plugin-cubic/dt0.5", p.dt_check_um, str(scratch), args.np)))
+            checks.append(
+                Task(
+                    f"dtcheck/{p.name}/{p.dt_check_um:g}um",
+                    task_paper,
+                    (p.name, "plugin-cubic/dt0.5", p.dt_check_um, str(scratch), args.np),
+                )
+            )
     return tasks, checks
 
 
 def engine_config(args) -> EngineConfig:
-    slurm = {k: v for k, v in (("queue", args.slurm_queue), ("account", args.slurm_account),
-                                ("walltime", args.slurm_walltime), ("memory", args.slurm_memory)) if v}
+    slurm = {
+        k: v
+        for k, v in (
+            ("queue", args.slurm_queue),
+            ("account", args.slurm_account),
+            ("walltime", args.slurm_walltime),
+            ("memory", args.slurm_memory),
+        )
+        if v
+    }
     return EngineConfig(kind=args.engine, workers=args.workers, np=args.np, address=args.scheduler, slurm=slurm)
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="coarse levels and fewer settings (about 2 minutes; make test)")
+    ap.add_argument(
+        "--quick", action="store_true", help="coarse levels and fewer settings (about 2 minutes; make test)"
+    )
     ap.add_argument("--np", type=int, default=os.cpu_count() or 1, help="MPI ranks of the paper cases")
     ap.add_argument("--runs-dir", default="runs")
     ap.add_argument("--only", nargs="*", choices=PROBLEM_NAMES, help="run only these problems")
-    ap.add_argument("--reanalyse", metavar="STUDY_DIR",
-                    help="no runs: rewrite the CSV, JSON, plot and report of a study folder from its rows.json")
-    ap.add_argument("--retime", metavar="STUDY_DIR",
-                    help=f"run again the runs of a study folder whose cpu_share was below {MIN_CPU_SHARE} (another "
-                         "job shared the cores), take their new timing, and rewrite the outputs")
-    ap.add_argument("--first-levels", type=int, default=None, metavar="K",
-                    help="only the K coarsest levels of each setting (a smoke test of the study)")
-    ap.add_argument("--resume", metavar="STUDY_DIR",
-                    help="go on with a stopped or killed study in its folder: the runs it has are not run again")
+    ap.add_argument(
+        "--reanalyse",
+        metavar="STUDY_DIR",
+        help="no runs: rewrite the CSV, JSON, plot and report of a study folder from its rows.json",
+    )
+    ap.add_argument(
+        "--retime",
+        metavar="STUDY_DIR",
+        help=f"run again the runs of a study folder whose cpu_share was below {MIN_CPU_SHARE} (another "
+        "job shared the cores), take their new timing, and rewrite the outputs",
+    )
+    ap.add_argument(
+        "--first-levels",
+        type=int,
+        default=None,
+        metavar="K",
+        help="only the K coarsest levels of each setting (a smoke test of the study)",
+    )
+    ap.add_argument(
+        "--resume",
+        metavar="STUDY_DIR",
+        help="go on with a stopped or killed study in its folder: the runs it has are not run again",
+    )
     eng = ap.add_argument_group("engine (Dask distributed; see sphsplat.studies.engine)")
-    eng.add_argument("--engine", choices=["local", "slurm", "address"], default="local",
-                     help="local cores (default), a SLURM cluster (dask-jobqueue), or a running scheduler")
-    eng.add_argument("--workers", type=int, default=None,
-                     help="local: worker processes (default: cores // np); slurm: jobs (default 1)")
+    eng.add_argument(
+        "--engine",
+        choices=["local", "slurm", "address"],
+        default="local",
+        help="local cores (default), a SLURM cluster (dask-jobqueue), or a running scheduler",
+    )
+    eng.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        help="local: worker processes (default: cores // np); slurm: jobs (default 1)",
+    )
     eng.add_argument("--scheduler", help="with --engine address: the scheduler's address (tcp://host:8786)")
     eng.add_argument("--slurm-queue")
     eng.add_argument("--slurm-account")
@@ -835,8 +1197,9 @@ def main(argv: list[str] | None = None) -> int:
         out = Path(args.reanalyse)
         saved = json.loads((out / "rows.json").read_text())
         args.quick, args.np = saved["quick"], saved["np"]
-        finish(out, saved["rows"], saved["checks"], args, saved["total_wall_time_s"],
-               saved.get("retime_wall_time_s", 0.0))
+        finish(
+            out, saved["rows"], saved["checks"], args, saved["total_wall_time_s"], saved.get("retime_wall_time_s", 0.0)
+        )
         print(f"study folder: {out} (reanalysed)")
         return 0
     if args.np < 1:
@@ -854,16 +1217,26 @@ def main(argv: list[str] | None = None) -> int:
         t0 -= saved.get("wall_time_before_s", 0.0)
     else:
         out = study_dir(Path(args.runs_dir), STUDY)
-        write_json(out / "study.json", {"quick": args.quick, "np": args.np, "only": args.only,
-                                        "first_levels": args.first_levels})
+        write_json(
+            out / "study.json",
+            {"quick": args.quick, "np": args.np, "only": args.only, "first_levels": args.first_levels},
+        )
     scratch = (out / "runs").resolve()
     rows_by_key: dict[str, dict] = {}
     tasks, check_tasks = study_tasks(args, scratch)
     done = out / "tasks"
 
     def save(rows, checks):  # as it goes: a stopped study keeps its rows (--reanalyse, --resume)
-        write_json(out / "rows.json", {"quick": args.quick, "np": args.np, "rows": rows, "checks": checks,
-                                       "total_wall_time_s": time.perf_counter() - t0})
+        write_json(
+            out / "rows.json",
+            {
+                "quick": args.quick,
+                "np": args.np,
+                "rows": rows,
+                "checks": checks,
+                "total_wall_time_s": time.perf_counter() - t0,
+            },
+        )
 
     def ordered():
         return [rows_by_key[t.key] for t in tasks if t.key in rows_by_key]
@@ -872,28 +1245,50 @@ def main(argv: list[str] | None = None) -> int:
     with engine(cfg) as client:
         for t, row, ran in run_tasks(client, tasks + check_tasks, done, cfg.task_resources()):
             rows_by_key[t.key] = row
-            print(f"{'' if ran else '(kept) '}{row['problem']:17s} {row['setting']:19s} {row['spacing_um']:9.4g} um  "
-                  f"wall {row['wall_time_s']:7.2f} s  "
-                  + (f"value {row['value']:.5g}  " if row.get("value") is not None else "")
-                  + (f"error {row['error']:.3e}" if row.get("error") is not None else "")
-                  + ("" if str(row["status"]) == "ok" else f"  [{row['status']}]"), flush=True)
+            print(
+                f"{'' if ran else '(kept) '}{row['problem']:17s} {row['setting']:19s} {row['spacing_um']:9.4g} um  "
+                f"wall {row['wall_time_s']:7.2f} s  "
+                + (f"value {row['value']:.5g}  " if row.get("value") is not None else "")
+                + (f"error {row['error']:.3e}" if row.get("error") is not None else "")
+                + ("" if str(row["status"]) == "ok" else f"  [{row['status']}]"),
+                flush=True,
+            )
             write_csv(ordered(), out / "error_vs_runtime.csv")
             save(ordered(), [])
     rows = ordered()
     checks: list[dict] = []
     for t in check_tasks:
         c = rows_by_key[t.key]
-        base = next((r for r in rows if r["problem"] == c["problem"] and r["setting"] == "plugin-cubic/dt1"
-                     and r["spacing_um"] == c["spacing_um"]), None)
+        base = next(
+            (
+                r
+                for r in rows
+                if r["problem"] == c["problem"]
+                and r["setting"] == "plugin-cubic/dt1"
+                and r["spacing_um"] == c["spacing_um"]
+            ),
+            None,
+        )
         v1 = base["value"] if base else None
-        checks.append({"problem": c["problem"], "spacing_um": c["spacing_um"], "value_dt1": v1,
-                       "value_dt05": c["value"], "wall_time_s": c["wall_time_s"],
-                       "wall_time_dt1_s": base["wall_time_s"] if base else None, "status": c["status"],
-                       "steps": c["steps"], "dt_s": c["dt_s"], "run_dir": c["run_dir"],
-                       "relative_change": (abs(c["value"] - v1) / abs(v1)
-                                           if v1 and c["value"] is not None else None)})
-        print(f"{c['problem']:17s} dt check at {c['spacing_um']:g} um: {v1} -> {c['value']} "
-              f"({c['wall_time_s']:.1f} s)", flush=True)
+        checks.append(
+            {
+                "problem": c["problem"],
+                "spacing_um": c["spacing_um"],
+                "value_dt1": v1,
+                "value_dt05": c["value"],
+                "wall_time_s": c["wall_time_s"],
+                "wall_time_dt1_s": base["wall_time_s"] if base else None,
+                "status": c["status"],
+                "steps": c["steps"],
+                "dt_s": c["dt_s"],
+                "run_dir": c["run_dir"],
+                "relative_change": (abs(c["value"] - v1) / abs(v1) if v1 and c["value"] is not None else None),
+            }
+        )
+        print(
+            f"{c['problem']:17s} dt check at {c['spacing_um']:g} um: {v1} -> {c['value']} ({c['wall_time_s']:.1f} s)",
+            flush=True,
+        )
     total = time.perf_counter() - t0
     save(rows, checks)
     finish(out, rows, checks, args, total)

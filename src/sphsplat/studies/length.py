@@ -30,32 +30,72 @@ def main(argv: list[str] | None = None) -> int:
                 ov = FREE_SLIP_DOMAIN + ov
             run_dir, m = run_variant(args.case, ov, f"study-length-{slip}-{length}", root, args.np)
             r = m.get("spread_radius_30ms_mm")
-            entries.append({
-                "reference_length": length, "wall_slip": slip, "run_dir": str(run_dir),
-                "status": m.get("status"), "impact_velocity_m_s": m.get("impact_velocity_m_s"),
-                "kinematic_viscosity_m2_s": m.get("kinematic_viscosity_m2_s"),
-                "spread_radius_30ms_mm": r, "spread_radius_final_mm": m.get("spread_radius_final_mm"),
-                "last_time_ms": m.get("last_time_ms"), "max_density_variation": m.get("max_density_variation"),
-                "error_vs_paper_mm": None if r is None else r - PAPER_MM, "wall_time_s": m.get("wall_time_s"),
-            })
+            entries.append(
+                {
+                    "reference_length": length,
+                    "wall_slip": slip,
+                    "run_dir": str(run_dir),
+                    "status": m.get("status"),
+                    "impact_velocity_m_s": m.get("impact_velocity_m_s"),
+                    "kinematic_viscosity_m2_s": m.get("kinematic_viscosity_m2_s"),
+                    "spread_radius_30ms_mm": r,
+                    "spread_radius_final_mm": m.get("spread_radius_final_mm"),
+                    "last_time_ms": m.get("last_time_ms"),
+                    "max_density_variation": m.get("max_density_variation"),
+                    "error_vs_paper_mm": None if r is None else r - PAPER_MM,
+                    "wall_time_s": m.get("wall_time_s"),
+                }
+            )
             print(f"{slip:8s} L={length}: r(30 ms) = {r} mm ({m.get('status')})", flush=True)
-    write_json(out / "length.json", {"paper_spread_radius_30ms_mm": PAPER_MM, "overrides": args.overrides,
-                                     "entries": entries})
+    write_json(
+        out / "length.json", {"paper_spread_radius_30ms_mm": PAPER_MM, "overrides": args.overrides, "entries": entries}
+    )
     ok = [e for e in entries if e["spread_radius_30ms_mm"] is not None]
     best = min(ok, key=lambda e: abs(e["error_vs_paper_mm"])) if ok else None
-    rows = [[e["wall_slip"], e["reference_length"], e["impact_velocity_m_s"], e["kinematic_viscosity_m2_s"],
-             e["spread_radius_30ms_mm"], e["error_vs_paper_mm"],
-             None if e["spread_radius_final_mm"] is None else f"{e['spread_radius_final_mm']:.3g} at {e['last_time_ms']:.3g} ms",
-             e["max_density_variation"], e["status"]]
-            for e in entries]
+    rows = [
+        [
+            e["wall_slip"],
+            e["reference_length"],
+            e["impact_velocity_m_s"],
+            e["kinematic_viscosity_m2_s"],
+            e["spread_radius_30ms_mm"],
+            e["error_vs_paper_mm"],
+            None
+            if e["spread_radius_final_mm"] is None
+            else f"{e['spread_radius_final_mm']:.3g} at {e['last_time_ms']:.3g} ms",
+            e["max_density_variation"],
+            e["status"],
+        ]
+        for e in entries
+    ]
     report = [
-        "# Reference length of the paper's Re and Fr (case 1, r at 30 ms)", "",
-        f"Paper: {PAPER_MM} mm.  Re = V0 L / nu = 10 and Fr = g L / V0^2 = 0.2 with L = h, R or D.", "",
-        markdown_table(["wall", "L", "V0 (m/s)", "nu (m^2/s)", "r(30 ms) (mm)", "r - paper (mm)",
-                        "r at the last frame (mm)", "max density variation", "status"], rows), "",
-        ("Closest to the paper: " + f"{best['wall_slip']} wall, L = {best['reference_length']} "
-         f"({best['spread_radius_30ms_mm']:.3g} mm)." if best else "No run reached 30 ms."),
-        "", "A run that did not reach 30 ms (splat past the substrate, or a watchdog stop) has r = n/a; "
+        "# Reference length of the paper's Re and Fr (case 1, r at 30 ms)",
+        "",
+        f"Paper: {PAPER_MM} mm.  Re = V0 L / nu = 10 and Fr = g L / V0^2 = 0.2 with L = h, R or D.",
+        "",
+        markdown_table(
+            [
+                "wall",
+                "L",
+                "V0 (m/s)",
+                "nu (m^2/s)",
+                "r(30 ms) (mm)",
+                "r - paper (mm)",
+                "r at the last frame (mm)",
+                "max density variation",
+                "status",
+            ],
+            rows,
+        ),
+        "",
+        (
+            "Closest to the paper: " + f"{best['wall_slip']} wall, L = {best['reference_length']} "
+            f"({best['spread_radius_30ms_mm']:.3g} mm)."
+            if best
+            else "No run reached 30 ms."
+        ),
+        "",
+        "A run that did not reach 30 ms (splat past the substrate, or a watchdog stop) has r = n/a; "
         "its folder keeps what it computed.",
     ]
     (out / "report.md").write_text("\n".join(report) + "\n")

@@ -105,35 +105,42 @@ def write_rheo_run(run_dir: Path, resolved: dict, steps: int, dt: float, plugin_
     g = resolved["gravity_m_s2"]
     # reduced units (LAMMPS lj): length dx, time dx / c, mass rho0 dx^dim, so that a particle's
     # mass, rho0 and c are 1 (RHEO in SI loses every fluid particle in its first steps here)
-    L, T, M = dx, dx / c, rho0 * dx ** dim
+    L, T, M = dx, dx / c, rho0 * dx**dim
     scale = {"L": L, "T": T, "M": M}
     n_f, n_w = len(fpos), len(wall)
     allpos = np.vstack([fpos, wall]) / L
     allvel = np.vstack([fvel, np.zeros_like(wall)]) * (T / L)
     kinds = np.concatenate([np.ones(n_f, int), np.full(n_w, 2)])
     status = np.concatenate([np.zeros(n_f, int), np.ones(n_w, int)])  # RHEO status: 0 fluid, 1 solid
-    out = ["sphsplat scene for LAMMPS RHEO (reduced units: length dx, time dx/c, mass rho0 dx^dim)", "",
-           f"{n_f + n_w} atoms", "2 atom types", ""]
+    out = [
+        "sphsplat scene for LAMMPS RHEO (reduced units: length dx, time dx/c, mass rho0 dx^dim)",
+        "",
+        f"{n_f + n_w} atoms",
+        "2 atom types",
+        "",
+    ]
     for (a, b), name in zip(box, "xyz"):
         out.append(f"{float(a) / L!r} {float(b) / L!r} {name}lo {name}hi")
     out += ["", "Masses", "", "1 1.0", "2 1.0", "", "Atoms # rheo", ""]
-    out += [f"{i} {t} {s} 1.0 {x!r} {y!r} {z!r}"
-            for i, (t, s, (x, y, z)) in enumerate(zip(kinds, status, allpos.tolist()), start=1)]
+    out += [
+        f"{i} {t} {s} 1.0 {x!r} {y!r} {z!r}"
+        for i, (t, s, (x, y, z)) in enumerate(zip(kinds, status, allpos.tolist()), start=1)
+    ]
     out += ["", "Velocities", ""]
     out += [f"{i} {vx!r} {vy!r} {vz!r}" for i, (vx, vy, vz) in enumerate(allvel.tolist(), start=1)]
     (run_dir / DATA).write_text("\n".join(out) + "\n")
 
-    nu_r = d["kinematic_viscosity_m2_s"] * T / L ** 2  # eta / (M L^-dim) / (L^2 / T): rho0 = 1
-    g_r = g * T ** 2 / L
+    nu_r = d["kinematic_viscosity_m2_s"] * T / L**2  # eta / (M L^-dim) / (L^2 / T): rho0 = 1
+    g_r = g * T**2 / L
     cut_r, dt_r = cut / L, dt / T
     gvec = "0 -1 0" if dim == 2 else "0 0 -1"
     skin = resolved.get("neighbor_skin_m") or 0.5 * dx
-    deck = f"""# LAMMPS RHEO deck of the sphsplat scene in {rundir.FILES['data']} (sphsplat.studies.rheo)
+    deck = f"""# LAMMPS RHEO deck of the sphsplat scene in {rundir.FILES["data"]} (sphsplat.studies.rheo)
 # reduced units: length dx = {L!r} m, time dx/c = {T!r} s, mass rho0 dx^{dim} = {M!r} kg{"/m" if dim == 2 else ""}
 units           lj
 dimension       {dim}
 atom_style      rheo
-boundary        f f {'p' if dim == 2 else 'f'}
+boundary        f f {"p" if dim == 2 else "f"}
 comm_modify     vel yes
 newton          off
 atom_modify     map array
@@ -149,7 +156,7 @@ variable        nlost equal v_nfluid0-v_nfluid
 # quintic kernel cut at the plugin's support 2h = {cut_r:.4g} dx; linear EOS p = c^2 (rho - rho0); constant
 # eta = rho0 nu = {nu_r:.6g} (reduced; {eta!r} Pa s); density diffusion (rho/damp) at the plugin's delta; the
 # wall reconstructed (no slip, pressure balanced); gravity {g_r:.6g} (reduced; {g!r} m/s^2)
-pair_style      rheo {cut_r!r} rho/damp {resolved['sph']['delta']!r}
+pair_style      rheo {cut_r!r} rho/damp {resolved["sph"]["delta"]!r}
 pair_coeff      * *
 fix             rheo all rheo {cut_r!r} quintic 0 interface/reconstruct
 fix             pressure all rheo/pressure * linear
@@ -164,7 +171,7 @@ variable        rhomin equal c_rhomin
 # stop (soft: the final state is still written) on a lost fluid particle or the density leaving its band
 variable        drho equal ternary(v_rhomax-1>1-v_rhomin,v_rhomax-1,1-v_rhomin)
 fix             watch_lost all halt 10 v_nlost > 0 error soft
-fix             watch_density all halt 10 v_drho > {resolved['limits']['max_density_variation']!r} error soft
+fix             watch_density all halt 10 v_drho > {resolved["limits"]["max_density_variation"]!r} error soft
 timestep        {dt_r!r}
 thermo_style    custom step time atoms v_nfluid v_rhomax v_rhomin ke v_nlost
 thermo          {max(1, steps // 20)}
@@ -174,5 +181,12 @@ write_dump      all custom final.lammpstrj id type x y z vx vy vz c_rho modify c
 print           "SPHSPLAT_END step $(step) time $(time)"
 """
     (run_dir / DECK).write_text(deck)
-    return {"atoms": n_f + n_w, "fluid_atoms": n_f, "wall_atoms": n_w, "kernel_cut_m": cut,
-            "viscosity_Pa_s": eta, "sound_speed_m_s": c, "units": scale}
+    return {
+        "atoms": n_f + n_w,
+        "fluid_atoms": n_f,
+        "wall_atoms": n_w,
+        "kernel_cut_m": cut,
+        "viscosity_Pa_s": eta,
+        "sound_speed_m_s": c,
+        "units": scale,
+    }

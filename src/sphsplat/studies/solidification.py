@@ -27,8 +27,13 @@ def variants(case_file: str) -> list[tuple[str, list[str]]]:
         ("base", []),
         ("Ja x2", [f"thermal.T_substrate_K={t['T_melt_K'] - 2 * dT!r}"]),
         ("ks/kl x2", [f"thermal.k_solid_W_mK={2 * t['k_solid_W_mK']!r}"]),
-        ("Pr x2", [f"thermal.k_solid_W_mK={0.5 * t['k_solid_W_mK']!r}",
-                   f"thermal.k_liquid_W_mK={0.5 * t['k_liquid_W_mK']!r}"]),
+        (
+            "Pr x2",
+            [
+                f"thermal.k_solid_W_mK={0.5 * t['k_solid_W_mK']!r}",
+                f"thermal.k_liquid_W_mK={0.5 * t['k_liquid_W_mK']!r}",
+            ],
+        ),
     ]
 
 
@@ -38,28 +43,74 @@ def main(argv: list[str] | None = None) -> int:
     out = study_dir(root, "study-solidification")
     entries = []
     for label, ov in variants(args.case):
-        run_dir, m = run_variant(args.case, ov + args.overrides,
-                                 "study-solidification-" + label.replace(" ", "").replace("/", ""), root, args.np)
+        run_dir, m = run_variant(
+            args.case,
+            ov + args.overrides,
+            "study-solidification-" + label.replace(" ", "").replace("/", ""),
+            root,
+            args.np,
+        )
         nums = m.get("numbers", {})
-        entries.append({"variant": label, "overrides": ov, "run_dir": str(run_dir), "status": m.get("status"),
-                        "Ja": nums.get("Ja", {}).get("value"), "Pr": nums.get("Pr", {}).get("value"),
-                        "ks_over_kl": nums.get("ks_over_kl", {}).get("value"),
-                        "solidification_time_ms": m.get("solidification_time_ms"),
-                        "spread_radius_30ms_mm": m.get("spread_radius_30ms_mm"),
-                        "contact_fraction": m.get("contact_fraction"), "wall_time_s": m.get("wall_time_s")})
+        entries.append(
+            {
+                "variant": label,
+                "overrides": ov,
+                "run_dir": str(run_dir),
+                "status": m.get("status"),
+                "Ja": nums.get("Ja", {}).get("value"),
+                "Pr": nums.get("Pr", {}).get("value"),
+                "ks_over_kl": nums.get("ks_over_kl", {}).get("value"),
+                "solidification_time_ms": m.get("solidification_time_ms"),
+                "spread_radius_30ms_mm": m.get("spread_radius_30ms_mm"),
+                "contact_fraction": m.get("contact_fraction"),
+                "wall_time_s": m.get("wall_time_s"),
+            }
+        )
         print(f"{label:10s} solidification time {m.get('solidification_time_ms')} ms ({m.get('status')})", flush=True)
     base = entries[0]["solidification_time_ms"]
     for e in entries:
         t = e["solidification_time_ms"]
         e["ratio_to_base"] = None if (t is None or not base) else t / base
     write_json(out / "solidification.json", {"overrides": args.overrides, "entries": entries})
-    rows = [[e["variant"], e["Ja"], e["Pr"], e["ks_over_kl"], e["solidification_time_ms"], e["ratio_to_base"],
-             e["spread_radius_30ms_mm"], e["contact_fraction"], e["status"]] for e in entries]
-    (out / "report.md").write_text("\n".join([
-        "# Case 3: solidification time against Ja, Pr and k_s/k_l", "",
-        markdown_table(["variant", "Ja", "Pr", "k_s/k_l", "solidification time (ms)", "/ base",
-                        "r(30 ms) (mm)", "contact fraction", "status"], rows), "",
-        "Eq. 6 alone predicts x0.5 (Ja x2), x0.5 (k_s/k_l x2) and x2 (Pr x2) for a splat of fixed shape.", ""]))
+    rows = [
+        [
+            e["variant"],
+            e["Ja"],
+            e["Pr"],
+            e["ks_over_kl"],
+            e["solidification_time_ms"],
+            e["ratio_to_base"],
+            e["spread_radius_30ms_mm"],
+            e["contact_fraction"],
+            e["status"],
+        ]
+        for e in entries
+    ]
+    (out / "report.md").write_text(
+        "\n".join(
+            [
+                "# Case 3: solidification time against Ja, Pr and k_s/k_l",
+                "",
+                markdown_table(
+                    [
+                        "variant",
+                        "Ja",
+                        "Pr",
+                        "k_s/k_l",
+                        "solidification time (ms)",
+                        "/ base",
+                        "r(30 ms) (mm)",
+                        "contact fraction",
+                        "status",
+                    ],
+                    rows,
+                ),
+                "",
+                "Eq. 6 alone predicts x0.5 (Ja x2), x0.5 (k_s/k_l x2) and x2 (Pr x2) for a splat of fixed shape.",
+                "",
+            ]
+        )
+    )
     print(f"study folder: {out}")
     return 0
 

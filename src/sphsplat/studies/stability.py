@@ -54,8 +54,13 @@ STABLE, CAUGHT, REFUSED = "stable", "caught", "refused"
 #: The domain is 2.5x case 1's (15 mm half-width, 6 mm high; no more particles but the
 #: substrate's): the fastest splats (Fr = 0.02, V0 = 0.7 m/s) and their splash would otherwise
 #: leave the box within 10 ms and stop as "lost" (measured), which is not what is tested here.
-BASE = ["resolution.spacing_m=1.0e-4", "time.end_s=0.010", "time.output_every_s=5.0e-4",
-        "domain.half_width_m=1.5e-2", "domain.height_m=6.0e-3"]
+BASE = [
+    "resolution.spacing_m=1.0e-4",
+    "time.end_s=0.010",
+    "time.output_every_s=5.0e-4",
+    "domain.half_width_m=1.5e-2",
+    "domain.height_m=6.0e-3",
+]
 #: the matrix of the paper's numbers (L = R)
 RE_VALUES = (0.1, 1.0, 10.0, 100.0, 1000.0)
 FR_VALUES = (0.02, 0.2, 2.0, 20.0)
@@ -88,8 +93,14 @@ SOUND_SPEED_FACTORS = (5.0, 40.0)
 #: wall limit is 0.25/omega against velocity Verlet's 2/omega, and the acoustic limit of this
 #: scene is 2x the binding wall limit), so 2x ends ok with the density at 6.5% against 1.9%;
 #: 3x and 4x are past it and must be caught.
-DT_CASES = ((0.5, False, STABLE), (1.0, False, STABLE), (2.0, True, STABLE), (3.0, True, CAUGHT),
-            (4.0, True, CAUGHT), (2.0, False, REFUSED))
+DT_CASES = (
+    (0.5, False, STABLE),
+    (1.0, False, STABLE),
+    (2.0, True, STABLE),
+    (3.0, True, CAUGHT),
+    (4.0, True, CAUGHT),
+    (2.0, False, REFUSED),
+)
 #: the finer resolution, and its shorter end time (16x the particles, 4x the steps per ms)
 FINE_FACTOR = 4
 FINE_END_S = 0.005
@@ -97,8 +108,12 @@ FINE_END_S = 0.005
 COLLISION_HEIGHT_M = 1.0e-2
 
 #: --quick: the small forms make test runs (about 1-2 s of LAMMPS each, np 1)
-QUICK_BASE = ["resolution.spacing_m=1.0e-4", "time.end_s=0.0015", "time.output_every_s=5.0e-4",
-              "domain.half_width_m=4.0e-3"]
+QUICK_BASE = [
+    "resolution.spacing_m=1.0e-4",
+    "time.end_s=0.0015",
+    "time.output_every_s=5.0e-4",
+    "domain.half_width_m=4.0e-3",
+]
 QUICK_FORCED_FACTOR = 4.0
 QUICK_STIFF = (0.1, 0.02)
 
@@ -134,10 +149,14 @@ def thermal_overrides(case3: Path, t_substrate: float, ja: float | None) -> tupl
     if ja is not None:
         t["latent_J_kg"] = t["cp_J_kgK"] * (t["T_melt_K"] - t_substrate) / ja
     ja_value = t["cp_J_kgK"] * (t["T_melt_K"] - t_substrate) / t["latent_J_kg"]
-    ov = [f"thermal.{k}={v!r}" if not isinstance(v, str) else f"thermal.{k}={json.dumps(v)}"
-          for k, v in t.items()]
-    return ov, {"thermal.mode": "enthalpy", "T_substrate_K": t_substrate, "latent_J_kg": t["latent_J_kg"],
-                "T_melt_K": t["T_melt_K"], "Ja": ja_value}
+    ov = [f"thermal.{k}={v!r}" if not isinstance(v, str) else f"thermal.{k}={json.dumps(v)}" for k, v in t.items()]
+    return ov, {
+        "thermal.mode": "enthalpy",
+        "T_substrate_K": t_substrate,
+        "latent_J_kg": t["latent_J_kg"],
+        "T_melt_K": t["T_melt_K"],
+        "Ja": ja_value,
+    }
 
 
 def cases(case_file: str, user: list[str]) -> list[Case]:
@@ -154,43 +173,91 @@ def cases(case_file: str, user: list[str]) -> list[Case]:
             base_note = " (the base: case 1's numbers)" if (re_, fr) == (10.0, 0.2) else ""
             ov = [f"numbers.Re={re_!r}", f"numbers.Fr={fr!r}"]
             if (re_, fr) not in SPLASH:
-                out.append(Case(f"re{re_:g}-fr{fr:g}", "Re x Fr", {"Re": re_, "Fr": fr}, STABLE, ov,
-                                note="paper's Re, Fr (L = R)" + base_note))
+                out.append(
+                    Case(
+                        f"re{re_:g}-fr{fr:g}",
+                        "Re x Fr",
+                        {"Re": re_, "Fr": fr},
+                        STABLE,
+                        ov,
+                        note="paper's Re, Fr (L = R)" + base_note,
+                    )
+                )
                 continue
             # the splashing corner: with the liquid able to hold tension, shed fragments stretch
             # until the density band trips (caught); with cavitation at 0 Pa they break off
             if (re_, fr) in SPLASH_TENSION_CAUGHT:
-                out.append(Case(f"re{re_:g}-fr{fr:g}-tension", "Re x Fr (splash)", {"Re": re_, "Fr": fr}, CAUGHT,
-                                ov, note="paper's Re, Fr (L = R), default numerics: the liquid holds tension, "
-                                         "shed fragments stretch past the density band"))
-            out.append(Case(f"re{re_:g}-fr{fr:g}", "Re x Fr (splash)",
-                            {"Re": re_, "Fr": fr, "cavitation_pressure_Pa": 0.0}, STABLE,
-                            ov + ["sph.cavitation_pressure_Pa=0.0", f"domain.half_width_m={SPLASH_HALF_WIDTH_M!r}",
-                                  f"domain.height_m={SPLASH_HEIGHT_M!r}"],
-                            note="paper's Re, Fr (L = R), with cavitation at 0 Pa (fragments break off instead "
-                                 f"of stretching) and a {SPLASH_HALF_WIDTH_M * 1e3:g} mm half-width for the spray"))
+                out.append(
+                    Case(
+                        f"re{re_:g}-fr{fr:g}-tension",
+                        "Re x Fr (splash)",
+                        {"Re": re_, "Fr": fr},
+                        CAUGHT,
+                        ov,
+                        note="paper's Re, Fr (L = R), default numerics: the liquid holds tension, "
+                        "shed fragments stretch past the density band",
+                    )
+                )
+            out.append(
+                Case(
+                    f"re{re_:g}-fr{fr:g}",
+                    "Re x Fr (splash)",
+                    {"Re": re_, "Fr": fr, "cavitation_pressure_Pa": 0.0},
+                    STABLE,
+                    ov
+                    + [
+                        "sph.cavitation_pressure_Pa=0.0",
+                        f"domain.half_width_m={SPLASH_HALF_WIDTH_M!r}",
+                        f"domain.height_m={SPLASH_HEIGHT_M!r}",
+                    ],
+                    note="paper's Re, Fr (L = R), with cavitation at 0 Pa (fragments break off instead "
+                    f"of stretching) and a {SPLASH_HALF_WIDTH_M * 1e3:g} mm half-width for the spray",
+                )
+            )
 
     # thermal spray: scaled by the radius
     s = SPRAY_RADIUS_M / R
     end = SPRAY_END_OVER_R_V * SPRAY_RADIUS_M / SPRAY_SPEED_M_S
-    spray = [f"droplet.radius_m={SPRAY_RADIUS_M!r}", f"droplet.velocity_m_s={SPRAY_SPEED_M_S!r}", "numbers.Fr=null",
-             f"resolution.spacing_m={_fmt(dx * s)}",
-             f"domain.half_width_m={_fmt(c0['domain']['half_width_m'] * s)}",
-             f"domain.height_m={_fmt(c0['domain']['height_m'] * s)}",
-             f"time.end_s={_fmt(end)}", f"time.output_every_s={_fmt(end / 20)}",
-             f"time.snapshot_ms=[{_fmt(end * 250)}, {_fmt(end * 500)}, {_fmt(end * 1000)}]"]
-    out.append(Case("spray", "thermal spray",
-                    {"radius_m": SPRAY_RADIUS_M, "velocity_m_s": SPRAY_SPEED_M_S, "Re": c0["numbers"]["Re"],
-                     "spacing_m": dx * s, "R_over_dx": R / dx, "half_width_m": c0["domain"]["half_width_m"] * s,
-                     "height_m": c0["domain"]["height_m"] * s, "end_s": end},
-                    STABLE, spray, note="case 1 scaled by R = 50 um, at 100 m/s; gravity kept"))
+    spray = [
+        f"droplet.radius_m={SPRAY_RADIUS_M!r}",
+        f"droplet.velocity_m_s={SPRAY_SPEED_M_S!r}",
+        "numbers.Fr=null",
+        f"resolution.spacing_m={_fmt(dx * s)}",
+        f"domain.half_width_m={_fmt(c0['domain']['half_width_m'] * s)}",
+        f"domain.height_m={_fmt(c0['domain']['height_m'] * s)}",
+        f"time.end_s={_fmt(end)}",
+        f"time.output_every_s={_fmt(end / 20)}",
+        f"time.snapshot_ms=[{_fmt(end * 250)}, {_fmt(end * 500)}, {_fmt(end * 1000)}]",
+    ]
+    out.append(
+        Case(
+            "spray",
+            "thermal spray",
+            {
+                "radius_m": SPRAY_RADIUS_M,
+                "velocity_m_s": SPRAY_SPEED_M_S,
+                "Re": c0["numbers"]["Re"],
+                "spacing_m": dx * s,
+                "R_over_dx": R / dx,
+                "half_width_m": c0["domain"]["half_width_m"] * s,
+                "height_m": c0["domain"]["height_m"] * s,
+                "end_s": end,
+            },
+            STABLE,
+            spray,
+            note="case 1 scaled by R = 50 um, at 100 m/s; gravity kept",
+        )
+    )
 
     # very cold substrate, enthalpy mode
     case3 = shipped_case("case3")
     for label, ja in (("cold-tin", None), ("cold-ja5", COLD_JA)):
         ov, par = thermal_overrides(case3, COLD_T_SUBSTRATE_K, ja)
-        note = ("tin (case 3's properties) on a 77 K substrate" if ja is None else
-                "77 K substrate, latent heat lowered to cp (T_f - T_s) / 5 (tin's Ja at 0 K is only 2.05)")
+        note = (
+            "tin (case 3's properties) on a 77 K substrate"
+            if ja is None
+            else "77 K substrate, latent heat lowered to cp (T_f - T_s) / 5 (tin's Ja at 0 K is only 2.05)"
+        )
         out.append(Case(label, "cold substrate", par, STABLE, ov, note=note))
 
     # sound speed, in units of V_max
@@ -200,44 +267,101 @@ def cases(case_file: str, user: list[str]) -> list[Case]:
         # an impact compresses the liquid by the water hammer rho'/rho0 ~ V0/c: past the
         # watchdog's density band the case is outside weak compressibility and must be caught
         hammer = V0 / c
-        out.append(Case(f"c{f:g}x", "sound speed",
-                        {"sound_speed_m_s": c, "over_v_max": f, "v_max_m_s": vmax,
-                         "water_hammer_V0_over_c": hammer, "auto_sound_speed_m_s": d0["sound_speed_m_s"]},
-                        CAUGHT if hammer > band else STABLE, [f"sph.sound_speed_m_s={_fmt(c)}"],
-                        note=(f"water hammer V0/c = {hammer:.1%} above the {band:.0%} density band"
-                              if hammer > band else f"water hammer V0/c = {hammer:.1%}")))
+        out.append(
+            Case(
+                f"c{f:g}x",
+                "sound speed",
+                {
+                    "sound_speed_m_s": c,
+                    "over_v_max": f,
+                    "v_max_m_s": vmax,
+                    "water_hammer_V0_over_c": hammer,
+                    "auto_sound_speed_m_s": d0["sound_speed_m_s"],
+                },
+                CAUGHT if hammer > band else STABLE,
+                [f"sph.sound_speed_m_s={_fmt(c)}"],
+                note=(
+                    f"water hammer V0/c = {hammer:.1%} above the {band:.0%} density band"
+                    if hammer > band
+                    else f"water hammer V0/c = {hammer:.1%}"
+                ),
+            )
+        )
 
     # user time steps around the static limit
     for f, force, expected in DT_CASES:
         dt = f * dt_limit
         name = f"dt{f:g}x" + ("-forced" if force else ("-refused" if expected == REFUSED else ""))
         ov = [f"time.dt_s={_fmt(dt)}"] + (["time.force_dt=true"] if force else [])
-        out.append(Case(name, "time step", {"dt_s": dt, "over_limit": f, "limit_s": dt_limit, "binding": binding,
-                                            "force_dt": force}, expected, ov,
-                        note=("user dt above the limit without time.force_dt" if expected == REFUSED else
-                              "user dt: run as given, no adaptation")))
+        out.append(
+            Case(
+                name,
+                "time step",
+                {"dt_s": dt, "over_limit": f, "limit_s": dt_limit, "binding": binding, "force_dt": force},
+                expected,
+                ov,
+                note=(
+                    "user dt above the limit without time.force_dt"
+                    if expected == REFUSED
+                    else "user dt: run as given, no adaptation"
+                ),
+            )
+        )
 
     # finer resolution, shorter
     fine = dx / FINE_FACTOR
-    out.append(Case(f"fine{fine * 1e6:g}um", "resolution",
-                    {"spacing_m": fine, "R_over_dx": R / fine, "end_s": FINE_END_S}, STABLE,
-                    [f"resolution.spacing_m={_fmt(fine)}", f"time.end_s={FINE_END_S!r}"],
-                    note=f"{FINE_FACTOR}x finer than the study's base"))
+    out.append(
+        Case(
+            f"fine{fine * 1e6:g}um",
+            "resolution",
+            {"spacing_m": fine, "R_over_dx": R / fine, "end_s": FINE_END_S},
+            STABLE,
+            [f"resolution.spacing_m={_fmt(fine)}", f"time.end_s={FINE_END_S!r}"],
+            note=f"{FINE_FACTOR}x finer than the study's base",
+        )
+    )
 
     # released at rest, touching: the lowest particle at the wall's standoff (the default scene)
-    out.append(Case("at-rest", "release", {"velocity_m_s": 0.0, "kinematic_viscosity_m2_s": nu}, STABLE,
-                    ["droplet.velocity_m_s=0.0", "numbers.Fr=null", "numbers.Re=null",
-                     f"fluid.kinematic_viscosity_m2_s={_fmt(nu)}"],
-                    note="released at rest touching the substrate (lowest particle at the standoff), "
-                         "gravity only; case 1's viscosity"))
+    out.append(
+        Case(
+            "at-rest",
+            "release",
+            {"velocity_m_s": 0.0, "kinematic_viscosity_m2_s": nu},
+            STABLE,
+            [
+                "droplet.velocity_m_s=0.0",
+                "numbers.Fr=null",
+                "numbers.Re=null",
+                f"fluid.kinematic_viscosity_m2_s={_fmt(nu)}",
+            ],
+            note="released at rest touching the substrate (lowest particle at the standoff), "
+            "gravity only; case 1's viscosity",
+        )
+    )
 
     # two droplets colliding head-on in free space
-    out.append(Case("collision", "collision",
-                    {"velocity_m_s": V0, "approach_speed_m_s": 2 * V0, "gravity_m_s2": 0.0, "Re": c0["numbers"]["Re"],
-                     "height_m": COLLISION_HEIGHT_M},
-                    STABLE, ["droplet.collision=true", "gravity_m_s2=0.0", "numbers.Fr=null",
-                             f"droplet.velocity_m_s={_fmt(V0)}", f"domain.height_m={COLLISION_HEIGHT_M!r}"],
-                    note="two droplets side by side moving towards each other along x at case 1's impact speed"))
+    out.append(
+        Case(
+            "collision",
+            "collision",
+            {
+                "velocity_m_s": V0,
+                "approach_speed_m_s": 2 * V0,
+                "gravity_m_s2": 0.0,
+                "Re": c0["numbers"]["Re"],
+                "height_m": COLLISION_HEIGHT_M,
+            },
+            STABLE,
+            [
+                "droplet.collision=true",
+                "gravity_m_s2=0.0",
+                "numbers.Fr=null",
+                f"droplet.velocity_m_s={_fmt(V0)}",
+                f"domain.height_m={COLLISION_HEIGHT_M!r}",
+            ],
+            note="two droplets side by side moving towards each other along x at case 1's impact speed",
+        )
+    )
     return out
 
 
@@ -250,13 +374,27 @@ def quick_cases(case_file: str, user: list[str]) -> list[Case]:
     return [
         # the stiffest corner of the Re x Fr matrix: the fastest droplet (largest c) and the most
         # viscous (the viscous limit binds)
-        Case(f"stiff-re{re_:g}-fr{fr:g}", "Re x Fr", {"Re": re_, "Fr": fr}, STABLE,
-             [f"numbers.Re={re_!r}", f"numbers.Fr={fr!r}"]),
-        Case(f"dt{QUICK_FORCED_FACTOR:g}x-forced", "time step",
-             {"dt_s": dt, "over_limit": QUICK_FORCED_FACTOR, "limit_s": dt_limit, "force_dt": True}, CAUGHT,
-             [f"time.dt_s={_fmt(dt)}", "time.force_dt=true"]),
-        Case("dt2x-refused", "time step", {"dt_s": 2 * dt_limit, "over_limit": 2.0, "limit_s": dt_limit,
-                                           "force_dt": False}, REFUSED, [f"time.dt_s={_fmt(2 * dt_limit)}"]),
+        Case(
+            f"stiff-re{re_:g}-fr{fr:g}",
+            "Re x Fr",
+            {"Re": re_, "Fr": fr},
+            STABLE,
+            [f"numbers.Re={re_!r}", f"numbers.Fr={fr!r}"],
+        ),
+        Case(
+            f"dt{QUICK_FORCED_FACTOR:g}x-forced",
+            "time step",
+            {"dt_s": dt, "over_limit": QUICK_FORCED_FACTOR, "limit_s": dt_limit, "force_dt": True},
+            CAUGHT,
+            [f"time.dt_s={_fmt(dt)}", "time.force_dt=true"],
+        ),
+        Case(
+            "dt2x-refused",
+            "time step",
+            {"dt_s": 2 * dt_limit, "over_limit": 2.0, "limit_s": dt_limit, "force_dt": False},
+            REFUSED,
+            [f"time.dt_s={_fmt(2 * dt_limit)}"],
+        ),
     ]
 
 
@@ -287,8 +425,9 @@ def run_case(spec: Case, case_file: str, base: list[str], root: Path, np_: int, 
         argv.append("--no-post")
     t0 = time.perf_counter()
     error = None
-    proc = subprocess.run([sys.executable, "-m", "sphsplat", *argv], stdout=subprocess.PIPE,
-                          stderr=subprocess.PIPE, text=True)
+    proc = subprocess.run(
+        [sys.executable, "-m", "sphsplat", *argv], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    )
     rc, err = proc.returncode, proc.stderr
     if rc not in (0, EXIT_INPUT, EXIT_RUN):  # a crash of the driver or the postprocessing: report it, go on
         error = (err.strip().splitlines() or [f"exit code {rc}"])[-1]
@@ -309,30 +448,49 @@ def run_case(spec: Case, case_file: str, base: list[str], root: Path, np_: int, 
     nums = m.get("numbers") or {}
     limits = m.get("dt_limits_s") or {}
     entry = {
-        "name": spec.name, "group": spec.group, "parameters": spec.parameters, "expected": spec.expected,
-        "note": spec.note, "overrides": spec.overrides, "case_file": case_file,
-        "exit_code": rc, "started": folder.exists(), "run_dir": str(run_dir) if run_dir else None,
+        "name": spec.name,
+        "group": spec.group,
+        "parameters": spec.parameters,
+        "expected": spec.expected,
+        "note": spec.note,
+        "overrides": spec.overrides,
+        "case_file": case_file,
+        "exit_code": rc,
+        "started": folder.exists(),
+        "run_dir": str(run_dir) if run_dir else None,
         "status": m.get("status") if run_dir else ("refused" if rc == EXIT_INPUT else "error"),
         "diagnosis": m.get("diagnosis") if run_dir else (error or err.strip()),
-        "watchdog": m.get("watchdog"), "failed_step": m.get("failed_step"),
+        "watchdog": m.get("watchdog"),
+        "failed_step": m.get("failed_step"),
         "max_density_variation": m.get("max_density_variation"),
         # the thermo rows come every <= 20 steps, the watchdog checks every 10: a density trip's
         # own value can be above every sampled row
-        "max_density_variation_at_trip": (float(m["watchdog"]["value"]) if (m.get("watchdog") or {}).get(
-            "quantity") == "density" else None),
-        "min_dt_s": m.get("min_dt_s"), "max_dt_s": m.get("max_dt_s"), "dt_s": m.get("dt_s"),
-        "dt_source": m.get("dt_source"), "dt_binding": m.get("dt_binding"), "dt_limits_s": limits or None,
+        "max_density_variation_at_trip": (
+            float(m["watchdog"]["value"]) if (m.get("watchdog") or {}).get("quantity") == "density" else None
+        ),
+        "min_dt_s": m.get("min_dt_s"),
+        "max_dt_s": m.get("max_dt_s"),
+        "dt_s": m.get("dt_s"),
+        "dt_source": m.get("dt_source"),
+        "dt_binding": m.get("dt_binding"),
+        "dt_limits_s": limits or None,
         # a limit that does not apply (no gravity: body_force) is infinite, null in metrics.json
         "dt_limit_s": min((v for v in limits.values() if v is not None), default=None),
-        "sound_speed_m_s": m.get("sound_speed_m_s"), "impact_velocity_m_s": m.get("impact_velocity_m_s"),
+        "sound_speed_m_s": m.get("sound_speed_m_s"),
+        "impact_velocity_m_s": m.get("impact_velocity_m_s"),
         "kinematic_viscosity_m2_s": m.get("kinematic_viscosity_m2_s"),
-        "steps": m.get("steps"), "particles": m.get("particles"), "droplet_particles": m.get("droplet_particles"),
-        "lost_particles": m.get("lost_particles"), "penetrated": m.get("penetrated"),
-        "last_time_ms": m.get("last_time_ms"), "spread_radius_final_mm": m.get("spread_radius_final_mm"),
+        "steps": m.get("steps"),
+        "particles": m.get("particles"),
+        "droplet_particles": m.get("droplet_particles"),
+        "lost_particles": m.get("lost_particles"),
+        "penetrated": m.get("penetrated"),
+        "last_time_ms": m.get("last_time_ms"),
+        "spread_radius_final_mm": m.get("spread_radius_final_mm"),
         "fragments": m.get("fragments"),
         "trip_location": trip_location(m, case_file, overrides) if m.get("watchdog") else None,
         "numbers": {k: v.get("value") for k, v in nums.items() if isinstance(v, dict)},
-        "wall_time_s": m.get("wall_time_s"), "total_wall_time_s": total,
+        "wall_time_s": m.get("wall_time_s"),
+        "total_wall_time_s": total,
     }
     if error:
         entry["error"] = error
@@ -359,8 +517,13 @@ def trip_location(m: dict, case_file: str, overrides: list[str]) -> str | None:
     splat = m.get("spread_radius_final_mm")
     if splat is not None and m.get("last_time_ms") is not None:
         splat_m = splat * 1e-3
-        where = ("outside the splat (a detached fragment)" if r > splat_m + 1.5 * dx else
-                 "at the splat's edge" if r > 0.8 * splat_m else "inside the splat")
+        where = (
+            "outside the splat (a detached fragment)"
+            if r > splat_m + 1.5 * dx
+            else "at the splat's edge"
+            if r > 0.8 * splat_m
+            else "inside the splat"
+        )
         txt += f"; {where}: the splat's radius was {splat:.2f} mm at {m['last_time_ms']:.2f} ms"
         if m.get("fragments") is not None:
             txt += f", in {m['fragments']} fluid piece{'s' if m['fragments'] != 1 else ''}"
@@ -380,8 +543,13 @@ def outcome_of(entry: dict) -> str:
         return STABLE
     w = entry.get("watchdog") or {}
     atom = ATOM_RE.search(entry.get("diagnosis") or "")
-    if (rc == EXIT_RUN and status == f"failed: {w.get('quantity')}" and atom and int(atom.group(1)) > 0
-            and str(w.get("atom")) == atom.group(1)):
+    if (
+        rc == EXIT_RUN
+        and status == f"failed: {w.get('quantity')}"
+        and atom
+        and int(atom.group(1)) > 0
+        and str(w.get("atom")) == atom.group(1)
+    ):
         return CAUGHT
     return "failed"
 
@@ -400,16 +568,20 @@ def judge(entry: dict) -> dict:
         why = "refused, but a run folder was made before the refusal"
     elif got != want:
         if got == STABLE:
-            why = (f"ran to the end time within every watchdog bound (max density variation {mdv_txt}): "
-                   "this case is not unstable.")
+            why = (
+                f"ran to the end time within every watchdog bound (max density variation {mdv_txt}): "
+                "this case is not unstable."
+            )
         elif got == CAUGHT:
             why = f"the watchdog stopped it ({entry['status']}): {entry.get('diagnosis')}."
             if entry.get("trip_location"):
                 why += f" The atom was {entry['trip_location']}."
             p = entry.get("parameters", {})
             if entry["status"] == "failed: density" and "water_hammer_V0_over_c" in p:
-                why += (f" The impact compresses the liquid by about V0/c = {100 * p['water_hammer_V0_over_c']:.0f}% "
-                        "(the water hammer), above the watchdog's band.")
+                why += (
+                    f" The impact compresses the liquid by about V0/c = {100 * p['water_hammer_V0_over_c']:.0f}% "
+                    "(the water hammer), above the watchdog's band."
+                )
         elif got == REFUSED:
             why = f"refused before LAMMPS started: {entry.get('diagnosis')}"
         else:
@@ -424,8 +596,10 @@ def compare_with_limit_run(entries: list[dict]) -> None:
         if ref is None or e["match"] or "over_limit" not in e["parameters"] or e is ref:
             continue
         if e.get("max_density_variation") is not None and ref.get("max_density_variation") is not None:
-            e["why"] += (f" At the limit ({ref['name']}) the max density variation was "
-                         f"{100 * ref['max_density_variation']:.1f}%, here {100 * e['max_density_variation']:.1f}%.")
+            e["why"] += (
+                f" At the limit ({ref['name']}) the max density variation was "
+                f"{100 * ref['max_density_variation']:.1f}%, here {100 * e['max_density_variation']:.1f}%."
+            )
 
 
 def report(entries: list[dict], header: str, total_s: float, np_: int) -> str:
@@ -433,27 +607,64 @@ def report(entries: list[dict], header: str, total_s: float, np_: int) -> str:
         return None if v is None else f"{100 * v:.2f}%"
 
     def params(e):
-        return ", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}" for k, v in e["parameters"].items()
-                         if k not in ("limit_s", "v_max_m_s", "auto_sound_speed_m_s"))
+        return ", ".join(
+            f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}"
+            for k, v in e["parameters"].items()
+            if k not in ("limit_s", "v_max_m_s", "auto_sound_speed_m_s")
+        )
 
     def mdv(e):
         txt = pct(e["max_density_variation"])
         trip = e.get("max_density_variation_at_trip")
         return txt if trip is None else f"{txt} (trip: {pct(trip)})"
 
-    rows = [[e["name"], params(e), e["expected"], e["outcome"], e["status"], mdv(e),
-             e["min_dt_s"], e["dt_binding"], e["wall_time_s"], e["total_wall_time_s"],
-             "yes" if e["match"] else "**no**"] for e in entries]
+    rows = [
+        [
+            e["name"],
+            params(e),
+            e["expected"],
+            e["outcome"],
+            e["status"],
+            mdv(e),
+            e["min_dt_s"],
+            e["dt_binding"],
+            e["wall_time_s"],
+            e["total_wall_time_s"],
+            "yes" if e["match"] else "**no**",
+        ]
+        for e in entries
+    ]
     bad = [e for e in entries if not e["match"]]
-    lines = [header, "",
-             markdown_table(["case", "parameters", "expected", "outcome", "status", "max density variation",
-                             "min dt (s)", "dt binding", "LAMMPS wall time (s)", "total wall time (s)", "as expected"],
-                            rows), "",
-             f"{len(entries)} cases, np = {np_}, total wall time {total_s:.0f} s "
-             f"(LAMMPS {sum(e['wall_time_s'] or 0 for e in entries):.0f} s).", ""]
+    lines = [
+        header,
+        "",
+        markdown_table(
+            [
+                "case",
+                "parameters",
+                "expected",
+                "outcome",
+                "status",
+                "max density variation",
+                "min dt (s)",
+                "dt binding",
+                "LAMMPS wall time (s)",
+                "total wall time (s)",
+                "as expected",
+            ],
+            rows,
+        ),
+        "",
+        f"{len(entries)} cases, np = {np_}, total wall time {total_s:.0f} s "
+        f"(LAMMPS {sum(e['wall_time_s'] or 0 for e in entries):.0f} s).",
+        "",
+    ]
     if bad:
-        lines += ["**Not as expected:**", ""] + [f"- {e['name']} (expected {e['expected']}, got {e['outcome']}): "
-                                                f"{e['why']}" for e in bad] + [""]
+        lines += (
+            ["**Not as expected:**", ""]
+            + [f"- {e['name']} (expected {e['expected']}, got {e['outcome']}): {e['why']}" for e in bad]
+            + [""]
+        )
     else:
         lines += ["Every case ended as expected.", ""]
     caught = [e for e in entries if e["outcome"] == CAUGHT]
@@ -464,8 +675,10 @@ def report(entries: list[dict], header: str, total_s: float, np_: int) -> str:
         lines += ["Refused before LAMMPS started (exit code 2, no run folder):", ""]
         lines += [f"- {e['name']}: {e['diagnosis']}" for e in refused] + [""]
     lines += ["Cases (overrides after the base):", ""]
-    lines += [f"- {e['name']} ({e['group']}{': ' + e['note'] if e['note'] else ''}): `{' '.join(e['overrides'])}`"
-              for e in entries] + [""]
+    lines += [
+        f"- {e['name']} ({e['group']}{': ' + e['note'] if e['note'] else ''}): `{' '.join(e['overrides'])}`"
+        for e in entries
+    ] + [""]
     return "\n".join(lines)
 
 
@@ -473,15 +686,31 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--np", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--runs-dir", default="runs")
-    ap.add_argument("--set", dest="overrides", action="append", default=[],
-                    help="override a field of every case's base (e.g. resolution.spacing_m=5e-5)")
+    ap.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        help="override a field of every case's base (e.g. resolution.spacing_m=5e-5)",
+    )
     ap.add_argument("--case", default=str(shipped_case("case1")))
-    ap.add_argument("--only", nargs="+", default=None, metavar="PATTERN",
-                    help="run only the cases whose name matches one of these shell patterns (e.g. 're*' 'dt*')")
-    ap.add_argument("--quick", action="store_true",
-                    help="three small cases (make test): stiff and stable, forced and caught, refused")
-    ap.add_argument("--no-post", action="store_true",
-                    help="no figures or VTU; metrics from the LAMMPS log only (always so with --quick)")
+    ap.add_argument(
+        "--only",
+        nargs="+",
+        default=None,
+        metavar="PATTERN",
+        help="run only the cases whose name matches one of these shell patterns (e.g. 're*' 'dt*')",
+    )
+    ap.add_argument(
+        "--quick",
+        action="store_true",
+        help="three small cases (make test): stiff and stable, forced and caught, refused",
+    )
+    ap.add_argument(
+        "--no-post",
+        action="store_true",
+        help="no figures or VTU; metrics from the LAMMPS log only (always so with --quick)",
+    )
     return ap.parse_args(argv)
 
 
@@ -509,32 +738,43 @@ def main(argv: list[str] | None = None) -> int:
         e = run_case(spec, args.case, base, cases_root, args.np, post=not (args.quick or args.no_post))
         entries.append(e)
         mdv = e["max_density_variation"]
-        print(f"{e['name']:16s} expected {e['expected']:8s} got {e['outcome']:8s} ({e['status']}; "
-              f"max density variation {'n/a' if mdv is None else f'{100 * mdv:.2f}%'}; "
-              f"{e['total_wall_time_s']:.0f} s){'' if e['match'] else '  <-- NOT AS EXPECTED'}", flush=True)
+        print(
+            f"{e['name']:16s} expected {e['expected']:8s} got {e['outcome']:8s} ({e['status']}; "
+            f"max density variation {'n/a' if mdv is None else f'{100 * mdv:.2f}%'}; "
+            f"{e['total_wall_time_s']:.0f} s){'' if e['match'] else '  <-- NOT AS EXPECTED'}",
+            flush=True,
+        )
     total = time.perf_counter() - t0
     compare_with_limit_run(entries)
     write_json(out / "stability.json", entries)
     c0 = config.load(args.case, base)
     header = [
-        "# Stability matrix" + (" (quick)" if args.quick else ""), "",
+        "# Stability matrix" + (" (quick)" if args.quick else ""),
+        "",
         f"Variants of {Path(args.case).name} (2D) at {c0['resolution']['spacing_m'] * 1e6:g} um to "
         f"{c0['time']['end_s'] * 1e3:g} ms unless a case says otherwise; overrides of the base: "
-        f"{' '.join(base)}.", ""]
+        f"{' '.join(base)}.",
+        "",
+    ]
     if not args.quick:
         header += [
             "End time 10 ms: the impact's density peak (the water hammer) comes within the first 0.03 ms; "
             "10 ms is 2.2 R/V0 of case 1 (its droplet's lower half is stopped and the splat spreads), and "
             "half the time the slowest droplet (Fr = 20) needs to fall its own diameter. The thermal-spray "
             "case runs 4 R/V0 = 2 us, the finer case 5 ms. The domain is 2.5x case 1's so that the fastest "
-            "splats and their splash stay in the box.", ""]
-    header = "\n".join(header + [
-        "Expected: stable = ends ok (exit 0); caught = the watchdog stops it, naming an atom (exit 3); "
-        "refused = refused before LAMMPS starts (exit 2, no run folder). Max density variation = max "
-        "|rho/rho0 - 1| over the thermo rows (every <= 20 steps), and the watchdog's own value where it "
-        "tripped on density; min dt = the smallest step taken (the automatic dt adapts below the static "
-        "limit; a user dt does not).",
-    ])
+            "splats and their splash stay in the box.",
+            "",
+        ]
+    header = "\n".join(
+        header
+        + [
+            "Expected: stable = ends ok (exit 0); caught = the watchdog stops it, naming an atom (exit 3); "
+            "refused = refused before LAMMPS starts (exit 2, no run folder). Max density variation = max "
+            "|rho/rho0 - 1| over the thermo rows (every <= 20 steps), and the watchdog's own value where it "
+            "tripped on density; min dt = the smallest step taken (the automatic dt adapts below the static "
+            "limit; a user dt does not).",
+        ]
+    )
     (out / "report.md").write_text(report(entries, header, total, args.np))
     print(f"study folder: {out}")
     bad = [e["name"] for e in entries if not e["match"]]

@@ -68,16 +68,40 @@ def kernel_information(ref: reference.Reference) -> tuple[dict, list[str]]:
     """The kernels' lattice moments against the information target: JSON and report lines."""
     target = ref.target("kernel_lattice_moments")
     rows = kernel_target_reach(target)
-    lines = ["## Kernel lattice moments (information, not judged)", "",
-             f"Exact lattice sums at h = {KERNEL_H_OVER_DX} dx, and the smallest h/dx (scanned from 1.0 to 4.0 "
-             f"in steps of 0.01) from which each stays within {target:g} up to 4 dx (none: not within the scan). "
-             + ref.information["kernel_lattice_moments"].get("source", "").strip(), "",
-             markdown_table(["dim", "lattice", "kernel", "\\|sum V W - 1\\|", "max \\|M - I\\|",
-                             "integral within from h/dx", "gradient moment within from h/dx", "both from h/dx"],
-                            [[r["dimension"], r["lattice"], r["kernel"], f"{r['integral_error']:.2e}",
-                              f"{r['gradient_moment_error']:.2e}", r["integral_within_from_h_over_dx"] or "none",
-                              r["gradient_moment_within_from_h_over_dx"] or "none",
-                              r["both_within_from_h_over_dx"] or "none"] for r in rows]), ""]
+    lines = [
+        "## Kernel lattice moments (information, not judged)",
+        "",
+        f"Exact lattice sums at h = {KERNEL_H_OVER_DX} dx, and the smallest h/dx (scanned from 1.0 to 4.0 "
+        f"in steps of 0.01) from which each stays within {target:g} up to 4 dx (none: not within the scan). "
+        + ref.information["kernel_lattice_moments"].get("source", "").strip(),
+        "",
+        markdown_table(
+            [
+                "dim",
+                "lattice",
+                "kernel",
+                "\\|sum V W - 1\\|",
+                "max \\|M - I\\|",
+                "integral within from h/dx",
+                "gradient moment within from h/dx",
+                "both from h/dx",
+            ],
+            [
+                [
+                    r["dimension"],
+                    r["lattice"],
+                    r["kernel"],
+                    f"{r['integral_error']:.2e}",
+                    f"{r['gradient_moment_error']:.2e}",
+                    r["integral_within_from_h_over_dx"] or "none",
+                    r["gradient_moment_within_from_h_over_dx"] or "none",
+                    r["both_within_from_h_over_dx"] or "none",
+                ]
+                for r in rows
+            ],
+        ),
+        "",
+    ]
     return {"target": target, "rows": rows}, lines
 
 
@@ -86,12 +110,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--quick", action="store_true", help="one coarse level per problem (for make test)")
     ap.add_argument("--only", nargs="*", choices=sorted(PROBLEMS), help="run only these problems")
     ap.add_argument("--runs-dir", default="runs")
-    ap.add_argument("--reference", default=None,
-                    help=f"tolerance file (default ${reference.ENV} or {reference.DEFAULT_PATH})")
+    ap.add_argument(
+        "--reference", default=None, help=f"tolerance file (default ${reference.ENV} or {reference.DEFAULT_PATH})"
+    )
     args = ap.parse_args(argv)
     try:
         ref = reference.load(args.reference)
-        for name in (args.only or PROBLEMS):
+        for name in args.only or PROBLEMS:
             for row in PROBLEMS[name].judged_rows:
                 ref.tolerance(row)
     except reference.ReferenceError as e:
@@ -104,36 +129,65 @@ def main(argv: list[str] | None = None) -> int:
     for name, problem in PROBLEMS.items():
         if args.only and name not in args.only:
             continue
-        for level in (problem.quick_levels if args.quick else problem.levels):
+        for level in problem.quick_levels if args.quick else problem.levels:
             for r in problem.run(level, scratch):
                 # a tolerance stated at one level judges that level; the others only feed the order
                 d = reference.judge(r.as_dict(), level, ref)
                 results.append(d)
                 tol = "" if d["tolerance"] is None else f"  tol {d['tolerance']:g}"
-                print(f"{r.name:48s} level {r.resolution:<6g} error {r.error if r.error is None else f'{r.error:.3e}'}"
-                      f"{tol}  {verdict(d)}", flush=True)
+                print(
+                    f"{r.name:48s} level {r.resolution:<6g} error {r.error if r.error is None else f'{r.error:.3e}'}"
+                    f"{tol}  {verdict(d)}",
+                    flush=True,
+                )
     orders = observed_orders([r for r in results if not r["information"]])
     information, info_lines = ({}, [])
     if not args.only or "kernel" in args.only:
         information["kernel_lattice_moments"], info_lines = kernel_information(ref)
-    (out / "verify.json").write_text(json.dumps({"reference": str(ref.path), "results": results, "orders": orders,
-                                                 "information": information}, indent=2))
+    (out / "verify.json").write_text(
+        json.dumps(
+            {"reference": str(ref.path), "results": results, "orders": orders, "information": information}, indent=2
+        )
+    )
     plot(results, out / "convergence.png")
-    rows = [[r["name"], r["resolution"], r["error"], "" if r["tolerance"] is None else r["tolerance"], verdict(r),
-             r["wall_time_s"], r["detail"].replace("|", "\\|")] for r in results]  # a table cell
-    report = ["# Verification", "", f"Tolerances and their sources: {ref.path}.", "",
-              markdown_table(["problem", "level", "error", "tolerance", "result", "wall time (s)", "what"], rows), "",
-              "## Observed orders", "",
-              markdown_table(["problem", "order", "levels", "errors"],
-                             [[k, v["order"], v["levels"], [f"{e:.3g}" for e in v["errors"]]]
-                              for k, v in orders.items()]),
-              "", *info_lines, "![convergence](convergence.png)", ""]
+    rows = [
+        [
+            r["name"],
+            r["resolution"],
+            r["error"],
+            "" if r["tolerance"] is None else r["tolerance"],
+            verdict(r),
+            r["wall_time_s"],
+            r["detail"].replace("|", "\\|"),
+        ]
+        for r in results
+    ]  # a table cell
+    report = [
+        "# Verification",
+        "",
+        f"Tolerances and their sources: {ref.path}.",
+        "",
+        markdown_table(["problem", "level", "error", "tolerance", "result", "wall time (s)", "what"], rows),
+        "",
+        "## Observed orders",
+        "",
+        markdown_table(
+            ["problem", "order", "levels", "errors"],
+            [[k, v["order"], v["levels"], [f"{e:.3g}" for e in v["errors"]]] for k, v in orders.items()],
+        ),
+        "",
+        *info_lines,
+        "![convergence](convergence.png)",
+        "",
+    ]
     (out / "report.md").write_text("\n".join(report))
     judged = [r for r in results if r["judged"]]
     failed = [r["name"] for r in judged if not r["passed"]]
     print(f"verification folder: {out}")
-    print(f"within tolerance: {len(judged) - len(failed)} of {len(judged)} judged results"
-          + (f" (outside: {', '.join(failed)})" if failed else ""))
+    print(
+        f"within tolerance: {len(judged) - len(failed)} of {len(judged)} judged results"
+        + (f" (outside: {', '.join(failed)})" if failed else "")
+    )
     return 1 if failed else 0
 
 

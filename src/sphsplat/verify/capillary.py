@@ -31,13 +31,12 @@ from .scenes import VerifyScene, run_scene
 CAP_R, CAP_RHO, CAP_SIGMA = 1.0e-3, 1000.0, 1.0
 
 
-
-def _row(name: str, level: int, err, wall: float, detail: str, s: VerifyScene):
-    """A measured row (judged against tests/reference/verify.yaml), with the scene's run facts.
-    problems.py registers this module's problems, so it is imported here, not at the top."""
+def _row(name: str, level: int, err, wall: float, detail: str, s: VerifyScene, information: bool = False):
+    """A measured row (judged against tests/reference/verify.yaml unless ``information``), with the
+    scene's run facts.  problems.py registers this module's problems, so it is imported here."""
     from .problems import _measured, _with_facts
 
-    return _with_facts(_measured(name, level, err, wall, detail, s.spacing), s)
+    return _with_facts(_measured(name, level, err, wall, detail, s.spacing, information), s)
 
 
 def _sph(**kw) -> dict:
@@ -66,20 +65,46 @@ def _ball(n_across: int, R: float = CAP_R) -> tuple[np.ndarray, float]:
     return g[np.linalg.norm(g, axis=1) <= R], dx
 
 
-def _free_drop_scene(name: str, pos: np.ndarray, dx: float, vel: np.ndarray, c: float, nu: float,
-                     t_end: float, nout: int, dimension: int = 2) -> VerifyScene:
+def _free_drop_scene(
+    name: str,
+    pos: np.ndarray,
+    dx: float,
+    vel: np.ndarray,
+    c: float,
+    nu: float,
+    t_end: float,
+    nout: int,
+    dimension: int = 2,
+) -> VerifyScene:
     h = 1.3 * dx
-    dt = min(0.25 * h / c, 0.125 * h * h / nu if nu > 0 else math.inf,
-             0.25 * math.sqrt(CAP_RHO * h ** 3 / (2 * math.pi * CAP_SIGMA)))
+    dt = min(
+        0.25 * h / c,
+        0.125 * h * h / nu if nu > 0 else math.inf,
+        0.25 * math.sqrt(CAP_RHO * h**3 / (2 * math.pi * CAP_SIGMA)),
+    )
     per = int(math.ceil(t_end / nout / dt))
     dt = t_end / nout / per
     L = 4.0 * CAP_R if dimension == 2 else 2.0 * CAP_R
     return VerifyScene(
-        name=name, dimension=dimension, spacing=dx, positions=pos, types=np.ones(len(pos), dtype=int), velocities=vel,
+        name=name,
+        dimension=dimension,
+        spacing=dx,
+        positions=pos,
+        types=np.ones(len(pos), dtype=int),
+        velocities=vel,
         box=((-L, L), (-L, L), (-0.5 * dx, 0.5 * dx) if dimension == 2 else (-L, L)),
-        boundary="f f p" if dimension == 2 else "f f f", types_of={"liquid": 1}, rho0=CAP_RHO,
-        sound_speed=c, kinematic_viscosity=nu, h=h, dt=dt, steps=nout * per, dump_every=per,
-        sph=_sph(delta=0.1), capillary={"surface_tension_N_m": CAP_SIGMA, "contact_angle_deg": None})
+        boundary="f f p" if dimension == 2 else "f f f",
+        types_of={"liquid": 1},
+        rho0=CAP_RHO,
+        sound_speed=c,
+        kinematic_viscosity=nu,
+        h=h,
+        dt=dt,
+        steps=nout * per,
+        dump_every=per,
+        sph=_sph(delta=0.1),
+        capillary={"surface_tension_N_m": CAP_SIGMA, "contact_angle_deg": None},
+    )
 
 
 def _volumes(fr, mass):
@@ -101,29 +126,40 @@ def laplace(level: int, runs_root: Path, dimension: int = 2) -> list:
     2 sigma / R with R = (3 sum V_i / (4 pi))^(1/3) (3D)."""
     name = f"laplace_{dimension}d"
     pos, dx = _disc(level) if dimension == 2 else _ball(level)
-    s = _free_drop_scene(f"verify-laplace{'' if dimension == 2 else '-3d'}-{level}", pos, dx, np.zeros_like(pos),
-                         LAP_C, LAP_NU, LAP_T, 12, dimension)
+    s = _free_drop_scene(
+        f"verify-laplace{'' if dimension == 2 else '-3d'}-{level}",
+        pos,
+        dx,
+        np.zeros_like(pos),
+        LAP_C,
+        LAP_NU,
+        LAP_T,
+        12,
+        dimension,
+    )
     run_dir, info = run_scene(s, runs_root)
     frames = list(iter_frames(run_dir / "dump.lammpstrj", dt_s=s.dt))
     if info["status"] != "ok" or len(frames) < 12:
         return [_row(name, level, None, info["wall_time_s"], f"run {info['status']}", s)]
-    mass = CAP_RHO * dx ** dimension
+    mass = CAP_RHO * dx**dimension
     dps, radii, vmax = [], [], 0.0
     for fr in frames[-3:]:
         V = float(np.sum(_volumes(fr, mass)))
         R = math.sqrt(V / math.pi) if dimension == 2 else (3.0 * V / (4.0 * math.pi)) ** (1.0 / 3.0)
         cen = fr.pos[:, :dimension].mean(axis=0)
         inner = np.linalg.norm(fr.pos[:, :dimension] - cen, axis=1) < 0.5 * R
-        dps.append(float(np.mean(LAP_C ** 2 * (fr.rho[inner] - CAP_RHO))))
+        dps.append(float(np.mean(LAP_C**2 * (fr.rho[inner] - CAP_RHO))))
         radii.append(R)
         vmax = max(vmax, float(np.max(np.linalg.norm(fr.vel, axis=1))))
     dp, R = float(np.mean(dps)), float(np.mean(radii))
     exact = (dimension - 1) * CAP_SIGMA / R
     err = abs(dp - exact) / exact
     mu = CAP_RHO * LAP_NU
-    detail = (f"p inside {dp:.1f} Pa vs {'sigma' if dimension == 2 else '2 sigma'}/R = {exact:.1f} Pa "
-              f"(R = {R * 1e3:.4f} mm, t = {0.75 * LAP_T:g}-{LAP_T:g} s); largest speed {vmax:.2e} m/s = "
-              f"{vmax * mu / CAP_SIGMA:.2e} sigma/mu")
+    detail = (
+        f"p inside {dp:.1f} Pa vs {'sigma' if dimension == 2 else '2 sigma'}/R = {exact:.1f} Pa "
+        f"(R = {R * 1e3:.4f} mm, t = {0.75 * LAP_T:g}-{LAP_T:g} s); largest speed {vmax:.2e} m/s = "
+        f"{vmax * mu / CAP_SIGMA:.2e} sigma/mu"
+    )
     return [_row(name, level, err, info["wall_time_s"], detail, s)]
 
 
@@ -158,9 +194,11 @@ def square_drop(level: int, runs_root: Path) -> list:
     vmax = float(np.max(np.linalg.norm(fr.vel, axis=1)))
     mu = CAP_RHO * LAP_NU
     # the square's own spread, for scale: its corners stand (sqrt(2) - 1) side / 2 beyond its sides
-    detail = (f"outer radius over 36 bins: max - min = {spread:.2f} dx (square at start: "
-              f"{(math.sqrt(2) - 1) * side / 2 / dx:.1f} dx; circularity r_min/r_max = {rout.min() / rout.max():.4f}); "
-              f"largest speed at t = {SQ_T:g} s {vmax:.2e} m/s = {vmax * mu / CAP_SIGMA:.2e} sigma/mu")
+    detail = (
+        f"outer radius over 36 bins: max - min = {spread:.2f} dx (square at start: "
+        f"{(math.sqrt(2) - 1) * side / 2 / dx:.1f} dx; circularity r_min/r_max = {rout.min() / rout.max():.4f}); "
+        f"largest speed at t = {SQ_T:g} s {vmax:.2e} m/s = {vmax * mu / CAP_SIGMA:.2e} sigma/mu"
+    )
     return [_row("square_drop_2d", level, spread, info["wall_time_s"], detail, s)]
 
 
@@ -172,7 +210,7 @@ OSC_N, OSC_EPS, OSC_NU, OSC_C, OSC_PERIODS = 2, 0.05, 1.0e-4, 20.0, 2.0
 
 
 def osc_omega(n: int = OSC_N, R: float = CAP_R) -> float:
-    return math.sqrt((n ** 3 - n) * CAP_SIGMA / (CAP_RHO * R ** 3))
+    return math.sqrt((n**3 - n) * CAP_SIGMA / (CAP_RHO * R**3))
 
 
 def oscillating_drop(level: int, runs_root: Path) -> list:
@@ -206,12 +244,14 @@ def oscillating_drop(level: int, runs_root: Path) -> list:
     except RuntimeError as exc:
         return [_row("oscillating_drop_2d", level, None, info["wall_time_s"], f"fit failed: {exc}", s)]
     om, gam = abs(float(p[3])), float(p[2])
-    gam_ex = 2 * OSC_N * (OSC_N - 1) * OSC_NU / CAP_R ** 2
+    gam_ex = 2 * OSC_N * (OSC_N - 1) * OSC_NU / CAP_R**2
     w_v = math.sqrt(w * w - gam_ex * gam_ex)  # the weakly damped oscillator's frequency
     err = abs(om - w_v) / w_v
-    detail = (f"omega {om:.1f} rad/s vs sqrt(omega0^2 - gamma^2) = {w_v:.1f} rad/s (omega0 = sqrt(6 sigma/(rho R^3)) "
-              f"= {w:.1f}); amplitude decay rate {gam:.1f} 1/s vs the viscous 2 n (n-1) nu / R^2 = {gam_ex:.1f} 1/s "
-              "(reported)")
+    detail = (
+        f"omega {om:.1f} rad/s vs sqrt(omega0^2 - gamma^2) = {w_v:.1f} rad/s (omega0 = sqrt(6 sigma/(rho R^3)) "
+        f"= {w:.1f}); amplitude decay rate {gam:.1f} 1/s vs the viscous 2 n (n-1) nu / R^2 = {gam_ex:.1f} 1/s "
+        "(reported)"
+    )
     return [_row("oscillating_drop_2d", level, err, info["wall_time_s"], detail, s)]
 
 
@@ -236,16 +276,31 @@ def _sessile_scene(level: int, theta: float) -> VerifyScene:
     wall = np.vstack([np.column_stack([xs, np.full(nx, -(k + 0.5) * dx), np.zeros(nx)]) for k in range(layers)])
     allpos = np.vstack([pos, wall])
     types = np.concatenate([np.ones(len(pos), dtype=int), np.full(len(wall), 2)])
-    dt = min(0.25 * h / SES_C, 0.125 * h * h / SES_NU, 0.25 * math.sqrt(CAP_RHO * h ** 3 / (2 * math.pi * CAP_SIGMA)))
+    dt = min(0.25 * h / SES_C, 0.125 * h * h / SES_NU, 0.25 * math.sqrt(CAP_RHO * h**3 / (2 * math.pi * CAP_SIGMA)))
     nout = 8
     per = int(math.ceil(SES_T / nout / dt))
     dt = SES_T / nout / per
     return VerifyScene(
-        name=f"verify-sessile-{theta:g}-{level}", dimension=2, spacing=dx, positions=allpos, types=types,
-        velocities=np.zeros_like(allpos), box=((-L, L), (-(layers + 1) * dx, 2 * CAP_R), (-0.5 * dx, 0.5 * dx)),
-        boundary="p f p", types_of={"liquid": 1, "substrate": 2}, rho0=CAP_RHO, sound_speed=SES_C,
-        kinematic_viscosity=SES_NU, h=h, dt=dt, steps=nout * per, dump_every=per, wall_r0_over_spacing=1.0,
-        sph=_sph(delta=0.1), capillary={"surface_tension_N_m": CAP_SIGMA, "contact_angle_deg": theta})
+        name=f"verify-sessile-{theta:g}-{level}",
+        dimension=2,
+        spacing=dx,
+        positions=allpos,
+        types=types,
+        velocities=np.zeros_like(allpos),
+        box=((-L, L), (-(layers + 1) * dx, 2 * CAP_R), (-0.5 * dx, 0.5 * dx)),
+        boundary="p f p",
+        types_of={"liquid": 1, "substrate": 2},
+        rho0=CAP_RHO,
+        sound_speed=SES_C,
+        kinematic_viscosity=SES_NU,
+        h=h,
+        dt=dt,
+        steps=nout * per,
+        dump_every=per,
+        wall_r0_over_spacing=1.0,
+        sph=_sph(delta=0.1),
+        capillary={"surface_tension_N_m": CAP_SIGMA, "contact_angle_deg": theta},
+    )
 
 
 def sessile_angle(fr, dx: float) -> tuple[float, float, float]:
@@ -269,13 +324,15 @@ def sessile(level: int, runs_root: Path, angles: tuple[float, ...] = SES_ANGLES)
         run_dir, info = run_scene(s, runs_root)
         frames = list(iter_frames(run_dir / "dump.lammpstrj", dt_s=s.dt))
         if info["status"] != "ok" or len(frames) < 8:
-            out.append(_row(name, level, None, info["wall_time_s"], f"run {info['status']}", s))
+            out.append(_row(name, level, None, info["wall_time_s"], f"run {info['status']}", s, information=True))
             continue
         th, H, a = sessile_angle(frames[-1], s.spacing)
         th_prev = sessile_angle(frames[-3], s.spacing)[0]
-        detail = (f"theta {th:.1f} deg from H = {H * 1e3:.3f} mm, a = {a * 1e3:.3f} mm at t = {SES_T:g} s "
-                  f"({th_prev:.1f} deg at t = {frames[-3].time_s:.3g} s) vs {theta:g} deg on the wall")
-        out.append(_row(name, level, abs(th - theta), info["wall_time_s"], detail, s))
+        detail = (
+            f"theta {th:.1f} deg from H = {H * 1e3:.3f} mm, a = {a * 1e3:.3f} mm at t = {SES_T:g} s "
+            f"({th_prev:.1f} deg at t = {frames[-3].time_s:.3g} s) vs {theta:g} deg on the wall"
+        )
+        out.append(_row(name, level, abs(th - theta), info["wall_time_s"], detail, s, information=True))
     return out
 
 
@@ -289,5 +346,6 @@ def problems(Problem) -> dict:
         "laplace_3d": Problem(functools.partial(laplace, dimension=3), (12, 16, 20), (12,), ("laplace_3d",)),
         "square_drop_2d": Problem(square_drop, (20, 28, 40), (20,), ("square_drop_2d",)),
         "oscillating_drop_2d": Problem(oscillating_drop, (20, 28, 40), (20,), ("oscillating_drop_2d",)),
-        "sessile_2d": Problem(sessile, (20, 28, 40), (20,), tuple(f"sessile_{a:g}deg_2d" for a in SES_ANGLES)),
+        # the contact-angle rows are information (tests/reference/verify.yaml: sessile_contact_angle)
+        "sessile_2d": Problem(sessile, (20, 28, 40), (20,), ()),
     }

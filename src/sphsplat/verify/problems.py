@@ -70,9 +70,17 @@ def _variant(kernel: str, dt_factor: float, style: str) -> str:
 
 
 def _sph(kernel: str, **kw) -> dict:
-    base = {"style": "wcsph", "kernel": kernel, "eos": "linear", "viscosity": "morris",
-            "density": "continuity", "delta": 0.0, "alpha": 0.0, "tensile_correction": 0.0,
-            "pressure_floor_Pa": None}
+    base = {
+        "style": "wcsph",
+        "kernel": kernel,
+        "eos": "linear",
+        "viscosity": "morris",
+        "density": "continuity",
+        "delta": 0.0,
+        "alpha": 0.0,
+        "tensile_correction": 0.0,
+        "pressure_floor_Pa": None,
+    }
     base.update(kw)
     return base
 
@@ -96,21 +104,21 @@ def kernel_reference(kernel: str, dim: int, h: float, rel: np.ndarray) -> tuple[
     Lucy with support 2h), for neighbour offsets ``rel`` (unit volume per particle)."""
     r = np.linalg.norm(rel, axis=1)
     if kernel == "cubic":
-        a = 15 / (7 * math.pi * h * h) if dim == 2 else 3 / (2 * math.pi * h ** 3)
+        a = 15 / (7 * math.pi * h * h) if dim == 2 else 3 / (2 * math.pi * h**3)
         q = r / h
-        w = a * np.where(q < 1, 2 / 3 - q * q + 0.5 * q ** 3, np.where(q < 2, (2 - q) ** 3 / 6, 0.0))
+        w = a * np.where(q < 1, 2 / 3 - q * q + 0.5 * q**3, np.where(q < 2, (2 - q) ** 3 / 6, 0.0))
         dw = a / h * np.where(q < 1, -2 * q + 1.5 * q * q, np.where(q < 2, -0.5 * (2 - q) ** 2, 0.0))
     elif kernel == "wendland":
         # Wendland C2 (Dehnen & Aly 2012, Table 1): A (1 - u)^4 (1 + 4u), u = r / 2h
         sp = 2 * h
         u = r / sp
-        A = 7 / (math.pi * sp * sp) if dim == 2 else 21 / (2 * math.pi * sp ** 3)
+        A = 7 / (math.pi * sp * sp) if dim == 2 else 21 / (2 * math.pi * sp**3)
         w = np.where(u < 1, A * (1 - u) ** 4 * (1 + 4 * u), 0.0)
         dw = np.where(u < 1, -20 * A * u * (1 - u) ** 3 / sp, 0.0)
     else:
         sp = 2 * h
         u = r / sp
-        b = 5 / (math.pi * sp * sp) if dim == 2 else 105 / (16 * math.pi * sp ** 3)
+        b = 5 / (math.pi * sp * sp) if dim == 2 else 105 / (16 * math.pi * sp**3)
         w = np.where(u < 1, b * (1 + 3 * u) * (1 - u) ** 3, 0.0)
         dw = np.where(u < 1, -12 * b * u * (1 - u) ** 2 / sp, 0.0)
     F = np.divide(dw, r, out=np.zeros_like(r), where=r > 0)
@@ -132,21 +140,39 @@ def _kernel_scene(dim: int, kernel: str, density: str, velocity, n: int) -> Veri
     if dim == 2:
         box = box + ((-0.5 * dx, 0.5 * dx),)
     return VerifyScene(
-        name=f"verify-kernel-{dim}d-{kernel}", dimension=dim, spacing=dx, positions=pos,
-        types=np.ones(len(pos), dtype=int), velocities=vel, box=box,
-        boundary="f f p" if dim == 2 else "f f f", types_of={"liquid": 1}, rho0=1000.0,
-        sound_speed=1.0, kinematic_viscosity=0.0, h=h, dt=1e-12, steps=1, dump_every=1,
+        name=f"verify-kernel-{dim}d-{kernel}",
+        dimension=dim,
+        spacing=dx,
+        positions=pos,
+        types=np.ones(len(pos), dtype=int),
+        velocities=vel,
+        box=box,
+        boundary="f f p" if dim == 2 else "f f f",
+        types_of={"liquid": 1},
+        rho0=1000.0,
+        sound_speed=1.0,
+        kinematic_viscosity=0.0,
+        h=h,
+        dt=1e-12,
+        steps=1,
+        dump_every=1,
         sph=_sph(kernel, density=density),
-        extra_deck=("compute         verify_drho all property/atom drho\n"
-                    "dump            verify all custom 1 verify.lammpstrj id type x y z c_verify_drho c_rho\n"
-                    "dump_modify     verify colname c_verify_drho drho colname c_rho rho sort id "
-                    "format float %.12g"),
+        extra_deck=(
+            "compute         verify_drho all property/atom drho\n"
+            "dump            verify all custom 1 verify.lammpstrj id type x y z c_verify_drho c_rho\n"
+            "dump_modify     verify colname c_verify_drho drho colname c_rho rho sort id "
+            "format float %.12g"
+        ),
     )
 
 
 def _read_verify_dump(run_dir: Path):
-    u = mda.Universe(str(run_dir / "verify.lammpstrj"), format="LAMMPSDUMP",
-                     additional_columns=["x", "y", "z", "drho", "rho"], guess_bonds=False)
+    u = mda.Universe(
+        str(run_dir / "verify.lammpstrj"),
+        format="LAMMPSDUMP",
+        additional_columns=["x", "y", "z", "drho", "rho"],
+        guess_bonds=False,
+    )
     u.trajectory[-1]
     d = u.trajectory.ts.data
     return np.column_stack([d["x"], d["y"], d["z"]]), np.asarray(d["drho"]), np.asarray(d["rho"])
@@ -181,17 +207,39 @@ def kernel_moments(level: int, runs_root: Path) -> list[Result]:
                     M_lmp[c, dcoord] = vals[np.argmax(np.abs(vals - vals.mean()))]  # the worst particle
             wr, Mr = w_ref[kernel], M_ref[kernel]
             code_err = max(float(np.max(np.abs(w_lmp - wr))), float(np.max(np.abs(M_lmp - Mr))))
-            out.append(_measured(f"kernel_code_{dim}d_{kernel}", KERNEL_H_OVER_DX, code_err, wall,
-                               "max |LAMMPS - exact lattice sum| of sum_j V_j W_ij and of "
-                               "M = sum_j V_j (x_j - x_i) (x) grad_i W_ij, interior particles", s.spacing))
-            out.append(_measured(f"kernel_integral_{dim}d_{kernel}", KERNEL_H_OVER_DX,
-                               float(np.max(np.abs(w_lmp - 1.0))), 0.0,
-                               f"max |sum_j V_j W_ij - 1| on a square lattice, h = {KERNEL_H_OVER_DX} dx", s.spacing,
-                               information=True))
-            out.append(_measured(f"kernel_gradient_moment_{dim}d_{kernel}", KERNEL_H_OVER_DX,
-                               float(np.max(np.abs(M_lmp - np.eye(dim)))), 0.0,
-                               f"max |M - I| on a square lattice, h = {KERNEL_H_OVER_DX} dx", s.spacing,
-                               information=True))
+            out.append(
+                _measured(
+                    f"kernel_code_{dim}d_{kernel}",
+                    KERNEL_H_OVER_DX,
+                    code_err,
+                    wall,
+                    "max |LAMMPS - exact lattice sum| of sum_j V_j W_ij and of "
+                    "M = sum_j V_j (x_j - x_i) (x) grad_i W_ij, interior particles",
+                    s.spacing,
+                )
+            )
+            out.append(
+                _measured(
+                    f"kernel_integral_{dim}d_{kernel}",
+                    KERNEL_H_OVER_DX,
+                    float(np.max(np.abs(w_lmp - 1.0))),
+                    0.0,
+                    f"max |sum_j V_j W_ij - 1| on a square lattice, h = {KERNEL_H_OVER_DX} dx",
+                    s.spacing,
+                    information=True,
+                )
+            )
+            out.append(
+                _measured(
+                    f"kernel_gradient_moment_{dim}d_{kernel}",
+                    KERNEL_H_OVER_DX,
+                    float(np.max(np.abs(M_lmp - np.eye(dim)))),
+                    0.0,
+                    f"max |M - I| on a square lattice, h = {KERNEL_H_OVER_DX} dx",
+                    s.spacing,
+                    information=True,
+                )
+            )
     return out + kernel_other_lattices()
 
 
@@ -207,9 +255,12 @@ def lattice_offsets(kind: str, reach: float) -> np.ndarray:
         else:
             pts = np.column_stack([(i + 0.5 * j).ravel() * a, (j * math.sqrt(3.0) / 2.0).ravel() * a, np.zeros(i.size)])
     else:
-        basis = {"sc": [[0, 0, 0]], "fcc": [[0, 0, 0], [.5, .5, 0], [.5, 0, .5], [0, .5, .5]],
-                 "bcc": [[0, 0, 0], [.5, .5, .5]]}[kind]
-        b = len(basis) ** (1.0 / 3.0)    # cube side for unit volume per particle
+        basis = {
+            "sc": [[0, 0, 0]],
+            "fcc": [[0, 0, 0], [0.5, 0.5, 0], [0.5, 0, 0.5], [0, 0.5, 0.5]],
+            "bcc": [[0, 0, 0], [0.5, 0.5, 0.5]],
+        }[kind]
+        b = len(basis) ** (1.0 / 3.0)  # cube side for unit volume per particle
         n = int(math.ceil(reach / b)) + 2
         g = np.stack(np.meshgrid(*([np.arange(-n, n + 1)] * 3), indexing="ij"), -1).reshape(-1, 3)
         pts = ((g[:, None, :] + np.asarray(basis, float)[None]) * b).reshape(-1, 3)
@@ -236,10 +287,14 @@ def kernel_other_lattices() -> list[Result]:
                 merr[kind] = float(np.max(np.abs(M - np.eye(dim))))
             for what, errs, label in (("integral", ierr, "|sum V W - 1|"), ("gradient_moment", merr, "max |M - I|")):
                 best = min(errs, key=errs.get)
-                detail = (f"min over lattices of {label}, h = {h} dx, unit volume per particle: "
-                          + ", ".join(f"{k} {v:.2e}" for k, v in errs.items()))
-                out.append(_measured(f"kernel_{what}_best_lattice_{dim}d_{kernel}", h, errs[best],
-                                   0.0, detail, information=True))
+                detail = f"min over lattices of {label}, h = {h} dx, unit volume per particle: " + ", ".join(
+                    f"{k} {v:.2e}" for k, v in errs.items()
+                )
+                out.append(
+                    _measured(
+                        f"kernel_{what}_best_lattice_{dim}d_{kernel}", h, errs[best], 0.0, detail, information=True
+                    )
+                )
     return out
 
 
@@ -254,6 +309,7 @@ def kernel_target_reach(target: float, hs: tuple[float, ...] = REACH_H_OVER_DX) 
     max |M - I| at the cases' h = 1.3 dx, and the smallest h/dx of the scan ``hs`` from which each
     stays within ``target`` to the scan's end (None: not within the scan).  The sums oscillate
     with h/dx, so a single h/dx can meet a target at a zero crossing; "stays within" does not."""
+
     def within_from(errs: list[float]) -> float | None:
         bad = [i for i, e in enumerate(errs) if e > target]
         if not bad:
@@ -269,12 +325,19 @@ def kernel_target_reach(target: float, hs: tuple[float, ...] = REACH_H_OVER_DX) 
                 ierr.append(abs(w - 1.0))
                 merr.append(float(np.max(np.abs(M - np.eye(dim)))))
             w, M = kernel_reference(kernel, dim, KERNEL_H_OVER_DX, lattice_offsets(kind, 2 * KERNEL_H_OVER_DX + 1e-9))
-            rows.append({"dimension": dim, "lattice": kind, "kernel": kernel, "h_over_dx": KERNEL_H_OVER_DX,
-                         "integral_error": abs(w - 1.0),
-                         "gradient_moment_error": float(np.max(np.abs(M - np.eye(dim)))),
-                         "integral_within_from_h_over_dx": within_from(ierr),
-                         "gradient_moment_within_from_h_over_dx": within_from(merr),
-                         "both_within_from_h_over_dx": within_from([max(a, b) for a, b in zip(ierr, merr)])})
+            rows.append(
+                {
+                    "dimension": dim,
+                    "lattice": kind,
+                    "kernel": kernel,
+                    "h_over_dx": KERNEL_H_OVER_DX,
+                    "integral_error": abs(w - 1.0),
+                    "gradient_moment_error": float(np.max(np.abs(M - np.eye(dim)))),
+                    "integral_within_from_h_over_dx": within_from(ierr),
+                    "gradient_moment_within_from_h_over_dx": within_from(merr),
+                    "both_within_from_h_over_dx": within_from([max(a, b) for a, b in zip(ierr, merr)]),
+                }
+            )
     return rows
 
 
@@ -309,13 +372,21 @@ def poiseuille_exact(y: np.ndarray, t: float, L=POIS_L, nu=POIS_NU, F=POIS_F, te
     u = F / (2 * nu) * y * (L - y)
     for k in range(terms):
         n = 2 * k + 1
-        u -= 4 * F * L * L / (nu * math.pi ** 3 * n ** 3) * np.sin(n * math.pi * y / L) * math.exp(
-            -n * n * math.pi ** 2 * nu * t / (L * L))
+        u -= (
+            4
+            * F
+            * L
+            * L
+            / (nu * math.pi**3 * n**3)
+            * np.sin(n * math.pi * y / L)
+            * math.exp(-n * n * math.pi**2 * nu * t / (L * L))
+        )
     return u
 
 
-def _poiseuille_scene(n_across: int, kernel: str = "cubic", dt_factor: float = 1.0,
-                      viscosity: str = "morris") -> VerifyScene:
+def _poiseuille_scene(
+    n_across: int, kernel: str = "cubic", dt_factor: float = 1.0, viscosity: str = "morris"
+) -> VerifyScene:
     """``kernel`` and ``dt_factor`` (dt = factor x the viscous limit, before rounding to the
     output times) vary the setting for studies/error.py; ``viscosity`` (morris or tensor, the
     paper's eqs. 8-9) is the verify problem poiseuille_tensor; the defaults are `make verify`'s."""
@@ -324,25 +395,38 @@ def _poiseuille_scene(n_across: int, kernel: str = "cubic", dt_factor: float = 1
     # the lattice continued below 0 and above L (Morris et al.); with the boundary velocity
     # extrapolated from the fluid (sph/wcsph keyword boundary) the no-slip planes are y = 0 and L
     pos, types, width, layers = layer_over_wall(dx, h, POIS_L, top_wall=True)
-    c = 10 * POIS_F * POIS_L ** 2 / (8 * POIS_NU) * 100  # Mach 1e-3 at the steady centre-line speed
+    c = 10 * POIS_F * POIS_L**2 / (8 * POIS_NU) * 100  # Mach 1e-3 at the steady centre-line speed
     # the viscous limit 0.125 h^2 / nu binds (the acoustic one is ~100x larger); dt is shortened so
     # that every output time (all multiples of POIS_DUMP_S) falls on a dumped step
     nsub = int(math.ceil(POIS_DUMP_S / (dt_factor * 0.125 * h * h / POIS_NU)))
     dt = POIS_DUMP_S / nsub
     return VerifyScene(
         name=f"verify-poiseuille-{n_across}{_variant(kernel, dt_factor, 'wcsph')}"
-             + ("" if viscosity == "morris" else f"-{viscosity}"), dimension=2, spacing=dx, positions=pos, types=types,
-        velocities=np.zeros_like(pos), box=((0.0, width), (-(layers + 1) * dx, POIS_L + (layers + 1) * dx),
-                                            (-0.5 * dx, 0.5 * dx)),
-        boundary="p f p", types_of={"liquid": 1, "substrate": 2}, rho0=POIS_RHO, sound_speed=c,
-        kinematic_viscosity=POIS_NU, h=h, dt=dt, steps=steps_for(POIS_STEADY_T, dt), dump_every=nsub,
+        + ("" if viscosity == "morris" else f"-{viscosity}"),
+        dimension=2,
+        spacing=dx,
+        positions=pos,
+        types=types,
+        velocities=np.zeros_like(pos),
+        box=((0.0, width), (-(layers + 1) * dx, POIS_L + (layers + 1) * dx), (-0.5 * dx, 0.5 * dx)),
+        boundary="p f p",
+        types_of={"liquid": 1, "substrate": 2},
+        rho0=POIS_RHO,
+        sound_speed=c,
+        kinematic_viscosity=POIS_NU,
+        h=h,
+        dt=dt,
+        steps=steps_for(POIS_STEADY_T, dt),
+        dump_every=nsub,
         wall_r0_over_spacing=1.0,  # the repulsion vanishes at the lattice distance dx
-        body_force=(POIS_F, (1.0, 0.0, 0.0)), sph=_sph(kernel, delta=0.1, viscosity=viscosity),
+        body_force=(POIS_F, (1.0, 0.0, 0.0)),
+        sph=_sph(kernel, delta=0.1, viscosity=viscosity),
     )
 
 
-def poiseuille(level: int, runs_root: Path, kernel: str = "cubic", dt_factor: float = 1.0,
-               viscosity: str = "morris") -> list[Result]:
+def poiseuille(
+    level: int, runs_root: Path, kernel: str = "cubic", dt_factor: float = 1.0, viscosity: str = "morris"
+) -> list[Result]:
     s = _poiseuille_scene(level, kernel, dt_factor, viscosity)
     name = "poiseuille" if viscosity == "morris" else f"poiseuille_{viscosity}"
     run_dir, info = run_scene(s, runs_root)
@@ -359,8 +443,19 @@ def poiseuille(level: int, runs_root: Path, kernel: str = "cubic", dt_factor: fl
         u_ex = float(np.mean(poiseuille_exact(y[centre], target[0])))
         errs.append((target[0], abs(u_sph - u_ex) / abs(u_ex)))
     if len(errs) < len(POIS_TIMES) + 1 or info["status"] != "ok":
-        return [_with_facts(_measured(name, level, None, info["wall_time_s"],
-                        f"run {info['status']}; frames at {len(errs)} of {len(POIS_TIMES) + 1} times", s.spacing), s)]
+        return [
+            _with_facts(
+                _measured(
+                    name,
+                    level,
+                    None,
+                    info["wall_time_s"],
+                    f"run {info['status']}; frames at {len(errs)} of {len(POIS_TIMES) + 1} times",
+                    s.spacing,
+                ),
+                s,
+            )
+        ]
     worst = max(e for _, e in errs)
     detail = "centre-line speed, relative error at t = " + ", ".join(f"{t:g} s: {e:.2%}" for t, e in errs)
     return [_with_facts(_measured(name, level, worst, info["wall_time_s"], detail, s.spacing), s)]
@@ -376,10 +471,12 @@ ELL_R, ELL_A0, ELL_T, ELL_C, ELL_RHO = 1.0, 100.0, 0.0076, 1400.0, 1000.0
 @functools.lru_cache(maxsize=8)  # 200,000 RK4 steps in Python: about 5 s, the same for every level
 def ellipse_exact(t_end: float = ELL_T, A0: float = ELL_A0, R: float = ELL_R, n: int = 200000) -> tuple[float, float]:
     """(a, b) semi-axes at t_end: RK4 on A' = A^2 (a^2 - b^2)/(a^2 + b^2), a' = -A a, b = R^2/a."""
+
     def rhs(y):
         A, a = y
         b = R * R / a
         return np.array([A * A * (a * a - b * b) / (a * a + b * b), -A * a])
+
     y = np.array([A0, R])
     dt = t_end / n
     for _ in range(n):
@@ -391,8 +488,7 @@ def ellipse_exact(t_end: float = ELL_T, A0: float = ELL_A0, R: float = ELL_R, n:
     return float(y[1]), float(R * R / y[1])
 
 
-def _ellipse_scene(n_radius: int, kernel: str = "cubic", dt_factor: float = 1.0,
-                   style: str = "wcsph") -> VerifyScene:
+def _ellipse_scene(n_radius: int, kernel: str = "cubic", dt_factor: float = 1.0, style: str = "wcsph") -> VerifyScene:
     """``kernel``, ``dt_factor`` (x the acoustic limit) and ``style`` (wcsph, or stock: LAMMPS's
     sph/taitwater/morris, Lucy kernel with support 2h) vary the setting for studies/error.py."""
     dx = ELL_R / n_radius
@@ -410,29 +506,57 @@ def _ellipse_scene(n_radius: int, kernel: str = "cubic", dt_factor: float = 1.0,
     dt = ELL_T / steps
     sph = _sph(kernel, delta=0.1) if style == "wcsph" else {"style": style}
     return VerifyScene(
-        name=f"verify-ellipse-{n_radius}{_variant(kernel, dt_factor, style)}", dimension=2, spacing=dx, positions=pos,
-        types=np.ones(len(pos), dtype=int), velocities=vel, box=((-4.0, 4.0), (-4.0, 4.0), (-0.5 * dx, 0.5 * dx)),
-        boundary="f f p", types_of={"liquid": 1}, rho0=ELL_RHO, sound_speed=ELL_C, kinematic_viscosity=0.0,
-        h=h, dt=dt, steps=steps, dump_every=steps, sph=sph,
+        name=f"verify-ellipse-{n_radius}{_variant(kernel, dt_factor, style)}",
+        dimension=2,
+        spacing=dx,
+        positions=pos,
+        types=np.ones(len(pos), dtype=int),
+        velocities=vel,
+        box=((-4.0, 4.0), (-4.0, 4.0), (-0.5 * dx, 0.5 * dx)),
+        boundary="f f p",
+        types_of={"liquid": 1},
+        rho0=ELL_RHO,
+        sound_speed=ELL_C,
+        kinematic_viscosity=0.0,
+        h=h,
+        dt=dt,
+        steps=steps,
+        dump_every=steps,
+        sph=sph,
         limits={"max_density_variation": 0.2},
     )
 
 
-def elliptical_drop(level: int, runs_root: Path, kernel: str = "cubic", dt_factor: float = 1.0,
-                    style: str = "wcsph") -> list[Result]:
+def elliptical_drop(
+    level: int, runs_root: Path, kernel: str = "cubic", dt_factor: float = 1.0, style: str = "wcsph"
+) -> list[Result]:
     """Semi-major axis from the second moment: a uniform ellipse has <y^2> = b^2 / 4."""
     s = _ellipse_scene(level, kernel, dt_factor, style)
     run_dir, info = run_scene(s, runs_root)
     frames = list(iter_frames(run_dir / rundir.FILES["dump"], dt_s=s.dt))
     a_ex, b_ex = ellipse_exact()
     if info["status"] != "ok" or abs(frames[-1].time_s - ELL_T) > 0.5 * s.dt:
-        return [_with_facts(_measured("elliptical_drop", level, None, info["wall_time_s"],
-                                    f"run {info['status']}", s.spacing), s)]
+        return [
+            _with_facts(
+                _measured("elliptical_drop", level, None, info["wall_time_s"], f"run {info['status']}", s.spacing), s
+            )
+        ]
     y = frames[-1].pos[:, 1]
     b = 2.0 * math.sqrt(float(np.mean(y * y)))
     err = abs(b - b_ex) / b_ex
-    return [_with_facts(_measured("elliptical_drop", level, err, info["wall_time_s"],
-                                f"semi-major axis {b:.4f} m vs {b_ex:.4f} m (ODE) at t = {ELL_T} s", s.spacing), s)]
+    return [
+        _with_facts(
+            _measured(
+                "elliptical_drop",
+                level,
+                err,
+                info["wall_time_s"],
+                f"semi-major axis {b:.4f} m vs {b_ex:.4f} m (ODE) at t = {ELL_T} s",
+                s.spacing,
+            ),
+            s,
+        )
+    ]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -446,6 +570,7 @@ STEFAN_TM, STEFAN_DT = 505.0, 100.0  # melting point and wall undercooling (K)
 
 def neumann_lambda(st: float) -> float:
     """Root of lambda exp(lambda^2) erf(lambda) = St / sqrt(pi) (bisection; increasing in lambda)."""
+
     def f(lam: float) -> float:
         return lam * math.exp(lam * lam) * math.erf(lam) - st / math.sqrt(math.pi)
 
@@ -461,8 +586,9 @@ def stefan_front(t, st: float) -> np.ndarray:
     return 2.0 * neumann_lambda(st) * np.sqrt(alpha * np.asarray(t))
 
 
-def _stefan_scene(level: int, st: float, mode: str = "enthalpy", kernel: str = "cubic",
-                  dt_factor: float = 1.0) -> VerifyScene:
+def _stefan_scene(
+    level: int, st: float, mode: str = "enthalpy", kernel: str = "cubic", dt_factor: float = 1.0
+) -> VerifyScene:
     """``kernel`` and ``dt_factor`` (x the conduction limit 0.1 h^2 / alpha) vary the setting
     for studies/error.py; the defaults are `make verify`'s."""
     dx = STEFAN_DEPTH / level
@@ -475,55 +601,86 @@ def _stefan_scene(level: int, st: float, mode: str = "enthalpy", kernel: str = "
     nout = 8
     steps_per_out = int(math.ceil(t_end / nout / (dt_factor * 0.1 * h * h / alpha)))  # dt within 0.1 h^2 / alpha
     dt = t_end / nout / steps_per_out
-    esph = np.where(types == 1, STEFAN_CV * STEFAN_TM + latent,  # liquid at Tm
-                    STEFAN_CV * (STEFAN_TM - STEFAN_DT))  # wall held cold
-    thermal = {"mode": mode, "T_melt_K": STEFAN_TM, "latent_J_kg": latent, "k_liquid_W_mK": STEFAN_K,
-               "k_solid_W_mK": STEFAN_K, "k_substrate_W_mK": STEFAN_K, "substrate": "fixed",
-               "T_substrate_K": STEFAN_TM - STEFAN_DT,
-               # front mode: K chosen so that eq. 6's sqrt(2 K t) is the Neumann front 2 lambda sqrt(alpha t)
-               "front_K_m2_s": 2 * neumann_lambda(st) ** 2 * alpha,
-               "front_K_definition": "2 lambda^2 alpha, the Neumann solution's", "stop_when_solid": False}
+    esph = np.where(
+        types == 1,
+        STEFAN_CV * STEFAN_TM + latent,  # liquid at Tm
+        STEFAN_CV * (STEFAN_TM - STEFAN_DT),
+    )  # wall held cold
+    thermal = {
+        "mode": mode,
+        "T_melt_K": STEFAN_TM,
+        "latent_J_kg": latent,
+        "k_liquid_W_mK": STEFAN_K,
+        "k_solid_W_mK": STEFAN_K,
+        "k_substrate_W_mK": STEFAN_K,
+        "substrate": "fixed",
+        "T_substrate_K": STEFAN_TM - STEFAN_DT,
+        # front mode: K chosen so that eq. 6's sqrt(2 K t) is the Neumann front 2 lambda sqrt(alpha t)
+        "front_K_m2_s": 2 * neumann_lambda(st) ** 2 * alpha,
+        "front_K_definition": "2 lambda^2 alpha, the Neumann solution's",
+        "stop_when_solid": False,
+    }
     return VerifyScene(
         name=f"verify-{'stefan' if mode == 'enthalpy' else 'front'}-St{st:g}-{level}"
-             f"{_variant(kernel, dt_factor, 'wcsph')}", dimension=2, spacing=dx, positions=pos, types=types,
-        velocities=np.zeros_like(pos), box=((0.0, width), (-(layers + 1) * dx, height + dx), (-0.5 * dx, 0.5 * dx)),
-        boundary="p f p", types_of={"liquid": 1, "substrate": 2, "solid": 3}, rho0=STEFAN_RHO,
+        f"{_variant(kernel, dt_factor, 'wcsph')}",
+        dimension=2,
+        spacing=dx,
+        positions=pos,
+        types=types,
+        velocities=np.zeros_like(pos),
+        box=((0.0, width), (-(layers + 1) * dx, height + dx), (-0.5 * dx, 0.5 * dx)),
+        boundary="p f p",
+        types_of={"liquid": 1, "substrate": 2, "solid": 3},
+        rho0=STEFAN_RHO,
         sound_speed=0.1 * h / dt,
-        kinematic_viscosity=0.0, h=h, dt=dt, steps=nout * steps_per_out, dump_every=steps_per_out,
-        sph=_sph(kernel), thermal=thermal, esph=esph, cv=np.full(len(pos), STEFAN_CV),
+        kinematic_viscosity=0.0,
+        h=h,
+        dt=dt,
+        steps=nout * steps_per_out,
+        dump_every=steps_per_out,
+        sph=_sph(kernel),
+        thermal=thermal,
+        esph=esph,
+        cv=np.full(len(pos), STEFAN_CV),
         # a pure conduction problem: the liquid is held in place (its enthalpy still integrated)
-        extra_deck=("unfix           integrate\n"
-                    "fix             integrate fluid sph/stationary\n"
-                    f"dump            stefan all custom {steps_per_out} stefan.lammpstrj id type x y z f_capture[2]\n"
-                    "dump_modify     stefan colname f_capture[2] fl sort id format float %.12g"),
+        extra_deck=(
+            "unfix           integrate\n"
+            "fix             integrate fluid sph/stationary\n"
+            f"dump            stefan all custom {steps_per_out} stefan.lammpstrj id type x y z f_capture[2]\n"
+            "dump_modify     stefan colname f_capture[2] fl sort id format float %.12g"
+        ),
     )
 
 
-def stefan(level: int, runs_root: Path, sts: tuple[float, ...] = (0.1, 0.5, 1.0), kernel: str = "cubic",
-           dt_factor: float = 1.0) -> list[Result]:
+def stefan(
+    level: int, runs_root: Path, sts: tuple[float, ...] = (0.1, 0.5, 1.0), kernel: str = "cubic", dt_factor: float = 1.0
+) -> list[Result]:
     """Front = solid depth: sum over particles of (1 - liquid fraction) V_i / width, so partly
     frozen particles count in part (the enthalpy method's front is smeared over one particle)."""
     out = []
     for st in sts:
         s = _stefan_scene(level, st, kernel=kernel, dt_factor=dt_factor)
         run_dir, info = run_scene(s, runs_root)
-        width = (s.box[0][1] - s.box[0][0])
+        width = s.box[0][1] - s.box[0][0]
         u = mda.Universe(str(run_dir / "stefan.lammpstrj"), format="LAMMPSDUMP", additional_columns=["fl"])
         errs = []
         for ts in u.trajectory:
             t = ts.data["step"] * s.dt if "step" in ts.data else ts.frame * s.dump_every * s.dt
-            keep = (u.atoms.types.astype(int) != 2)
+            keep = u.atoms.types.astype(int) != 2
             fl = np.asarray(ts.data["fl"])[keep]
-            depth = float(np.sum(1.0 - fl) * s.spacing ** 2 / width)
+            depth = float(np.sum(1.0 - fl) * s.spacing**2 / width)
             if ts.frame >= 2:  # from a quarter of the run on: earlier the front is under 2 particles deep
                 ex = float(stefan_front(t, st))
                 errs.append((t, abs(depth - ex) / ex))
         ok = info["status"] == "ok" and len(errs) >= 6
         err = max(e for _, e in errs) if ok else None
-        detail = (f"St = {st}: solid depth vs 2 lambda sqrt(alpha t), lambda = {neumann_lambda(st):.4f}; "
-                  f"worst of {len(errs)} times" if ok else f"St = {st}: run {info['status']}")
-        out.append(_with_facts(_measured(f"stefan_St{st:g}", level, err, info["wall_time_s"], detail,
-                                       s.spacing), s))
+        detail = (
+            f"St = {st}: solid depth vs 2 lambda sqrt(alpha t), lambda = {neumann_lambda(st):.4f}; "
+            f"worst of {len(errs)} times"
+            if ok
+            else f"St = {st}: run {info['status']}"
+        )
+        out.append(_with_facts(_measured(f"stefan_St{st:g}", level, err, info["wall_time_s"], detail, s.spacing), s))
     return out
 
 
@@ -543,14 +700,21 @@ def front_mode(level: int, runs_root: Path) -> list[Result]:
         t = ts.frame * s.dump_every * s.dt
         # the topology's types are those of frame 0; the solid flag comes with each frame (fl = 0)
         solid = (np.asarray(ts.data["fl"]) == 0.0) & (u.atoms.types.astype(int) != 2)
-        depth = float(np.count_nonzero(solid)) * s.spacing ** 2 / width  # solid layers x spacing
+        depth = float(np.count_nonzero(solid)) * s.spacing**2 / width  # solid layers x spacing
         s_ex = float(np.sqrt(2 * s.thermal["front_K_m2_s"] * t)) - 0.5 * s.spacing  # from the top wall row
         worst = max(worst, abs(depth - s_ex) / s.spacing)
         n += 1
     ok = info["status"] == "ok" and n >= 6
-    return [_measured("front_mode", level, worst if ok else None, info["wall_time_s"],
-                    f"max |solid depth - sqrt(2 K t)| in spacings over {n} times (K = 2 lambda^2 alpha, St = {st})",
-                    s.spacing)]
+    return [
+        _measured(
+            "front_mode",
+            level,
+            worst if ok else None,
+            info["wall_time_s"],
+            f"max |solid depth - sqrt(2 K t)| in spacings over {n} times (K = 2 lambda^2 alpha, St = {st})",
+            s.spacing,
+        )
+    ]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -575,28 +739,51 @@ def hydrostatic(level: int, runs_root: Path) -> list[Result]:
     per = int(math.ceil(HYD_T / nout / dt))
     dt = HYD_T / nout / per
     s = VerifyScene(
-        name=f"verify-hydrostatic-{level}", dimension=2, spacing=dx, positions=pos, types=types,
-        velocities=np.zeros_like(pos), box=((0.0, width), (-(layers + 1) * dx, 2 * HYD_H), (-0.5 * dx, 0.5 * dx)),
-        boundary="p f p", types_of={"liquid": 1, "substrate": 2}, rho0=HYD_RHO, sound_speed=c,
-        kinematic_viscosity=HYD_NU, h=h, dt=dt, steps=nout * per, dump_every=per,
-        body_force=(HYD_G, (0.0, -1.0, 0.0)), sph=_sph("cubic", delta=0.1),
+        name=f"verify-hydrostatic-{level}",
+        dimension=2,
+        spacing=dx,
+        positions=pos,
+        types=types,
+        velocities=np.zeros_like(pos),
+        box=((0.0, width), (-(layers + 1) * dx, 2 * HYD_H), (-0.5 * dx, 0.5 * dx)),
+        boundary="p f p",
+        types_of={"liquid": 1, "substrate": 2},
+        rho0=HYD_RHO,
+        sound_speed=c,
+        kinematic_viscosity=HYD_NU,
+        h=h,
+        dt=dt,
+        steps=nout * per,
+        dump_every=per,
+        body_force=(HYD_G, (0.0, -1.0, 0.0)),
+        sph=_sph("cubic", delta=0.1),
     )
     run_dir, info = run_scene(s, runs_root)
     frames = list(iter_frames(run_dir / rundir.FILES["dump"], dt_s=s.dt))
     if info["status"] != "ok" or not frames or abs(frames[-1].time_s - HYD_T) > 0.5 * s.dt:
-        return [_measured(n, level, None, info["wall_time_s"], f"run {info['status']}", dx)
-                for n in ("hydrostatic", "hydrostatic_rest")]
+        return [
+            _measured(n, level, None, info["wall_time_s"], f"run {info['status']}", dx)
+            for n in ("hydrostatic", "hydrostatic_rest")
+        ]
     fr = frames[-1]
     liquid = fr.types == 1
     y, rho = fr.pos[liquid, 1], fr.rho[liquid]
     p = c * c * (rho - HYD_RHO)
     y_s = float(np.max(y)) + 0.5 * dx
     p_ex = HYD_RHO * HYD_G * (y_s - y)
-    err = float(np.sqrt(np.sum((p - p_ex) ** 2) / np.sum(p_ex ** 2)))
+    err = float(np.sqrt(np.sum((p - p_ex) ** 2) / np.sum(p_ex**2)))
     vmax = float(np.max(np.linalg.norm(fr.vel[liquid], axis=1)))
-    return [_measured("hydrostatic", level, err, info["wall_time_s"], f"pressure L2 error at t = {HYD_T} s", dx),
-            _measured("hydrostatic_rest", level, vmax / math.sqrt(HYD_G * HYD_H), 0.0,
-                    f"largest liquid speed at t = {HYD_T} s over sqrt(g H): {vmax:.2e} m/s", dx)]
+    return [
+        _measured("hydrostatic", level, err, info["wall_time_s"], f"pressure L2 error at t = {HYD_T} s", dx),
+        _measured(
+            "hydrostatic_rest",
+            level,
+            vmax / math.sqrt(HYD_G * HYD_H),
+            0.0,
+            f"largest liquid speed at t = {HYD_T} s over sqrt(g H): {vmax:.2e} m/s",
+            dx,
+        ),
+    ]
 
 
 @dataclass(frozen=True)
@@ -604,6 +791,7 @@ class Problem:
     """A registered problem: ``run(level, runs_root)`` at each of ``levels`` (``quick_levels``
     with --quick), and the names of the result rows it judges.  Each judged row has an entry in
     the reference file (tolerance, the level it is judged at, and its source)."""
+
     run: Callable[[int, Path], list[Result]]
     levels: tuple[int, ...]
     quick_levels: tuple[int, ...]
@@ -612,36 +800,45 @@ class Problem:
 
 #: name -> Problem.  Coarser levels than a row's judged level are run for the convergence order.
 PROBLEMS: dict[str, Problem] = {
-    "kernel": Problem(kernel_moments, (20,), (20,),
-                      tuple(f"kernel_code_{d}d_{k}" for d in (2, 3) for k in KERNELS)),
+    "kernel": Problem(kernel_moments, (20,), (20,), tuple(f"kernel_code_{d}d_{k}" for d in (2, 3) for k in KERNELS)),
     "poiseuille": Problem(poiseuille, (10, 20, 40), (10,), ("poiseuille",)),
     # the paper's strain-rate tensor (eqs. 8-9) with the same no-slip plates
-    "poiseuille_tensor": Problem(functools.partial(poiseuille, viscosity="tensor"), (10, 20, 40), (10,),
-                                 ("poiseuille_tensor",)),
+    "poiseuille_tensor": Problem(
+        functools.partial(poiseuille, viscosity="tensor"), (10, 20, 40), (10,), ("poiseuille_tensor",)
+    ),
     "elliptical_drop": Problem(elliptical_drop, (10, 20, 40), (10,), ("elliptical_drop",)),
     "stefan": Problem(stefan, (12, 25, 50), (12,), ("stefan_St0.1", "stefan_St0.5", "stefan_St1")),
     "front_mode": Problem(front_mode, (12, 25, 50), (12,), ("front_mode",)),
     "hydrostatic": Problem(hydrostatic, (10, 20, 40), (10,), ("hydrostatic", "hydrostatic_rest")),
 }
 
+
 def wall_film(level: int, runs_root: Path) -> list[Result]:
     """The production wall's no-slip plane (verify/wall.py: film)."""
     from . import wall
+
     return wall.film(level, runs_root)
 
 
 def wall_tank(level: int, runs_root: Path) -> list[Result]:
     """The production wall's hydrostatic tank (verify/wall.py: tank)."""
     from . import wall
+
     return wall.tank(level, runs_root)
 
 
 # the production wall's problems (verify/wall.py): the substrate the cases run on
-PROBLEMS.update({
-    "wall_film": Problem(wall_film, (10, 20, 40), (10,), ("wall_film_plane", "wall_film_passed")),
-    "wall_tank": Problem(wall_tank, (10, 20, 40), (10,),
-                         ("wall_tank_pressure", "wall_tank_rest", "wall_tank_wall_speed", "wall_tank_passed")),
-})
+PROBLEMS.update(
+    {
+        "wall_film": Problem(wall_film, (10, 20, 40), (10,), ("wall_film_plane", "wall_film_passed")),
+        "wall_tank": Problem(
+            wall_tank,
+            (10, 20, 40),
+            (10,),
+            ("wall_tank_pressure", "wall_tank_rest", "wall_tank_wall_speed", "wall_tank_passed"),
+        ),
+    }
+)
 
 # surface tension and wetting (capillary.py): Laplace pressure, square and oscillating drops, sessile drops
 from . import capillary as _capillary  # noqa: E402  (capillary imports this module's helpers lazily)

@@ -73,8 +73,10 @@ def default_path() -> Path:
 def load(path: Path | str | None = None) -> Reference:
     path = Path(path) if path is not None else default_path()
     if not path.is_file():
-        raise ReferenceError(f"verification reference file {path} not found: pass --reference PATH "
-                             f"or set {ENV} (the source tree has {DEFAULT_PATH})")
+        raise ReferenceError(
+            f"verification reference file {path} not found: pass --reference PATH "
+            f"or set {ENV} (the source tree has {DEFAULT_PATH})"
+        )
     data = yaml.safe_load(path.read_text()) or {}
     if not isinstance(data, dict) or not isinstance(data.get("tolerances"), dict):
         raise ReferenceError(f"{path}: expected a mapping with a 'tolerances' mapping")
@@ -110,13 +112,23 @@ def judge(row: dict, level: float, ref: Reference) -> dict:
         return {**row, "tolerance": None, "judged": False, "passed": None, "tolerance_source": None}
     tol = ref.tolerances.get(name)
     if tol is None:
-        return {**row, "tolerance": None, "judged": True, "passed": False,
-                "tolerance_source": f"no entry tolerances.{name} in {ref.path}"}
+        return {
+            **row,
+            "tolerance": None,
+            "judged": True,
+            "passed": False,
+            "tolerance_source": f"no entry tolerances.{name} in {ref.path}",
+        }
     judged = tol.judged_at is None or level == tol.judged_at
     err = row.get("error")
     ok = err is not None and math.isfinite(err) and err <= tol.tolerance
-    return {**row, "tolerance": tol.tolerance, "judged": judged, "passed": bool(ok) if judged else None,
-            "tolerance_source": tol.source}
+    return {
+        **row,
+        "tolerance": tol.tolerance,
+        "judged": judged,
+        "passed": bool(ok) if judged else None,
+        "tolerance_source": tol.source,
+    }
 
 
 def within(result, ref: Reference) -> bool:

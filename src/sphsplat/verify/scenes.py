@@ -66,18 +66,31 @@ def base_case(name: str, dimension: int, spacing: float, rho0: float, sph: dict)
 def derived_for(s: VerifyScene) -> dict:
     """The derived numbers the deck reads, for a scene that fixes its own c, nu, dt."""
     wall_ds = s.spacing
-    m = s.rho0 * s.spacing ** s.dimension
+    m = s.rho0 * s.spacing**s.dimension
     D = physics.wall_D_auto(s.sound_speed)
     r0 = s.wall_r0_over_spacing * s.spacing
     eps, sigma = physics.mie_from_paper(D, r0, m)
     return {
-        "steps": s.steps, "dt_s": s.dt, "dump_every_steps": s.dump_every,
-        "dt_limits_s": {"given": s.dt}, "dt_binding": "given", "dt_source": "verification scene",
-        "smoothing_length_m": s.h, "kernel_support_m": 2.0 * s.h,
-        "sound_speed_m_s": s.sound_speed, "kinematic_viscosity_m2_s": s.kinematic_viscosity,
-        "dynamic_viscosity_Pa_s": s.rho0 * s.kinematic_viscosity, "particle_mass_kg": m,
-        "wall": {"D_m2_s2": D, "r0_m": r0, "mie_epsilon_J": eps, "mie_sigma_m": sigma,
-                 "particle_spacing_m": wall_ds, "thickness_m": 3 * wall_ds},
+        "steps": s.steps,
+        "dt_s": s.dt,
+        "dump_every_steps": s.dump_every,
+        "dt_limits_s": {"given": s.dt},
+        "dt_binding": "given",
+        "dt_source": "verification scene",
+        "smoothing_length_m": s.h,
+        "kernel_support_m": 2.0 * s.h,
+        "sound_speed_m_s": s.sound_speed,
+        "kinematic_viscosity_m2_s": s.kinematic_viscosity,
+        "dynamic_viscosity_Pa_s": s.rho0 * s.kinematic_viscosity,
+        "particle_mass_kg": m,
+        "wall": {
+            "D_m2_s2": D,
+            "r0_m": r0,
+            "mie_epsilon_J": eps,
+            "mie_sigma_m": sigma,
+            "particle_spacing_m": wall_ds,
+            "thickness_m": 3 * wall_ds,
+        },
     }
 
 
@@ -91,22 +104,36 @@ def run_scene(s: VerifyScene, runs_root: Path, np_: int = 1) -> tuple[Path, dict
         case["wall"]["contact_angle_deg"] = s.capillary.get("contact_angle_deg")
     d = derived_for(s)
     masses = {t: d["particle_mass_kg"] for t in s.types_of.values()}
-    scene = geometry.Scene(s.positions, s.types, s.velocities, np.zeros((2, 2)), np.zeros(3), s.box, {},
-                           esph=s.esph, cv=s.cv)
+    scene = geometry.Scene(
+        s.positions, s.types, s.velocities, np.zeros((2, 2)), np.zeros(3), s.box, {}, esph=s.esph, cv=s.cv
+    )
     geometry.write_data(scene, run_dir / rundir.FILES["data"], s.rho0, masses, len(s.types_of))
-    info = {"droplet_particles": int(np.count_nonzero(s.types != s.types_of.get("substrate", -1))),
-            "liquid_particles": int(np.count_nonzero(s.types == s.types_of["liquid"])),
-            "oxide_particles": 0,
-            "substrate_particles": int(np.count_nonzero(s.types == s.types_of.get("substrate", -1)))}
+    info = {
+        "droplet_particles": int(np.count_nonzero(s.types != s.types_of.get("substrate", -1))),
+        "liquid_particles": int(np.count_nonzero(s.types == s.types_of["liquid"])),
+        "oxide_particles": 0,
+        "substrate_particles": int(np.count_nonzero(s.types == s.types_of.get("substrate", -1))),
+    }
     lib = plugin.build() if case["sph"]["style"] == "wcsph" else None
-    ctx = render.context(case, d, info, s.types_of, rundir.FILES, f"sphsplat.verify ({s.name})", lib,
-                         boundary=s.boundary, body_force=s.body_force, thermal=s.thermal)
+    ctx = render.context(
+        case,
+        d,
+        info,
+        s.types_of,
+        rundir.FILES,
+        f"sphsplat.verify ({s.name})",
+        lib,
+        boundary=s.boundary,
+        body_force=s.body_force,
+        thermal=s.thermal,
+    )
     deck = render.render_deck(ctx)
     if s.extra_deck:
         deck = deck.replace("\nrun ", "\n" + s.extra_deck.rstrip() + "\n\nrun ", 1)
     (run_dir / rundir.FILES["deck"]).write_text(deck)
-    (run_dir / rundir.FILES["case"]).write_text(json.dumps({**case, "derived": d, "scene": info, "types": s.types_of,
-                                                   "dt_s": s.dt}, indent=2))
+    (run_dir / rundir.FILES["case"]).write_text(
+        json.dumps({**case, "derived": d, "scene": info, "types": s.types_of, "dt_s": s.dt}, indent=2)
+    )
     return run_dir, runner.run_lammps(run_dir, np_)
 
 

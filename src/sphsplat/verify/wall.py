@@ -59,45 +59,110 @@ def _production_wall(case: dict, dx: float, h: float, c: float, v_max: float) ->
     r0 = w["r0_over_spacing"] * dx
     model = physics.wall_model(case)
     D = physics.wall_D_auto(c) if model == "paper" else physics.wall_D_derived(c, v_max, r0, dx, h)
-    m = case["fluid"]["density_kg_m3"] * dx ** 2
+    m = case["fluid"]["density_kg_m3"] * dx**2
     eps, sigma = physics.mie_from_paper(D, r0, m)
-    return {"model": model, "D_m2_s2": D, "r0_m": r0, "mie_epsilon_J": eps, "mie_sigma_m": sigma,
-            "standoff_m": r0, "particle_spacing_m": w["particle_spacing_over_spacing"] * dx,
-            "thickness_m": w["thickness_over_spacing"] * dx}
+    return {
+        "model": model,
+        "D_m2_s2": D,
+        "r0_m": r0,
+        "mie_epsilon_J": eps,
+        "mie_sigma_m": sigma,
+        "standoff_m": r0,
+        "particle_spacing_m": w["particle_spacing_over_spacing"] * dx,
+        "thickness_m": w["thickness_over_spacing"] * dx,
+    }
 
 
 def _write_data(path: Path, pos: np.ndarray, types: np.ndarray, rho: np.ndarray, box, masses: dict) -> None:
     n = len(types)
     (xlo, xhi), (ylo, yhi), (zlo, zhi) = box
-    lines = ["sphsplat verification scene (SI units)", "", f"{n} atoms", f"{len(masses)} atom types", "",
-             f"{xlo!r} {xhi!r} xlo xhi", f"{ylo!r} {yhi!r} ylo yhi", f"{zlo!r} {zhi!r} zlo zhi", "",
-             "Masses", ""] + [f"{t} {masses[t]!r}" for t in sorted(masses)] + ["", "Atoms # sph", ""]
-    lines += [f"{i + 1} {t} {r!r} 0.0 1.0 {x!r} {y!r} {z!r}"
-              for i, (t, r, (x, y, z)) in enumerate(zip(types.tolist(), rho.tolist(), pos.tolist()))]
+    lines = (
+        [
+            "sphsplat verification scene (SI units)",
+            "",
+            f"{n} atoms",
+            f"{len(masses)} atom types",
+            "",
+            f"{xlo!r} {xhi!r} xlo xhi",
+            f"{ylo!r} {yhi!r} ylo yhi",
+            f"{zlo!r} {zhi!r} zlo zhi",
+            "",
+            "Masses",
+            "",
+        ]
+        + [f"{t} {masses[t]!r}" for t in sorted(masses)]
+        + ["", "Atoms # sph", ""]
+    )
+    lines += [
+        f"{i + 1} {t} {r!r} 0.0 1.0 {x!r} {y!r} {z!r}"
+        for i, (t, r, (x, y, z)) in enumerate(zip(types.tolist(), rho.tolist(), pos.tolist()))
+    ]
     lines += ["", "Velocities", ""] + [f"{i + 1} 0.0 0.0 0.0" for i in range(n)]
     path.write_text("\n".join(lines) + "\n")
 
 
-def _run(name: str, case: dict, wall: dict, pos, types, rho, box, boundary: str, body_force, dx, h, c, nu,
-         dt, steps, dump_every, runs_root: Path) -> tuple[Path, dict]:
+def _run(
+    name: str,
+    case: dict,
+    wall: dict,
+    pos,
+    types,
+    rho,
+    box,
+    boundary: str,
+    body_force,
+    dx,
+    h,
+    c,
+    nu,
+    dt,
+    steps,
+    dump_every,
+    runs_root: Path,
+) -> tuple[Path, dict]:
     run_dir = rundir.new_run_dir(runs_root, name)
     rho0 = case["fluid"]["density_kg_m3"]
     types_of = {"liquid": 1, "substrate": 2}
-    masses = {1: rho0 * dx ** 2, 2: rho0 * wall["particle_spacing_m"] ** 2}  # the cases' substrate mass
+    masses = {1: rho0 * dx**2, 2: rho0 * wall["particle_spacing_m"] ** 2}  # the cases' substrate mass
     _write_data(run_dir / rundir.FILES["data"], pos, types, rho, box, masses)
-    d = {"steps": steps, "dt_s": dt, "dump_every_steps": dump_every, "dt_limits_s": {"given": dt},
-         "dt_binding": "given", "dt_source": "verification scene", "smoothing_length_m": h,
-         "kernel_support_m": 2.0 * h, "sound_speed_m_s": c, "kinematic_viscosity_m2_s": nu,
-         "dynamic_viscosity_Pa_s": rho0 * nu, "particle_mass_kg": masses[1],
-         "substrate_particle_mass_kg": masses[2], "wall": wall}
+    d = {
+        "steps": steps,
+        "dt_s": dt,
+        "dump_every_steps": dump_every,
+        "dt_limits_s": {"given": dt},
+        "dt_binding": "given",
+        "dt_source": "verification scene",
+        "smoothing_length_m": h,
+        "kernel_support_m": 2.0 * h,
+        "sound_speed_m_s": c,
+        "kinematic_viscosity_m2_s": nu,
+        "dynamic_viscosity_Pa_s": rho0 * nu,
+        "particle_mass_kg": masses[1],
+        "substrate_particle_mass_kg": masses[2],
+        "wall": wall,
+    }
     n_liquid = int(np.count_nonzero(types == 1))
-    info = {"droplet_particles": n_liquid, "liquid_particles": n_liquid,
-            "oxide_particles": 0, "substrate_particles": int(np.count_nonzero(types == 2))}
-    ctx = render.context(case, d, info, types_of, rundir.FILES, f"sphsplat.verify ({name})", plugin.build(),
-                         boundary=boundary, body_force=body_force)
+    info = {
+        "droplet_particles": n_liquid,
+        "liquid_particles": n_liquid,
+        "oxide_particles": 0,
+        "substrate_particles": int(np.count_nonzero(types == 2)),
+    }
+    ctx = render.context(
+        case,
+        d,
+        info,
+        types_of,
+        rundir.FILES,
+        f"sphsplat.verify ({name})",
+        plugin.build(),
+        boundary=boundary,
+        body_force=body_force,
+    )
     (run_dir / rundir.FILES["deck"]).write_text(render.render_deck(ctx))
-    (run_dir / rundir.FILES["case"]).write_text(json.dumps({**case, "derived": d, "scene": info, "types": types_of,
-                                                   "dt_s": dt}, indent=2))
+    (run_dir / rundir.FILES["case"]).write_text(
+        json.dumps({**case, "derived": d, "scene": info, "types": types_of, "dt_s": dt}, indent=2)
+    )
     return run_dir, runner.run_lammps(run_dir, 1)
 
 
@@ -109,11 +174,12 @@ def _case(name: str, dx: float, rho0: float) -> dict:
 # film on the substrate: where the no-slip plane is
 # ---------------------------------------------------------------------------------------------
 
+
 def film_scene(level: int):
     dx = FILM_H / level
     h = 1.3 * dx
     case = _case(f"verify-wall-film-{level}", dx, FILM_RHO)
-    F = 2 * FILM_NU * FILM_UMAX / FILM_H ** 2  # u_max = F H^2 / (2 nu) at the free surface
+    F = 2 * FILM_NU * FILM_UMAX / FILM_H**2  # u_max = F H^2 / (2 nu) at the free surface
     c = 10 * math.sqrt(2 * FILM_G * FILM_H)  # 10x the free-fall speed over the film, as the tank
     wall = _production_wall(case, dx, h, c, FILM_UMAX)
     nx = max(8, int(math.ceil(6 * h / dx)))
@@ -147,14 +213,33 @@ def film(level: int, runs_root: Path) -> list[Result]:
     # gravity presses the film onto the wall as it does a splat; the liquid starts hydrostatic
     y_s = pos[types == 1, 1].max() + 0.5 * dx
     rho = np.full(len(types), FILM_RHO)
-    rho[types == 1] = FILM_RHO * (1 + FILM_G * (y_s - pos[types == 1, 1]) / c ** 2)
+    rho[types == 1] = FILM_RHO * (1 + FILM_G * (y_s - pos[types == 1, 1]) / c**2)
     g = math.hypot(F, FILM_G)
-    run_dir, info = _run(case["name"], case, wall, pos, types, rho, box, "p f p", (g, (F / g, -FILM_G / g, 0.0)),
-                         dx, h, c, FILM_NU, dt, steps, per, runs_root)
+    run_dir, info = _run(
+        case["name"],
+        case,
+        wall,
+        pos,
+        types,
+        rho,
+        box,
+        "p f p",
+        (g, (F / g, -FILM_G / g, 0.0)),
+        dx,
+        h,
+        c,
+        FILM_NU,
+        dt,
+        steps,
+        per,
+        runs_root,
+    )
     frames = list(iter_frames(run_dir / rundir.FILES["dump"], dt_s=dt))
     if info["status"] != "ok" or not frames:
-        return [_measured(n, level, None, info["wall_time_s"], f"run {info['status']}", dx)
-                for n in ("wall_film_plane", "wall_film_passed")]
+        return [
+            _measured(n, level, None, info["wall_time_s"], f"run {info['status']}", dx)
+            for n in ("wall_film_plane", "wall_film_passed")
+        ]
     fr = frames[-1]
     liq = fr.types == 1
     y, u = fr.pos[liq, 1], fr.vel[liq, 0]
@@ -164,17 +249,32 @@ def film(level: int, runs_root: Path) -> list[Result]:
     lower = yr < yr.min() + 0.5 * FILM_H  # the lower half: clear of the free surface's kernel deficit
     y_w = film_plane(ur[lower], yr[lower])
     below = int(np.count_nonzero(y < 0.0))
-    return [_measured("wall_film_plane", level, abs(y_w / dx - FILM_PLANE_OVER_DX), info["wall_time_s"],
-                      f"fitted u = 0 at {y_w / dx:.3f} dx above the top wall row (documented "
-                      f"{FILM_PLANE_OVER_DX} dx); first row at {yr.min() / dx:.3f} dx moving at "
-                      f"{ur[0] / ur.max():.3f} of the top speed", dx),
-            _measured("wall_film_passed", level, float(below), info["wall_time_s"],
-                      f"{below} liquid particles below the wall's top row at t = {fr.time_s:.3g} s", dx)]
+    return [
+        _measured(
+            "wall_film_plane",
+            level,
+            abs(y_w / dx - FILM_PLANE_OVER_DX),
+            info["wall_time_s"],
+            f"fitted u = 0 at {y_w / dx:.3f} dx above the top wall row (documented "
+            f"{FILM_PLANE_OVER_DX} dx); first row at {yr.min() / dx:.3f} dx moving at "
+            f"{ur[0] / ur.max():.3f} of the top speed",
+            dx,
+        ),
+        _measured(
+            "wall_film_passed",
+            level,
+            float(below),
+            info["wall_time_s"],
+            f"{below} liquid particles below the wall's top row at t = {fr.time_s:.3g} s",
+            dx,
+        ),
+    ]
 
 
 # ---------------------------------------------------------------------------------------------
 # hydrostatic tank: floor and side walls built as the substrate
 # ---------------------------------------------------------------------------------------------
+
 
 def _side_wall(case: dict, wall: dict, x_face: float, outward: float, y0: float, y1: float) -> np.ndarray:
     """A vertical wall built as the substrate is (the substrate's rows turned upright): its face
@@ -212,7 +312,7 @@ def tank_scene(level: int):
     types = np.concatenate([np.ones(len(fluid), dtype=int), np.full(len(walls), 2)])
     y_s = fluid[:, 1].max() + 0.5 * dx
     rho = np.full(len(types), TANK_RHO)
-    rho[:len(fluid)] = TANK_RHO * (1 + TANK_G * (y_s - fluid[:, 1]) / c ** 2)  # hydrostatic start
+    rho[: len(fluid)] = TANK_RHO * (1 + TANK_G * (y_s - fluid[:, 1]) / c**2)  # hydrostatic start
     dt = min(0.25 * h / (c + v_max), 0.125 * h * h / TANK_NU)
     t_end = TANK_CROSSINGS * TANK_H / c
     nout = 5
@@ -224,8 +324,25 @@ def tank_scene(level: int):
 
 def tank(level: int, runs_root: Path) -> list[Result]:
     case, wall, pos, types, rho, box, dx, h, c, dt, steps, per, y_s = tank_scene(level)
-    run_dir, info = _run(case["name"], case, wall, pos, types, rho, box, "f f p", (TANK_G, (0.0, -1.0, 0.0)),
-                         dx, h, c, TANK_NU, dt, steps, per, runs_root)
+    run_dir, info = _run(
+        case["name"],
+        case,
+        wall,
+        pos,
+        types,
+        rho,
+        box,
+        "f f p",
+        (TANK_G, (0.0, -1.0, 0.0)),
+        dx,
+        h,
+        c,
+        TANK_NU,
+        dt,
+        steps,
+        per,
+        runs_root,
+    )
     frames = list(iter_frames(run_dir / rundir.FILES["dump"], dt_s=dt))
     names = ("wall_tank_pressure", "wall_tank_rest", "wall_tank_wall_speed", "wall_tank_passed")
     if info["status"] != "ok" or not frames:
@@ -241,16 +358,26 @@ def tank(level: int, runs_root: Path) -> list[Result]:
     p = c * c * (rh - TANK_RHO)
     p_ex = TANK_RHO * TANK_G * (ys - y)
     err = float(np.sqrt(np.sum((p[inside] - p_ex[inside]) ** 2) / np.sum(p_ex[inside] ** 2)))
-    rms = float(np.sqrt(np.mean(speed ** 2)))
+    rms = float(np.sqrt(np.mean(speed**2)))
     reach = 2 * dx + wall["standoff_m"]
     near = (x < reach) | (x > TANK_W - reach) | (y < reach)
     v_near = float(np.max(speed[near]))
     past = int(np.count_nonzero((y < 0) | (x < 0) | (x > TANK_W)))
     t = fr.time_s
     w = info["wall_time_s"]
-    return [_measured(names[0], level, err, w, f"interior pressure L2 error at t = {t:.3g} s "
-                      f"({TANK_CROSSINGS} crossings H / c); {int(np.count_nonzero(inside))} interior particles", dx),
-            _measured(names[1], level, rms / gh, w, f"rms liquid speed / sqrt(g H) at t = {t:.3g} s", dx),
-            _measured(names[2], level, v_near / gh, w,
-                      f"largest speed within 2 dx of a wall / sqrt(g H) at t = {t:.3g} s", dx),
-            _measured(names[3], level, float(past), w, f"{past} liquid particles past a wall at t = {t:.3g} s", dx)]
+    return [
+        _measured(
+            names[0],
+            level,
+            err,
+            w,
+            f"interior pressure L2 error at t = {t:.3g} s "
+            f"({TANK_CROSSINGS} crossings H / c); {int(np.count_nonzero(inside))} interior particles",
+            dx,
+        ),
+        _measured(names[1], level, rms / gh, w, f"rms liquid speed / sqrt(g H) at t = {t:.3g} s", dx),
+        _measured(
+            names[2], level, v_near / gh, w, f"largest speed within 2 dx of a wall / sqrt(g H) at t = {t:.3g} s", dx
+        ),
+        _measured(names[3], level, float(past), w, f"{past} liquid particles past a wall at t = {t:.3g} s", dx),
+    ]
