@@ -41,12 +41,14 @@ test: plugin
 test-fast: venv
 	$(VENV)/bin/python -m pytest -q -m "not lammps and not mpi"
 
-# ruff's lint rules (pyproject.toml [tool.ruff]) and the formatter's check (LINT_FORMAT=0: rules only)
+# ruff's lint rules (pyproject.toml [tool.ruff]), ruff's and clang-format's (.clang-format) format checks
+# (LINT_FORMAT=0: ruff's rules only)
 LINT_FORMAT ?= 1
 lint: venv
 	$(VENV)/bin/ruff check
 ifeq ($(LINT_FORMAT),1)
 	$(VENV)/bin/ruff format --check
+	$(VENV)/bin/clang-format --dry-run -Werror $(wildcard src/sphsplat/plugin/*.cpp src/sphsplat/plugin/*.h)
 endif
 
 # rewrite tests/golden/<case>.lmp from every inputs/*.yaml (after an intended deck change; review the diff)

@@ -48,8 +48,8 @@ using namespace FixConst;
 static const double BIG = std::numeric_limits<double>::max();
 
 FixSPHCapture::FixSPHCapture(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), solid_type(0), fluid_bit(0), frozen_bit(0), tmelt(0.0), latent(0.0), front_k(0.0),
-    bin(0.0), contact(0.0), ncaptured(0), nfronts(0), nbx(0), nby(1), lo0(0.0), lo1(0.0), peratom(nullptr)
+    Fix(lmp, narg, arg), solid_type(0), fluid_bit(0), frozen_bit(0), tmelt(0.0), latent(0.0), front_k(0.0), bin(0.0),
+    contact(0.0), ncaptured(0), nfronts(0), nbx(0), nby(1), lo0(0.0), lo1(0.0), peratom(nullptr)
 {
   if (!atom->rho_flag || !atom->esph_flag || !atom->cv_flag || !atom->vest_flag)
     error->all(FLERR, "Fix sph/capture requires atom style sph");
@@ -300,9 +300,16 @@ void FixSPHCapture::update_peratom()
     const double es = cv[i] * tmelt;
     double T, fl;
     if (latent > 0.0 && tmelt > 0.0) {
-      if (e[i] <= es) { T = e[i] / cv[i]; fl = 0.0; }
-      else if (e[i] < es + latent) { T = tmelt; fl = (e[i] - es) / latent; }
-      else { T = (e[i] - latent) / cv[i]; fl = 1.0; }
+      if (e[i] <= es) {
+        T = e[i] / cv[i];
+        fl = 0.0;
+      } else if (e[i] < es + latent) {
+        T = tmelt;
+        fl = (e[i] - es) / latent;
+      } else {
+        T = (e[i] - latent) / cv[i];
+        fl = 1.0;
+      }
     } else {
       T = e[i] / cv[i];
       fl = liquid[type[i]] ? 1.0 : 0.0;

@@ -36,14 +36,14 @@ class FixSPHCapture : public Fix {
   std::vector<int> liquid;    // per type: 1 if it may solidify
   std::vector<int> cold;      // per type: 1 if it is a cold surface (front mode)
   int solid_type;
-  int fluid_bit, frozen_bit;  // group bits: taken off / put on when captured
-  double tmelt, latent;       // enthalpy model (also used for the per-atom output)
-  double front_k;             // front mode: s(t) = sqrt(2 K t), K in m^2/s
-  double bin;                 // front mode: column width (m)
-  double contact;             // front mode: liquid this close to the cold top starts a front (m)
-  int vaxis;                  // vertical axis: 1 in 2D, 2 in 3D
-  bigint ncaptured;           // total captured so far (all ranks)
-  int nfronts;                // active fronts (front mode)
+  int fluid_bit, frozen_bit;    // group bits: taken off / put on when captured
+  double tmelt, latent;         // enthalpy model (also used for the per-atom output)
+  double front_k;               // front mode: s(t) = sqrt(2 K t), K in m^2/s
+  double bin;                   // front mode: column width (m)
+  double contact;               // front mode: liquid this close to the cold top starts a front (m)
+  int vaxis;                    // vertical axis: 1 in 2D, 2 in 3D
+  bigint ncaptured;             // total captured so far (all ranks)
+  int nfronts;                  // active fronts (front mode)
 
   // front mode columns (replicated on every rank)
   int nbx, nby;
@@ -51,7 +51,7 @@ class FixSPHCapture : public Fix {
   std::vector<int> active;
   std::vector<double> y0, t0, front;
 
-  double **peratom;           // T, liquid fraction, solid flag
+  double **peratom;    // T, liquid fraction, solid flag
   void update_peratom();
   int column(const double *x) const;
   void capture(int i);

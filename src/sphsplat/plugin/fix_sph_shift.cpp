@@ -103,7 +103,8 @@ FixSPHShift::FixSPHShift(LAMMPS *lmp, int narg, char **arg) :
       if (!(maxfrac > 0.0)) error->all(FLERR, "fix sph/shift: max = {}: expected > 0", arg[iarg + 1]);
       iarg += 2;
     } else {
-      error->all(FLERR, "fix sph/shift: unknown or incomplete keyword '{}' (expected beta, clump, surface, max, fastpath)",
+      error->all(FLERR,
+                 "fix sph/shift: unknown or incomplete keyword '{}' (expected beta, clump, surface, max, fastpath)",
                  arg[iarg]);
     }
   }
@@ -134,7 +135,8 @@ void FixSPHShift::init()
 {
   if (!atom->rho_flag) error->all(FLERR, "fix sph/shift needs an atom style with rho (atom_style sph)");
   pair = dynamic_cast<PairSPHWCSPH *>(force->pair_match("sph/wcsph", 0));
-  if (!pair) error->all(FLERR, "fix sph/shift needs pair style sph/wcsph or sph/wcsph/opt (alone or in hybrid/overlay)");
+  if (!pair)
+    error->all(FLERR, "fix sph/shift needs pair style sph/wcsph or sph/wcsph/opt (alone or in hybrid/overlay)");
   int d;
   hsmooth = (double **) pair->extract("h", d);
   if (!hsmooth) error->all(FLERR, "fix sph/shift: pair sph/wcsph gave no smoothing lengths");
@@ -405,8 +407,8 @@ template <int KERNEL> void FixSPHShift::accumulate_uniform()
     for (int k = 0; k < n; k++) {
       const int j = bj[k];
       if (!((mask[j] & groupbit) && (newton_pair || j < nlocal))) continue;
-      add_share(wk + (size_t) NWORK * j, Vi, -1.0, bg[k], bF[k], xi - xx[3 * j], yi - xx[3 * j + 1],
-                zi - xx[3 * j + 2], bw[k]);
+      add_share(wk + (size_t) NWORK * j, Vi, -1.0, bg[k], bF[k], xi - xx[3 * j], yi - xx[3 * j + 1], zi - xx[3 * j + 2],
+                bw[k]);
     }
     if (gi) {
       double *o = wk + (size_t) NWORK * i;

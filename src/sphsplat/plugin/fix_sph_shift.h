@@ -29,27 +29,27 @@ class FixSPHShift : public Fix {
   double memory_usage() override;
 
  protected:
-  double spacing;      // initial particle spacing dx: W(dx) of the anti-clumping term, the clamp
-  double beta;         // D = beta h U dt (delta+-SPH: CFL Ma (2h)^2 = 4 h U dt)
-  double rcoef;        // R of the anti-clumping term 1 + R (W/W(dx))^n
-  int npow;            // its n
-  double csurf;        // concentration below which a particle counts as near a free surface
-  double maxfrac;      // largest shift per step, in units of dx
+  double spacing;    // initial particle spacing dx: W(dx) of the anti-clumping term, the clamp
+  double beta;       // D = beta h U dt (delta+-SPH: CFL Ma (2h)^2 = 4 h U dt)
+  double rcoef;      // R of the anti-clumping term 1 + R (W/W(dx))^n
+  int npow;          // its n
+  double csurf;      // concentration below which a particle counts as near a free surface
+  double maxfrac;    // largest shift per step, in units of dx
   class NeighList *list;
   class PairSPHWCSPH *pair;
   double **hsmooth;    // the pair's smoothing lengths per type pair (0: not an SPH pair)
   double **iwdx;       // per type pair: 1 / W(dx)
   double *wself;       // per type: W(0), the particle's own share of the concentration
   int nmax;
-  double **work;       // per atom: shift gradient (3), concentration gradient (3), concentration
-  double stats[4];     // largest shift / dx, near-surface particles, clamped shifts, U (m/s)
-  int fastpath;        // keyword fastpath: 0 forces the general loop
-  int uniform;         // 1: every SPH type pair has the same h (the cases): the vectorised loop
-  double uh;           // that h
-  int nbuf;            // per-i pair buffers of the vectorised loop
+  double **work;      // per atom: shift gradient (3), concentration gradient (3), concentration
+  double stats[4];    // largest shift / dx, near-surface particles, clamped shifts, U (m/s)
+  int fastpath;       // keyword fastpath: 0 forces the general loop
+  int uniform;        // 1: every SPH type pair has the same h (the cases): the vectorised loop
+  double uh;          // that h
+  int nbuf;           // per-i pair buffers of the vectorised loop
   int *bj;
   double *bbuf;
-  int nvol;            // per atom (local + ghost): V = m / rho
+  int nvol;    // per atom (local + ghost): V = m / rho
   double *vol;
   void grow();
   void shift();

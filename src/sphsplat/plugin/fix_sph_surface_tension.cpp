@@ -86,7 +86,8 @@ FixSPHSurfaceTension::FixSPHSurfaceTension(LAMMPS *lmp, int narg, char **arg) :
   h = utils::numeric(FLERR, arg[4], false, lmp);
   if (!(h > 0.0)) error->all(FLERR, "fix sph/surface/tension: h = {}: expected a positive length", arg[4]);
   sigma = utils::numeric(FLERR, arg[5], false, lmp);
-  if (!(sigma > 0.0)) error->all(FLERR, "fix sph/surface/tension: sigma = {}: expected a positive surface tension", arg[5]);
+  if (!(sigma > 0.0))
+    error->all(FLERR, "fix sph/surface/tension: sigma = {}: expected a positive surface tension", arg[5]);
   theta = -1.0;
   valid = 0.25;
   wallnear = 0.1;
@@ -121,7 +122,8 @@ FixSPHSurfaceTension::FixSPHSurfaceTension(LAMMPS *lmp, int narg, char **arg) :
       if (!(wallnear > 0.0)) error->all(FLERR, "fix sph/surface/tension: near = {}: expected > 0", arg[iarg + 1]);
       iarg += 2;
     } else {
-      error->all(FLERR, "fix sph/surface/tension: unknown or incomplete keyword '{}' (expected wall, angle, valid, near)",
+      error->all(FLERR,
+                 "fix sph/surface/tension: unknown or incomplete keyword '{}' (expected wall, angle, valid, near)",
                  arg[iarg]);
     }
   }
@@ -198,7 +200,9 @@ void FixSPHSurfaceTension::post_force(int)
   const bool walls = theta >= 0.0;
   const double ct = walls ? cos(theta) : 0.0, st = walls ? sin(theta) : 0.0;
   const double w0 = SPHSPLAT::Kernel::w(kind, 0.0, h, dim);
-  auto vol = [&](int j) { return (rmass ? rmass[j] : mass[type[j]]) / rho[j]; };
+  auto vol = [&](int j) {
+    return (rmass ? rmass[j] : mass[type[j]]) / rho[j];
+  };
 
   for (int i = 0; i < nall; i++)
     for (int k = 0; k < NWORK; k++) work[i][k] = 0.0;

@@ -28,19 +28,21 @@ class FixSPHSurfaceTension : public Fix {
   double memory_usage() override;
 
  protected:
-  int kind;            // SPHSPLAT::Kernel kind
-  double h;            // smoothing length (m), support 2h
-  double sigma;        // surface tension (N/m)
-  double theta;        // static contact angle on the wall types (rad); < 0: no contact-angle correction
-  double valid;        // h |grad c| above which a particle is on the surface (its normal is used)
-  double wallnear;     // h |grad c_wall| above which a surface particle takes the contact-angle normal
-  int *iswall;         // per type: 1 a wall type (fills the colour; where the contact angle applies)
+  int kind;           // SPHSPLAT::Kernel kind
+  double h;           // smoothing length (m), support 2h
+  double sigma;       // surface tension (N/m)
+  double theta;       // static contact angle on the wall types (rad); < 0: no contact-angle correction
+  double valid;       // h |grad c| above which a particle is on the surface (its normal is used)
+  double wallnear;    // h |grad c_wall| above which a surface particle takes the contact-angle normal
+  int *iswall;        // per type: 1 a wall type (fills the colour; where the contact angle applies)
   class NeighList *list;
   int nmax;
-  double **work;       // per atom (local and ghost): g (3), g_wall (3), normal (3), surface flag, kappa, its flag, at-wall flag
+  double **
+      work;    // per atom (local and ghost): g (3), g_wall (3), normal (3), surface flag, kappa, its flag, at-wall flag
   double **peratom;    // per atom: kappa, averaged kappa, h |g| (f_ID[1..3])
   int stage;           // what forward comm carries: 0 g, 1 normal and surface flag, 2 kappa and its flag
-  double stats[4];     // surface particles, their mean averaged curvature (1/m), contact-angle normals, largest |F_i| (N)
+  double
+      stats[4];    // surface particles, their mean averaged curvature (1/m), contact-angle normals, largest |F_i| (N)
   void grow();
 };
 

@@ -64,8 +64,7 @@ void FixSPHVerlet::init()
   dim = domain->dimension;
   if (dim == 2 && grav[2] != 0.0)
     error->all(FLERR, "fix sph/verlet in 2D: gravity has a z component ({}); expected ux uy 0", grav[2]);
-  if (domain->deform_vremap)
-    error->all(FLERR, "fix sph/verlet does not support fix deform remap v (use fix sph)");
+  if (domain->deform_vremap) error->all(FLERR, "fix sph/verlet does not support fix deform remap v (use fix sph)");
   reset_dt();
 }
 

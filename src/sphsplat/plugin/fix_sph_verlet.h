@@ -27,11 +27,11 @@ class FixSPHVerlet : public Fix {
   void reset_dt() override;
 
  protected:
-  double dtv, dtf;     // dt and dt/2 (times ftm2v)
+  double dtv, dtf;                  // dt and dt/2 (times ftm2v)
   std::vector<double> dtfm_type;    // dtf / m per type
-  double grav[3];      // gravitational acceleration vector (m/s^2); 0: none
-  int dim;             // 2: z is not integrated (vest_z = v_z, x_z and v_z unchanged)
-  int nlocal_group() const;    // local atoms to loop over
+  double grav[3];                   // gravitational acceleration vector (m/s^2); 0: none
+  int dim;                          // 2: z is not integrated (vest_z = v_z, x_z and v_z unchanged)
+  int nlocal_group() const;         // local atoms to loop over
   template <int DIM, int RMASS> void initial();
   template <int DIM, int RMASS> void final();
 };

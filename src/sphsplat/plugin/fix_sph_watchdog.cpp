@@ -86,8 +86,7 @@ FixSPHWatchdog::FixSPHWatchdog(LAMMPS *lmp, int narg, char **arg) :
 
   int iarg = 4;
   auto need = [&](int n) {
-    if (iarg + n >= narg)
-      error->all(FLERR, "fix sph/watchdog: keyword {} needs {} values", arg[iarg], n);
+    if (iarg + n >= narg) error->all(FLERR, "fix sph/watchdog: keyword {} needs {} values", arg[iarg], n);
   };
   while (iarg < narg) {
     const char *kw = arg[iarg];

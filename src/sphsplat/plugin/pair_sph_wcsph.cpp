@@ -179,7 +179,6 @@ double PairSPHWCSPH::wall_fpair(double rsq, int itype, int jtype) const
   return mf * wallD[itype][jtype] * (s4 * s4 * s4 - s4) / rsq;
 }
 
-
 double PairSPHWCSPH::density_at(double p, int type) const
 {
   const double c2 = soundspeed[type] * soundspeed[type];
@@ -311,19 +310,28 @@ void PairSPHWCSPH::compute_strain_rate()
     if (dim == 2) {
       const double det = a * b - d * d;
       if (det > LCORR_MIN_DET) {
-        L[0] = b / det; L[1] = a / det; L[3] = -d / det;
+        L[0] = b / det;
+        L[1] = a / det;
+        L[3] = -d / det;
       } else {
-        L[0] = L[1] = 1.0; L[3] = 0.0;
+        L[0] = L[1] = 1.0;
+        L[3] = 0.0;
       }
-      L[2] = 1.0; L[4] = L[5] = 0.0;
+      L[2] = 1.0;
+      L[4] = L[5] = 0.0;
     } else {
       const double c00 = b * c - f * f, c01 = e * f - d * c, c02 = d * f - b * e;
       const double det = a * c00 + d * c01 + e * c02;
       if (det > LCORR_MIN_DET) {
-        L[0] = c00 / det; L[1] = (a * c - e * e) / det; L[2] = (a * b - d * d) / det;
-        L[3] = c01 / det; L[4] = c02 / det; L[5] = (d * e - a * f) / det;
+        L[0] = c00 / det;
+        L[1] = (a * c - e * e) / det;
+        L[2] = (a * b - d * d) / det;
+        L[3] = c01 / det;
+        L[4] = c02 / det;
+        L[5] = (d * e - a * f) / det;
       } else {
-        L[0] = L[1] = L[2] = 1.0; L[3] = L[4] = L[5] = 0.0;
+        L[0] = L[1] = L[2] = 1.0;
+        L[3] = L[4] = L[5] = 0.0;
       }
     }
   }
@@ -513,8 +521,8 @@ void PairSPHWCSPH::compute_per_atom()
 /* one pair of the general loop: every option, every pair class (fluid, wall, frozen);
    adds i's share to acc (fx, fy, fz, drho) and writes j's share; returns fpair for ev_tally */
 
-double PairSPHWCSPH::general_pair(int i, int j, int itype, int jtype, double dx, double dy, double dz,
-                                  double rsq, double *acc)
+double PairSPHWCSPH::general_pair(int i, int j, int itype, int jtype, double dx, double dy, double dz, double rsq,
+                                  double *acc)
 {
   double **f = atom->f;
   double **v = atom->vest;
@@ -635,7 +643,8 @@ void PairSPHWCSPH::eval_general()
       const int jtype = type[j];
       const double dx = xi - x[j][0], dy = yi - x[j][1], dz = zi - x[j][2];
       const double rsq = dx * dx + dy * dy + dz * dz;
-      if (!(rsq < cutsq[itype][jtype]) || rsq == 0.0) continue;    // (a NaN distance too: a pair with a NaN atom is not computed)
+      if (!(rsq < cutsq[itype][jtype]) || rsq == 0.0)
+        continue;    // (a NaN distance too: a pair with a NaN atom is not computed)
       const double fpair = general_pair(i, j, itype, jtype, dx, dy, dz, rsq, acc);
       if (evflag) ev_tally(i, j, nlocal, newton_pair, 0.0, 0.0, fpair, dx, dy, dz);
     }
@@ -682,8 +691,7 @@ void PairSPHWCSPH::settings(int narg, char **arg)
       if (iarg + 3 > narg) error->all(FLERR, "pair_style sph/wcsph tensile needs eps and dp");
       tensile_eps = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       tensile_dp = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
-      if (tensile_eps < 0.0 || tensile_dp <= 0.0)
-        error->all(FLERR, "sph/wcsph tensile: expected eps >= 0 and dp > 0");
+      if (tensile_eps < 0.0 || tensile_dp <= 0.0) error->all(FLERR, "sph/wcsph tensile: expected eps >= 0 and dp > 0");
       iarg += 1;
     } else if (strcmp(arg[iarg], "cavitation") == 0) {
       pfloor = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
@@ -735,7 +743,8 @@ int PairSPHWCSPH::settings_keyword(int, int, char **)
 
 void PairSPHWCSPH::coeff(int narg, char **arg)
 {
-  if (narg < 3) error->all(FLERR, "Incorrect args for pair_coeff sph/wcsph: expected I J rho0 c mu h [k] [wall D r0] or I J none");
+  if (narg < 3)
+    error->all(FLERR, "Incorrect args for pair_coeff sph/wcsph: expected I J rho0 c mu h [k] [wall D r0] or I J none");
   if (!allocated) allocate();
   int ilo, ihi, jlo, jhi;
   utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
@@ -758,7 +767,8 @@ void PairSPHWCSPH::coeff(int narg, char **arg)
   if (narg >= 9 && strcmp(arg[narg - 3], "wall") == 0) {
     wD = utils::numeric(FLERR, arg[narg - 2], false, lmp);
     wr0 = utils::numeric(FLERR, arg[narg - 1], false, lmp);
-    if (wD <= 0.0 || wr0 <= 0.0) error->all(FLERR, "pair_coeff sph/wcsph wall: expected D > 0 and r0 > 0, got {} {}", wD, wr0);
+    if (wD <= 0.0 || wr0 <= 0.0)
+      error->all(FLERR, "pair_coeff sph/wcsph wall: expected D > 0 and r0 > 0, got {} {}", wD, wr0);
     narg -= 3;
   }
   if (narg != 6 && narg != 7)
@@ -811,8 +821,10 @@ double PairSPHWCSPH::init_one(int i, int j)
     return 0.0;
   }
   if (wallD[i][j] > 0.0 && (isbnd[i] != 0) == (isbnd[j] != 0))
-    error->all(FLERR, "pair_coeff sph/wcsph {} {} wall: the repulsion acts between a fluid type and a boundary type "
-               "(pair_style ... boundary T)", i, j);
+    error->all(FLERR,
+               "pair_coeff sph/wcsph {} {} wall: the repulsion acts between a fluid type and a boundary type "
+               "(pair_style ... boundary T)",
+               i, j);
   wallD[j][i] = wallD[i][j];
   wallr0sq[j][i] = wallr0sq[i][j];
   // a boundary or frozen type named only as J (pair_coeff fluid solid ...) has the fluid's rho0 and c,

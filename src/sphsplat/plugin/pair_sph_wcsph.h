@@ -47,42 +47,42 @@ class PairSPHWCSPH : public Pair {
   enum { DENSITY_CONTINUITY = 0, DENSITY_SUMMATION = 1 };
   enum { COMM_RHO = 0, COMM_EPS = 1, COMM_WALLV = 2, COMM_VEST = 3, COMM_LCORR = 4 };
   enum { FLUID = 0, WALL = 1, FROZEN = 2 };
-  int visc;               // VISC_MORRIS (laminar, Morris 1997) or VISC_TENSOR (paper eqs. 8-9)
-  int density;            // DENSITY_CONTINUITY (eq. 1) or DENSITY_SUMMATION (eq. 7)
-  int commflag;           // what pack/unpack currently move
-  int nmax;               // allocated length of the per-atom work arrays
-  double *rhosum;         // eq. 7 accumulator
-  double **eps;           // strain-rate tensor eq. 9, 6 components xx yy zz xy xz yz
-  double **lcorr;         // its kernel-gradient correction L = M^-1 (Bonet & Lok 1999), symmetric, 6 components
-  double **wallv;         // boundary particles: sum_f v_f W, sum_f W, then the extrapolated velocity
-  int kernel;             // CUBIC, LUCY or WENDLAND (C2)
-  int eos;                // EOS_LINEAR or EOS_TAIT
-  double delta;           // delta-SPH density diffusion coefficient (0: off)
-  double alpha;           // Monaghan artificial viscosity coefficient (0: off)
-  double tensile_eps;     // Monaghan (2000) tensile-instability correction epsilon (0: off)
-  double tensile_dp;      // its reference spacing (the initial particle spacing)
-  double pfloor;          // pressure floor (Pa): p = max(p, pfloor); -inf: none
-  int cavitate;           // 1: keyword cavitation P, the pressure floor and the matching density floor
+  int visc;              // VISC_MORRIS (laminar, Morris 1997) or VISC_TENSOR (paper eqs. 8-9)
+  int density;           // DENSITY_CONTINUITY (eq. 1) or DENSITY_SUMMATION (eq. 7)
+  int commflag;          // what pack/unpack currently move
+  int nmax;              // allocated length of the per-atom work arrays
+  double *rhosum;        // eq. 7 accumulator
+  double **eps;          // strain-rate tensor eq. 9, 6 components xx yy zz xy xz yz
+  double **lcorr;        // its kernel-gradient correction L = M^-1 (Bonet & Lok 1999), symmetric, 6 components
+  double **wallv;        // boundary particles: sum_f v_f W, sum_f W, then the extrapolated velocity
+  int kernel;            // CUBIC, LUCY or WENDLAND (C2)
+  int eos;               // EOS_LINEAR or EOS_TAIT
+  double delta;          // delta-SPH density diffusion coefficient (0: off)
+  double alpha;          // Monaghan artificial viscosity coefficient (0: off)
+  double tensile_eps;    // Monaghan (2000) tensile-instability correction epsilon (0: off)
+  double tensile_dp;     // its reference spacing (the initial particle spacing)
+  double pfloor;         // pressure floor (Pa): p = max(p, pfloor); -inf: none
+  int cavitate;          // 1: keyword cavitation P, the pressure floor and the matching density floor
   double density_at(double p, int type) const;    // the equation of state's inverse
-  int *isbnd;             // per type: FLUID, WALL (no-slip drag, heat) or FROZEN (also pressure)
-  int nboundary;          // number of boundary types
-  double latent, tmelt;   // latent heat (J/kg) and melting point (K) of the enthalpy model; latent 0: none
-  double *rho0, *soundspeed;   // per type
-  double *conductivity;        // per type thermal conductivity (W/m/K); 0 everywhere: no heat term
-  int heat;                    // 1 if any conductivity > 0
-  double **cut, **hsmooth, **viscosity;  // per type pair: support radius, h, dynamic viscosity
+  int *isbnd;                   // per type: FLUID, WALL (no-slip drag, heat) or FROZEN (also pressure)
+  int nboundary;                // number of boundary types
+  double latent, tmelt;         // latent heat (J/kg) and melting point (K) of the enthalpy model; latent 0: none
+  double *rho0, *soundspeed;    // per type
+  double *conductivity;         // per type thermal conductivity (W/m/K); 0 everywhere: no heat term
+  int heat;                     // 1 if any conductivity > 0
+  double **cut, **hsmooth, **viscosity;    // per type pair: support radius, h, dynamic viscosity
 
   double pressure(double rho, int type) const;
-  int dim;                // spatial dimension, cached at init
-  double *pr2;            // per atom (local + ghost): p / rho^2 of this step
-  double *invrho;         // per atom: 1 / rho
+  int dim;                        // spatial dimension, cached at init
+  double *pr2;                    // per atom (local + ghost): p / rho^2 of this step
+  double *invrho;                 // per atom: 1 / rho
   SPHSPLAT::Kernel::Pair **kp;    // per type pair: the kernel's constants
-  double **mu2, **eta2;   // per type pair: 2 mu and the Morris regulariser 0.01 h^2
-  double **dcoef;         // per type pair: 2 delta h (c_i + c_j) / 2 of the delta-SPH term
-  double **kcond;         // per type pair: 4 k_i k_j / (k_i + k_j), 0 unless both conduct
-  double **wallD;         // per type pair: the wall repulsion's D (paper eq. 13, m^2/s^2), 0: none
-  double **wallr0sq;      // and its range r0, squared
-  double *temp;           // per atom: temperature of this step (with heat conduction)
+  double **mu2, **eta2;           // per type pair: 2 mu and the Morris regulariser 0.01 h^2
+  double **dcoef;                 // per type pair: 2 delta h (c_i + c_j) / 2 of the delta-SPH term
+  double **kcond;                 // per type pair: 4 k_i k_j / (k_i + k_j), 0 unless both conduct
+  double **wallD;                 // per type pair: the wall repulsion's D (paper eq. 13, m^2/s^2), 0: none
+  double **wallr0sq;              // and its range r0, squared
+  double *temp;                   // per atom: temperature of this step (with heat conduction)
 
   // a keyword of pair_style a variant adds: the number of arguments it takes (0: not its own)
   virtual int settings_keyword(int iarg, int narg, char **arg);
@@ -95,8 +95,7 @@ class PairSPHWCSPH : public Pair {
   virtual void eval_pairs() { eval_general(); }
 
   // one pair of the general loop: every option, every pair class (fluid, wall, frozen)
-  double general_pair(int i, int j, int itype, int jtype, double dx, double dy, double dz, double rsq,
-                      double *acc);
+  double general_pair(int i, int j, int itype, int jtype, double dx, double dy, double dz, double rsq, double *acc);
   void eval_general();
   // eq. 13's force along x_ij on the pair's fluid particle, over r^2 (0 beyond r0 or without it)
   double wall_fpair(double rsq, int itype, int jtype) const;
