@@ -134,7 +134,7 @@ def run_scene(s: VerifyScene, runs_root: Path, np_: int = 1) -> tuple[Path, dict
     (run_dir / rundir.FILES["case"]).write_text(
         json.dumps({**case, "derived": d, "scene": info, "types": s.types_of, "dt_s": s.dt}, indent=2)
     )
-    return run_dir, runner.run_lammps(run_dir, np_)
+    return run_dir, runner.run_lammps(run_dir, np_, progress=False)  # verify prints one row per result
 
 
 def lattice(lo: np.ndarray, hi: np.ndarray, dx: float, dimension: int) -> np.ndarray:

@@ -163,7 +163,7 @@ def _run(
     (run_dir / rundir.FILES["case"]).write_text(
         json.dumps({**case, "derived": d, "scene": info, "types": types_of, "dt_s": dt}, indent=2)
     )
-    return run_dir, runner.run_lammps(run_dir, 1)
+    return run_dir, runner.run_lammps(run_dir, 1, progress=False)
 
 
 def _case(name: str, dx: float, rho0: float) -> dict:
