@@ -13,7 +13,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from sphsplat import config, runner
+from sphsplat import config, rundir, runner
 from sphsplat.resources import inputs_dir
 
 GOLDEN_DIR = Path(__file__).resolve().parent / "golden"
@@ -31,7 +31,7 @@ def render(case: str) -> str:
         run_dir = Path(d) / case
         run_dir.mkdir()
         runner.prepare(config.load(path, []), f"inputs/{case}.yaml", run_dir, PLUGIN_PLACEHOLDER)
-        return (run_dir / runner.FILES["deck"]).read_text()
+        return (run_dir / rundir.FILES["deck"]).read_text()
 
 
 def golden_path(case: str) -> Path:

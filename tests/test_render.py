@@ -5,7 +5,7 @@ import re
 
 import pytest
 
-from sphsplat import config, runner
+from sphsplat import config, rundir, runner
 
 
 def render(case_path, tmp_path, name, *overrides):
@@ -118,11 +118,11 @@ def test_resolved_case_records_numbers_and_limits(case_path, tmp_path):
 
 
 def test_run_folders_are_never_replaced(tmp_path):
-    a = runner.new_run_dir(tmp_path, "x")
-    b = runner.new_run_dir(tmp_path, "x")
+    a = rundir.new_run_dir(tmp_path, "x")
+    b = rundir.new_run_dir(tmp_path, "x")
     assert a != b and a.exists() and b.exists()
-    runner.point_latest(a)
-    runner.point_latest(b)
+    rundir.point_latest(a)
+    rundir.point_latest(b)
     assert (tmp_path / "x" / "latest").resolve() == b.resolve()
 
 

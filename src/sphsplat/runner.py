@@ -22,7 +22,7 @@ import time
 from pathlib import Path
 
 from . import geometry, physics, plugin, render, rundir
-from .rundir import FILES, new_run_dir, point_latest  # noqa: F401  (their home is rundir)
+from .rundir import FILES
 
 HALT_RE = re.compile(r"Fix halt condition for fix-id (\S+) met on step (\d+) with value (\S+)")
 #: fix sph/watchdog's diagnosis: key=value fields (docs/styles/fix_sph_watchdog.md)

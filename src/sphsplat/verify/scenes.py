@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import config, geometry, physics, plugin, render, rundir, runner
+from .. import config, geometry, physics, render, rundir, runner, workflow
 
 
 @dataclass
@@ -114,7 +114,7 @@ def run_scene(s: VerifyScene, runs_root: Path, np_: int = 1) -> tuple[Path, dict
         "oxide_particles": 0,
         "substrate_particles": int(np.count_nonzero(s.types == s.types_of.get("substrate", -1))),
     }
-    lib = plugin.build() if case["sph"]["style"] == "wcsph" else None
+    lib = workflow.plugin_library(case)
     ctx = render.context(
         case,
         d,
