@@ -342,7 +342,7 @@ def per_droplet(run_dir: Path) -> list[dict]:
                 frozen = (f.types[sel] == solid) if f.fl is None else (f.fl[sel] <= 0.0)
                 o["frozen_end"] = float(np.mean(frozen))
                 if o["t_solid_s"] is None and frozen.all():
-                    o["t_solid_s"] = float(t - d["release_s"])
+                    o["t_solid_s"] = float(t - o["release_s"])
     return out
 
 
