@@ -21,6 +21,8 @@
      valid v         a particle is on the surface if h |grad c| > v (default 0.25)
      near n          a surface particle is at the wall if h |grad c_wall| > n (default 0.01: every
                      surface particle with wall particles within its support)
+     kmax k          the force's curvature is held to |kappa_s| <= k (d - 1) / h (default 1; 0: no
+                     limit), the most the kernel resolves (resolved_curvature)
 
    A continuum surface force for a liquid whose outside is void (Brackbill, Kothe & Zemach
    1992; Morris 2000), on the atoms of the group, every step after the pair forces:
@@ -113,6 +115,7 @@ FixSPHSurfaceTension::FixSPHSurfaceTension(LAMMPS *lmp, int narg, char **arg) :
   theta = -1.0;
   valid = 0.25;
   wallnear = 0.01;
+  kmax = 1.0;
   atwallsurface = 1;
   const int nt = atom->ntypes;
   memory->create(iswall, nt + 1, "sph/surface/tension:iswall");
@@ -159,6 +162,10 @@ FixSPHSurfaceTension::FixSPHSurfaceTension(LAMMPS *lmp, int narg, char **arg) :
     } else if (strcmp(arg[iarg], "valid") == 0 && iarg + 1 < narg) {
       valid = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (!(valid > 0.0)) error->all(FLERR, "fix sph/surface/tension: valid = {}: expected > 0", arg[iarg + 1]);
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "kmax") == 0 && iarg + 1 < narg) {
+      kmax = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(kmax >= 0.0)) error->all(FLERR, "fix sph/surface/tension: kmax = {}: expected >= 0", arg[iarg + 1]);
       iarg += 2;
     } else if (strcmp(arg[iarg], "near") == 0 && iarg + 1 < narg) {
       wallnear = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
@@ -458,7 +465,7 @@ void FixSPHSurfaceTension::post_force(int)
       ksum += kap;
       kcount += 1.0;
     }
-    const double c = 2.0 * sigma * kap * vol(i);
+    const double c = 2.0 * sigma * resolved_curvature(kap) * vol(i);
     double F[3] = {c * wi[GX], c * wi[GY], dim == 3 ? c * wi[GZ] : 0.0};
     if (walls && wi[ATWALL] != 0.0 && wi[VALID] != 0.0) {
       // on a surface particle at the wall g is the colour gradient of liquid and wall together,
@@ -498,6 +505,20 @@ void FixSPHSurfaceTension::post_force(int)
   stats[1] = all[3] > 0.0 ? all[2] / all[3] : 0.0;
   stats[2] = all[1];
   stats[3] = fm;
+}
+
+/* the curvature the force takes: at most kmax (d - 1) / h in size.  The curvature is the
+   divergence of the normal over a support of radius 2h; a surface bent at a radius below h (a
+   circle, a sphere: mean curvature (d - 1) / R) turns its normal by more than a right angle
+   within the support, and a piece of liquid smaller than the kernel (a fragment of a few
+   particles, every one a surface particle) has no surface the kernel resolves: its estimate
+   is not the piece's curvature, and the force it drives feeds the piece's own acoustic mode */
+
+double FixSPHSurfaceTension::resolved_curvature(double kap) const
+{
+  if (!(kmax > 0.0)) return kap;
+  const double lim = kmax * (domain->dimension - 1) / h;
+  return kap > lim ? lim : (kap < -lim ? -lim : kap);
 }
 
 double FixSPHSurfaceTension::compute_vector(int n)

@@ -39,6 +39,7 @@ class FixSPHSurfaceTension : public Fix {
   int atwallsurface;    // 1: the angle is met at the wall surface (band normals follow the curvature); 0: on the band
   int anyangle;         // 1: the wall types have contact angles (the contact-angle correction is on)
   double valid;         // h |grad c| above which a particle is on the surface (its normal is used)
+  double kmax;          // the force's |kappa| is at most kmax (d - 1) / h (0: no limit)
   double wallnear;      // h |grad c_wall| above which a surface particle takes the contact-angle normal
   int *iswall;          // per type: 1 a wall type (fills the colour; where the contact angle applies)
   int *hasangle;        // per type: 1 the wall type has a contact angle
@@ -53,6 +54,7 @@ class FixSPHSurfaceTension : public Fix {
   double
       stats[4];    // surface particles, their mean averaged curvature (1/m), contact-angle normals, largest |F_i| (N)
   void grow();
+  double resolved_curvature(double kap) const;
 };
 
 }    // namespace LAMMPS_NS
