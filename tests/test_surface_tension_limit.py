@@ -1,6 +1,7 @@
-"""fix sph/surface/tension's curvature limit (keyword kmax, default 1): the force takes at most
-|kappa| = kmax (d - 1) / h, the largest curvature the kernel resolves (a surface bent at a radius
-below h turns its normal by more than a right angle within the support of radius 2h).
+"""fix sph/surface/tension's curvature limit (keyword kmax k, the case field sph.curvature_limit;
+off by default): the force takes at most |kappa| = k (d - 1) / h; at k = 1 the largest curvature
+the kernel resolves (a surface bent at a radius below h turns its normal by more than a right
+angle within the support of radius 2h).
 
 A fragment of seven particles (a hexagon and its centre, every one a surface particle) carries an
 estimated curvature above 1/h: the force must take the limit there.  A drop of radius 10 spacings
@@ -18,8 +19,6 @@ import numpy as np
 import pytest
 
 from sphsplat import plugin
-
-pytestmark = pytest.mark.lammps
 
 DX = 1e-6
 H = 1.3 * DX
@@ -85,9 +84,10 @@ def _disc(radius: float) -> np.ndarray:
     return np.c_[X[keep], Y[keep]]
 
 
+@pytest.mark.lammps
 def test_fragment_force_takes_the_resolved_curvature(tmp_path):
-    limited = _run(tmp_path, _hexagon(), "")
-    raw = _run(tmp_path, _hexagon(), "kmax 0")
+    limited = _run(tmp_path, _hexagon(), "kmax 1")
+    raw = _run(tmp_path, _hexagon(), "")
     ks = np.abs(limited[:, 1])
     assert np.array_equal(ks, np.abs(raw[:, 1]))  # the estimate itself is not changed
     surface = limited[:, 2] > 0.0
@@ -100,9 +100,38 @@ def test_fragment_force_takes_the_resolved_curvature(tmp_path):
     assert np.all(took[surface] * H <= 1.0 + ROUND_OFF)
 
 
+@pytest.mark.lammps
 def test_resolved_drop_feels_no_limit(tmp_path):
     xy = _disc(10 * DX)
-    limited = _run(tmp_path, xy, "")
-    raw = _run(tmp_path, xy, "kmax 0")
+    limited = _run(tmp_path, xy, "kmax 1")
+    raw = _run(tmp_path, xy, "")
     assert np.max(np.abs(limited[:, 1])) * H < 1.0  # every estimate within the resolved range
     assert np.array_equal(limited[:, 3:], raw[:, 3:])
+
+
+def test_the_limit_is_in_the_deck_only_when_asked(case_path, tmp_path):
+    """sph.curvature_limit renders as kmax on the fix's line; at its default (0) the line is as before."""
+    from sphsplat import config, physics, runner
+
+    def line(sets):
+        case = config.load(case_path("case1_capillary"), sets)
+        physics.derive(case)
+        out = tmp_path / str(len(sets))
+        out.mkdir()
+        runner.prepare(case, "x.yaml", out, Path("/plugin.so"))
+        return [
+            ln
+            for ln in (out / "deck.lmp").read_text().splitlines()
+            if ln.startswith("fix") and "sph/surface/tension" in ln
+        ][0]
+
+    plain, limited = line([]), line(["sph.curvature_limit=1.0"])
+    assert "kmax" not in plain
+    assert limited == plain + " kmax 1.0"
+
+
+def test_bad_curvature_limit_is_named(case_path):
+    from sphsplat import config
+
+    with pytest.raises(config.CaseError, match="sph.curvature_limit"):
+        config.load(case_path("case1_capillary"), ["sph.curvature_limit=-1"])

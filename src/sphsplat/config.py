@@ -221,6 +221,9 @@ DEFAULTS: dict[str, Any] = {
         "shifting_wall": "keep",
         # wcsph with shifting: no shift longer than this many U dt in a step (0: off)
         "shifting_speed": 0.0,
+        # wcsph with surface tension: the force's curvature held to |kappa| <= this (d - 1) / h,
+        # the most the kernel resolves (fix sph/surface/tension kmax); 0: off
+        "curvature_limit": 0.0,
         "kernel_support_over_h": 2.0,  # stock styles: Lucy support radius / h
         "sound_speed_m_s": "auto",  # auto: eq. 4 of the paper with density_variation_target
         "density_variation_target": 0.02,
@@ -368,6 +371,7 @@ PLAUSIBLE: dict[str, tuple[float, float, str]] = {
     "sph.shifting": (0.0, 100.0, "shifting coefficient: 4 is delta+-SPH's (Sun et al. 2017)"),
     "sph.shifting_clump": (0.0, 1.0, "anti-clumping weight R of the shift: 0.2 is delta+-SPH's (Sun et al. 2017)"),
     "sph.shifting_speed": (0.0, 100.0, "in units of U dt: the shift as fast as the fastest particle at 1"),
+    "sph.curvature_limit": (0.0, 10.0, "in units of (d - 1) / h: 1 is a surface bent at the radius h"),
     "sph.kernel_support_over_h": (1.0, 4.0, "the stock Lucy kernel's support: 2h is the usual value"),
     "sph.sound_speed_m_s": (
         1.0e-3,
@@ -638,6 +642,7 @@ def validate(case: dict) -> dict:
     _num(c, "sph.shifting", allow_zero=True)
     _num(c, "sph.shifting_clump", allow_zero=True)
     _num(c, "sph.shifting_speed", allow_zero=True)
+    _num(c, "sph.curvature_limit", allow_zero=True)
     if c["sph"]["shifting_wall"] not in SHIFTING_WALL:
         raise CaseError(
             f"field 'sph.shifting_wall' = {c['sph']['shifting_wall']!r}: expected one of {', '.join(SHIFTING_WALL)}"

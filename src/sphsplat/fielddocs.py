@@ -201,6 +201,12 @@ FIELDS: dict[str, FieldDoc] = {
         "`wcsph` with shifting: no shift longer than this many U dt in one step (U the "
         "fastest particle), beside fix sph/shift's own limit of 0.1 dx; 0: off.",
     ),
+    "sph.curvature_limit": FieldDoc(
+        "",
+        "`wcsph` with surface tension: the surface-tension force's curvature is held to "
+        "|kappa| <= this times (d - 1) / h, the most the kernel resolves (a piece smaller than "
+        "the kernel has no resolved curvature); 0: off.",
+    ),
     "sph.kernel_support_over_h": FieldDoc("", "Stock styles: Lucy support radius over h."),
     "sph.sound_speed_m_s": FieldDoc(
         "m/s",

@@ -21,8 +21,8 @@
      valid v         a particle is on the surface if h |grad c| > v (default 0.25)
      near n          a surface particle is at the wall if h |grad c_wall| > n (default 0.01: every
                      surface particle with wall particles within its support)
-     kmax k          the force's curvature is held to |kappa_s| <= k (d - 1) / h (default 1; 0: no
-                     limit), the most the kernel resolves (resolved_curvature)
+     kmax k          the force's curvature is held to |kappa_s| <= k (d - 1) / h (default 0: no
+                     limit), the most the kernel resolves at k = 1 (resolved_curvature)
 
    A continuum surface force for a liquid whose outside is void (Brackbill, Kothe & Zemach
    1992; Morris 2000), on the atoms of the group, every step after the pair forces:
@@ -115,7 +115,7 @@ FixSPHSurfaceTension::FixSPHSurfaceTension(LAMMPS *lmp, int narg, char **arg) :
   theta = -1.0;
   valid = 0.25;
   wallnear = 0.01;
-  kmax = 1.0;
+  kmax = 0.0;
   atwallsurface = 1;
   const int nt = atom->ntypes;
   memory->create(iswall, nt + 1, "sph/surface/tension:iswall");
