@@ -58,11 +58,9 @@ TENSILE, ALPHA = 0.2, 0.02
 #: alpha 0.02 tripped the density band at 1.7 ms, alpha 0.05 ended ok (one substrate layer at 0.02
 #: also did, but heat crosses one layer of steel within the spread)
 ALPHA_THERMAL = 0.05
-#: the surface-tension force's curvature held to |kappa| <= CURVATURE_LIMIT (d - 1) / h, the most
-#: the kernel resolves (sph.curvature_limit): a fragment of a few particles off a splat's tip carries
-#: an estimate of 1.6/h, and at 16 across its force blew the preheated nickel splat's fragment apart
-#: (docs/experiments.md)
-CURVATURE_LIMIT = 1.0
+#: an experiment's ``curvature_limit`` entry (sph.curvature_limit: the surface-tension force's
+#: curvature held to |kappa| <= k (d - 1) / h, the most the kernel resolves at 1); without one, none
+CURVATURE_LIMIT = 0.0
 #: frames per run
 FRAMES = 40
 #: a run's maximum spread is measured ('past the peak') when its last frame's spread factor stands
@@ -192,7 +190,7 @@ def case_file_case(name: str, quick: bool, across: int | None, end_fraction: flo
     raw["name"] = f"real-{name}-{'2d-quick' if quick else '2d'}"
     if k:
         raw["resolution"] = dict(raw["resolution"], spacing_m=case["droplet"]["radius_m"] / k)
-    raw["sph"] = dict(raw["sph"], curvature_limit=CURVATURE_LIMIT)
+    raw["sph"] = dict(raw["sph"], curvature_limit=exp.get("curvature_limit", CURVATURE_LIMIT))
     if end_fraction != 1.0:
         end = end_fraction * case["time"]["end_s"]
         raw["time"] = dict(raw["time"], end_s=end, output_every_s=min(case["time"]["output_every_s"], end / FRAMES))
@@ -239,7 +237,7 @@ def build_case(name: str, quick: bool, across: int | None = None, end_fraction: 
             "alpha": exp.get("alpha", ALPHA_THERMAL if exp.get("thermal") else ALPHA),
             # the delta-SPH density diffusion: the default, or the experiment's measured need
             "delta": exp.get("delta", config.DEFAULTS["sph"]["delta"]),
-            "curvature_limit": CURVATURE_LIMIT,
+            "curvature_limit": exp.get("curvature_limit", CURVATURE_LIMIT),
         },
         # substrate particles one spacing apart (the most the wall model allows at r0 = dx): in 3D
         # the substrate, not the droplet, holds most of the particles

@@ -106,6 +106,11 @@ experiments:
     # half the time step, shifting and tensile 0 or 0.5 tripped too; at 0.2 the density stayed
     # within 0.1% of rho0 to the end, the kinetic energy fell throughout, xi_max 5.16
     delta: 0.2
+    # the surface-tension force's curvature held to |kappa| <= (d - 1) / h (sph.curvature_limit), the
+    # most the kernel resolves: the splat's tip sheds fragments of a few particles whose estimated
+    # curvature is 1.6/h; at 16 across the preheated run's fragment of seven blew apart under that
+    # force (density trip at 1.40 us) and with the limit the run ends ok (docs/experiments.md)
+    curvature_limit: 1.0
     compare:
       quantity: max_spread_factor
       against: madejski
@@ -151,6 +156,11 @@ experiments:
     thermal: true
     contact_angle_deg: null
     contact_resistance_m2K_W: null
+    # the surface-tension force's curvature held to |kappa| <= (d - 1) / h (sph.curvature_limit), the
+    # most the kernel resolves: the splat's tip sheds fragments of a few particles whose estimated
+    # curvature is 1.6/h; at 16 across the preheated run's fragment of seven blew apart under that
+    # force (density trip at 1.40 us) and with the limit the run ends ok (docs/experiments.md)
+    curvature_limit: 1.0
     compare:
       quantity: max_spread_factor
       against: madejski
@@ -171,6 +181,11 @@ experiments:
     thermal: true
     contact_angle_deg: null
     contact_resistance_m2K_W: null
+    # the surface-tension force's curvature held to |kappa| <= (d - 1) / h (sph.curvature_limit), the
+    # most the kernel resolves: the splat's tip sheds fragments of a few particles whose estimated
+    # curvature is 1.6/h; at 16 across the preheated run's fragment of seven blew apart under that
+    # force (density trip at 1.40 us) and with the limit the run ends ok (docs/experiments.md)
+    curvature_limit: 1.0
     compare:
       quantity: max_spread_factor
       against: madejski
