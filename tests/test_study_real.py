@@ -3,9 +3,11 @@ references it compares with, the cases it builds, the contact resistance passed 
 coarse 2D smoke run of the isothermal tin case (seconds)."""
 
 import csv
+import json
 import math
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -161,3 +163,39 @@ def test_splash_finding_is_the_stored_observation():
     cold, hot = R.splash_finding("nickel_cold"), R.splash_finding("nickel_preheated")
     assert cold["expected"] and not hot["expected"] and cold["below_K"] == hot["below_K"] == float(row["value"])
     assert R.splash_finding("tin_25C") is None
+
+
+def test_per_droplet_times_from_each_droplets_release(tmp_path):
+    """per_droplet on a pile-up's run folder (its case.json as the study writes it, a dump written
+    here): each droplet's freezing time counts from its own release, its spread factor is
+    2 (r + dx/2) / D0 about its own axis."""
+    from sphsplat import runner
+
+    case = R.build_case("solder_pileup", True)
+    runner.prepare(case, "x.yaml", tmp_path, Path("/plugin.so"))
+    raw = json.loads((tmp_path / "case.json").read_text())
+    d1, d2 = raw["droplets"]
+    dx, D0 = raw["resolution"]["spacing_m"], 2 * raw["droplet"]["radius_m"]
+    t_release = d2["release_time_s"]
+
+    def frame(t, atoms):
+        head = ["ITEM: TIME", repr(t), "ITEM: TIMESTEP", str(int(round(t / 1e-8))), "ITEM: NUMBER OF ATOMS"]
+        head += [str(len(atoms)), "ITEM: BOX BOUNDS ff ff pp", "-1e-4 1e-4", "0 3e-4", "-1e-6 1e-6"]
+        head += ["ITEM: ATOMS id type x y z vx vy vz rho T fl"]
+        return head + [f"{i} {ty} {x!r} 1e-5 0 0 0 0 8218 400 {fl}" for i, ty, x, fl in atoms]
+
+    def drop(d, x_half, fl):  # a row of the droplet's particles from -x_half to x_half
+        ids = range(d["first_atom_id"], d["last_atom_id"] + 1)
+        xs = np.linspace(-x_half, x_half, len(ids))
+        return [(i, 3 if fl == 0 else 1, float(x), fl) for i, x in zip(ids, xs)]
+
+    lines = frame(0.0, drop(d1, 30e-6, 1))
+    lines += frame(2e-4, drop(d1, 40e-6, 0))  # the first droplet frozen whole
+    lines += frame(t_release + 1e-4, drop(d1, 40e-6, 0) + drop(d2, 50e-6, 1))
+    lines += frame(t_release + 3e-4, drop(d1, 40e-6, 0) + drop(d2, 60e-6, 0))  # the second frozen
+    (tmp_path / "dump.lammpstrj").write_text("\n".join(lines) + "\n")
+    first, second = R.per_droplet(tmp_path)
+    assert first["t_solid_s"] == pytest.approx(2e-4) and first["frozen_end"] == 1.0
+    assert second["t_solid_s"] == pytest.approx(3e-4, rel=1e-9)
+    assert first["xi_max"] == pytest.approx(2 * (40e-6 + dx / 2) / D0)
+    assert second["xi_max"] == pytest.approx(2 * (60e-6 + dx / 2) / D0)
