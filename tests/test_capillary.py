@@ -166,3 +166,40 @@ def test_puddle_profile_limits(theta):
     assert H == pytest.approx(R * (1 - math.cos(t)), rel=2e-3)
     H, a = capillary.puddle_height_exact(60.0 * lc * lc, theta, lc)  # 2a about 30 l_c
     assert a > 10 * lc and H == pytest.approx(2 * lc * math.sin(t / 2), rel=1e-3)
+
+
+@pytest.mark.parametrize("theta", [60.0, 90.0, 120.0])
+def test_sessile_measurement_on_the_exact_lattice_cap(theta, verify_reference):
+    """The 3D rows' measurement (the sphere fitted to the surface particles two spacings and more
+    above the wall) on the exact answer, the lattice points inside the spherical cap of the
+    hemisphere's volume meeting the wall at theta, reads theta within the row's bound at the
+    judged level (14 across: 63.0, 90.4, 119.4 degrees; the staircase of a shallow 60-degree cap,
+    5.2 spacings tall, reads high), so that a judged row measures the drop, not the lattice."""
+    import types
+
+    import numpy as np
+
+    tol = verify_reference.tolerance(f"sessile_{theta:g}deg_3d")
+    p, dx, _, _ = capillary.lattice_cap(tol.judged_at, theta)
+    frame = types.SimpleNamespace(pos=p, types=np.ones(len(p), dtype=int))
+    th = capillary.sessile_angle(frame, dx, 3)[0]
+    assert abs(th - theta) < tol.tolerance, th
+
+
+@pytest.mark.lammps
+def test_band_rows_above_the_first_keep_the_push_into_the_wall(tmp_path):
+    """On the exact 60-degree cap (12 across) the surface particles of the band above the first
+    row carry the surface force's part into the wall (the liquid's pressure takes it to the wall),
+    and only the first row, resting on the wall, has it dropped (the wall's repulsion holds it).
+    Without the push on those rows the force normal to the wall summed to 0.63 of the contact
+    line's pull 2 pi sigma a sin(theta) against 0.86 on the 90-degree hemisphere, and the 3D
+    60-degree drop stood at 47.5 degrees with a neck at the wall (docs/surface-tension.md). In the
+    continuum the band from one spacing to the kernel's reach (2.6 spacings) above the wall
+    carries 0.34 of the pull (sigma kappa times its area projected on the wall; 0.42 measured):
+    more than 0.2 is asked, and the rule that dropped the push on the whole band gave none."""
+    r = capillary.cap_surface_forces(12, 60.0, tmp_path)
+    dx, z, fz, surf = r["spacing"], r["z"], r["F"][:, 2], r["hg"] > 0.25
+    first, above = surf & (z < dx), surf & (z > dx) & (z < 2.6 * dx)
+    assert first.sum() > 0 and above.sum() > 0
+    assert fz[first].min() > -1e-12 * r["pull"]  # no push into the wall on the first row
+    assert fz[above].sum() < -0.2 * r["pull"], fz[above].sum() / r["pull"]  # kept above it

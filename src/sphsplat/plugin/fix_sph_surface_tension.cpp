@@ -52,8 +52,10 @@
      force             F_i = 2 sigma kappa_s,i g_i V_i; on the surface particles that took the
                        contact-angle normal F_i = 2 sigma kappa_s,i |g_i| n_i V_i (there g is the
                        gradient of the liquid-and-wall colour, which their corner bends into the
-                       wall); at a wall (h |g_w,i| > n) without the part that pushes into the
-                       wall, which the wall's repulsion holds
+                       wall); on a particle resting on the wall (at the wall, its centre within
+                       its own size V_i^(1/d) of the wall surface: the first row) without the part
+                       that pushes into the wall, which the wall's repulsion holds; on the rows
+                       above the liquid's pressure carries that part to the wall, and it is kept
    The factor 2: the smoothed colour is 1/2 at a sharp surface (the kernel is symmetric), so
    the particles, all inside the liquid, carry half of the jump of c; the other half lies in
    the void.  Summed across the surface, F_i gives the Laplace jump sigma kappa.
@@ -94,7 +96,7 @@ class NeighRequest {
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
-enum { GX = 0, GY, GZ, WX, WY, WZ, NX, NY, NZ, VALID, KAPPA, KOK, ATWALL, CW, WSUM, NWORK };
+enum { GX = 0, GY, GZ, WX, WY, WZ, NX, NY, NZ, VALID, KAPPA, KOK, ATWALL, CW, WSUM, ONWALL, NWORK };
 
 FixSPHSurfaceTension::FixSPHSurfaceTension(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), iswall(nullptr), hasangle(nullptr), costype(nullptr), list(nullptr), nmax(0), work(nullptr),
@@ -340,7 +342,23 @@ void FixSPHSurfaceTension::post_force(int)
     counts[0] += 1.0;
     double n[3] = {gs[0] / gl, gs[1] / gl, gs[2] / gl};
     const double gw = sqrt(wi[WX] * wi[WX] + wi[WY] * wi[WY] + wi[WZ] * wi[WZ]);
-    if (gw > 0.0 && h * gw > wallnear) wi[ATWALL] = 1.0;
+    // the height s of the particle's centre above the wall surface: min_j (x_i - x_j).e - V_j^(1/d) / 2
+    // over the wall neighbours (the top of the wall particle nearest along the wall normal e)
+    double s = 1.0e300;
+    if (gw > 0.0 && h * gw > wallnear) {
+      wi[ATWALL] = 1.0;
+      const double e[3] = {-wi[WX] / gw, -wi[WY] / gw, -wi[WZ] / gw};
+      for (int jj = 0; jj < list->numneigh[i]; jj++) {
+        const int j = jlist[jj] & NEIGHMASK;
+        if (!iswall[type[j]]) continue;
+        const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+        if (dx * dx + dy * dy + dz * dz >= cut2) continue;
+        const double sj = dx * e[0] + dy * e[1] + dz * e[2] - 0.5 * pow(vol(j), 1.0 / dim);
+        if (sj < s) s = sj;
+      }
+      // it rests on the wall (the first row) if its centre lies within its own size of the wall surface
+      if (s < pow(vol(i), 1.0 / dim)) wi[ONWALL] = 1.0;
+    }
     if (walls && h * gw > wallnear && wi[WSUM] > 0.0) {
       const double e[3] = {-wi[WX] / gw, -wi[WY] / gw, -wi[WZ] / gw};    // wall normal into the liquid
       const double ne = n[0] * e[0] + n[1] * e[1] + n[2] * e[2];
@@ -351,15 +369,6 @@ void FixSPHSurfaceTension::post_force(int)
         if (atwallsurface) {
           // the angle a surface of the particle's curvature, meeting the wall at theta, makes with
           // the wall's plane at the height of the particle's surface point: d cos / dy = kappa_normal
-          double s = 1.0e300;
-          for (int jj = 0; jj < list->numneigh[i]; jj++) {
-            const int j = jlist[jj] & NEIGHMASK;
-            if (!iswall[type[j]]) continue;
-            const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
-            if (dx * dx + dy * dy + dz * dz >= cut2) continue;
-            const double sj = dx * e[0] + dy * e[1] + dz * e[2] - 0.5 * pow(vol(j), 1.0 / dim);
-            if (sj < s) s = sj;
-          }
           const double y = s + 0.5 * pow(vol(i), 1.0 / dim) * ct;
           if (y > 0.0 && s < 1.0e300) ct += y * kprev[i] / (dim - 1);
           ct = ct > 1.0 ? 1.0 : (ct < -1.0 ? -1.0 : ct);
@@ -469,9 +478,10 @@ void FixSPHSurfaceTension::post_force(int)
       F[1] = c * gl * wi[NY];
       F[2] = dim == 3 ? c * gl * wi[NZ] : 0.0;
     }
-    if (wi[ATWALL] != 0.0) {
-      // at the wall the part of F along the wall normal presses on the wall, which holds it
-      // (its repulsion); only the part along the wall moves the contact line
+    if (wi[ONWALL] != 0.0) {
+      // on a particle resting on the wall the part of F along the wall normal presses on the wall,
+      // which holds it (its repulsion); only the part along the wall moves the contact line.  On
+      // the rows above, the liquid's pressure carries it to the wall: it is kept
       const double gw = sqrt(wi[WX] * wi[WX] + wi[WY] * wi[WY] + wi[WZ] * wi[WZ]);
       const double fe = (F[0] * wi[WX] + F[1] * wi[WY] + F[2] * wi[WZ]) / (gw * gw);
       if (fe > 0.0) {    // only a push into the wall is dropped

@@ -362,6 +362,62 @@ def _sessile_scene(
     )
 
 
+def lattice_cap(n_across: int, theta: float, R: float = CAP_R) -> tuple[np.ndarray, float, float, float]:
+    """(positions, spacing, cap radius R_c, base radius a) of the simple-cubic lattice points
+    (cell-centred, spacing 2R/n_across, the sessile scenes' lattice) inside the spherical cap of
+    the hemisphere's volume 2 pi R^3 / 3 that meets the wall z = 0 at ``theta`` degrees: the exact
+    cap of the 3D sessile problem, to check the measurement (sessile_angle) and the wall forces."""
+    dx = 2.0 * R / n_across
+    t = math.radians(theta)
+    Rc = R * (2.0 / (2.0 - 3.0 * math.cos(t) + math.cos(t) ** 3)) ** (1.0 / 3.0)
+    zc = -Rc * math.cos(t)
+    n = int(Rc / dx) + 3
+    i = (np.arange(-n, n) + 0.5) * dx
+    k = (np.arange(0, 2 * n) + 0.5) * dx
+    g = np.stack(np.meshgrid(i, i, k, indexing="ij"), -1).reshape(-1, 3)
+    return g[np.linalg.norm(g - [0.0, 0.0, zc], axis=1) <= Rc], dx, Rc, Rc * math.sin(t)
+
+
+def cap_surface_forces(n_across: int, theta: float, runs_root: Path) -> dict:
+    """The surface force on the exact lattice cap (``lattice_cap``) at rest on the sessile
+    scenes' wall, wall angle ``theta``, after one step: per liquid particle its height z above
+    the wall surface, h |g| and the force F (fix sph/surface/tension's per-atom output), and the
+    contact line's pull 2 pi sigma a sin(theta) that the force normal to the wall sums to in the
+    continuum (the wall holds the drop against it)."""
+    import dataclasses
+
+    s = _sessile_scene(n_across, theta, 3)
+    cap, dx, _, a = lattice_cap(n_across, theta)
+    wall = s.positions[s.types == 2]
+    pos = np.vstack([cap, wall])
+    types = np.concatenate([np.ones(len(cap), dtype=int), np.full(len(wall), 2)])
+    cols = " ".join(f"f_surface_tension[{k}]" for k in range(1, 7))
+    s = dataclasses.replace(
+        s,
+        name=f"verify-cap-forces-{theta:g}-{n_across}",
+        positions=pos,
+        types=types,
+        velocities=np.zeros_like(pos),
+        steps=1,
+        dump_every=1,
+        extra_deck=f"dump            forces fluid custom 1 forces.lammpstrj id z {cols}\n",
+    )
+    run_dir, info = run_scene(s, runs_root)
+    if info["status"] != "ok":
+        raise RuntimeError(f"cap_surface_forces: run {info['status']} in {run_dir}")
+    text = (run_dir / "forces.lammpstrj").read_text().split("ITEM: TIMESTEP")[1].splitlines()
+    n = int(text[3])
+    d = np.array([ln.split() for ln in text[9 : 9 + n]], dtype=float)
+    d = d[np.argsort(d[:, 0])]
+    return {
+        "z": d[:, 1],
+        "hg": d[:, 4],
+        "F": d[:, 5:8],
+        "pull": 2.0 * math.pi * CAP_SIGMA * a * math.sin(math.radians(theta)),
+        "spacing": dx,
+    }
+
+
 def _surface_particles(p: np.ndarray, dx: float) -> np.ndarray:
     """Mask of the outer particles of the main body: the mean of a particle's neighbours within
     2 dx lies more than 0.35 dx from it (0 inside a lattice, about dx/2 and more on its outer
