@@ -354,8 +354,11 @@ tolerances:
       Exact answer: a drop at rest without gravity is a spherical cap meeting the wall at the
       static contact angle, tan(theta / 2) = H / a. Tolerance: 5 degrees, the bound asked of
       the wetting model, at 14 particles across the diameter (R = 7 dx; 3D runs cost minutes
-      each); 10 and 12 across are run for the trend. The measurement itself reads the lattice
-      hemisphere at the start as 94.6, 94.2 and 90.4 degrees at 10, 12 and 14 across.
+      each); 10 and 12 across are run for the trend. The measurement itself reads the exact
+      60-degree cap filled with the lattice (capillary.lattice_cap) as 75.1, 61.8 and 63.0
+      degrees at 10, 12 and 14 across (the cap is 3.7, 4.4 and 5.2 spacings tall: at 10 across a
+      single row lies above two spacings and the fit is ill-posed), and the lattice hemisphere
+      at the start as 94.6, 94.2 and 90.4 degrees.
   sessile_90deg_3d:
     tolerance: 5.0
     judged_at: 14
