@@ -373,3 +373,56 @@ def test_shift_wall_sums_same_on_two_ranks(tmp_path):
     xy1, _ = _run(_wall_scene("shift-wall-np1", wall="tangent"), tmp_path / "np1", 1)
     xy2, _ = _run(_wall_scene("shift-wall-np2", wall="tangent"), tmp_path / "np2", 2)
     assert np.max(np.abs(xy1 - xy2)) < 1e-9 * DX
+
+
+def _frozen_scene(name: str, **shift) -> VerifyScene:
+    """The wall scene with its three rows at full spacing made frozen (solidified) particles
+    (the pair style's keyword frozen instead of boundary): the liquid's lattice continued, as a
+    splat's solid is. The rows carry the liquid's 1 m/s (they are not integrated, so they stay
+    in place), so the pair sees no relative velocity (v_ij = 0 with the extrapolated frozen
+    velocity 2 v_j - v_fluid = v_fluid): no continuity, no pressure; only the shift moves."""
+    s = _wall_scene(name, **shift)
+    s.velocities[s.types == 2, 0] = 1.0
+    s.pair_patch = ("boundary 2", "frozen 2")
+    return s
+
+
+def _run_frozen(s: VerifyScene, tmp_path):
+    import sphsplat.render as render
+
+    orig = render.render_deck
+
+    def patched(ctx):
+        deck = orig(ctx)
+        lines = deck.splitlines()
+        for k, line in enumerate(lines):
+            if line.startswith("pair_style") and "sph/wcsph" in line:
+                assert s.pair_patch[0] in line, line
+                lines[k] = line.replace(*s.pair_patch)
+        return "\n".join(lines) + "\n"
+
+    render.render_deck = patched
+    try:
+        return _run(s, tmp_path)
+    finally:
+        render.render_deck = orig
+
+
+def test_shift_counts_frozen_partners_as_liquid(tmp_path):
+    """A frozen particle has the liquid's mass, density and spacing: by default (frozen fluid)
+    it is no wall for the shift, so wall tangent shifts the liquid next to a frozen layer as
+    wall keep does, to round-off (the sums are the same; only the wall test differs), normal to
+    the layer too (more than 0.1 dx, as keep at a wall). With frozen wall the layer takes the
+    wall's treatment: no motion normal to it (the bound of the wall test above)."""
+    s_keep = _frozen_scene("shift-frozen-keep")
+    xy_keep, _ = _run_frozen(s_keep, tmp_path / "keep")
+    s_tan = _frozen_scene("shift-frozen-tangent", wall="tangent")
+    xy_tan, _ = _run_frozen(s_tan, tmp_path / "tangent")
+    assert np.max(np.abs(xy_tan - xy_keep)) < 1e-9 * DX
+    band_tan, _ = _band_motion(s_tan, xy_tan)
+    assert np.max(np.abs(band_tan[:, 1])) > 0.1 * DX
+    s_wall = _frozen_scene("shift-frozen-wall", wall="tangent", frozen="wall")
+    xy_wall, _ = _run_frozen(s_wall, tmp_path / "wall")
+    band_wall, far_wall = _band_motion(s_wall, xy_wall)
+    assert np.max(np.abs(band_wall[:, 1])) < 0.01 * DX
+    assert np.max(np.abs(far_wall)) > 0.1 * DX

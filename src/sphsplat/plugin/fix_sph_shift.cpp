@@ -11,10 +11,17 @@
                      (default 0.97: within about a kernel radius of the surface)
      wall keep|tangent|contact|none
                      within a wall's support (partners outside the group with an sph/wcsph
-                     pair: boundary and frozen particles): shift as elsewhere (keep, default);
+                     pair: boundary particles, and frozen ones with frozen wall): shift as
+                     elsewhere (keep, default);
                      take out the part along the wall's normal n_w = sum_wall V_j grad_i W_ij
                      as well as the free surface's (tangent); no shift near a surface, at a
                      contact line (contact); no shift at all (none)
+     frozen fluid|wall
+                     a frozen (solidified) partner, a type the pair style names frozen: counted
+                     with the liquid it was (fluid, default: it has the liquid's mass, density
+                     and spacing, so it fills the kernel as the liquid does and the freezing
+                     front is no surface for the concentration), or as wall for the keyword
+                     wall (wall: the front then takes the wall's treatment)
      max f           no shift longer than f dx in one step (default 0.1)
      speed k         no shift longer than k U dt in one step either (default 0: no such limit):
                      the shift moves no particle faster than k times the fastest one, so a
@@ -135,7 +142,7 @@ static inline int unit_or_zero(double ax, double ay, double az, double (*e)[3], 
 FixSPHShift::FixSPHShift(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), list(nullptr), pair(nullptr), hsmooth(nullptr), iwdx(nullptr), wself(nullptr), nmax(0),
     work(nullptr), tsum(nullptr), uniform(0), uh(0.0), nbuf(0), bj(nullptr), bbuf(nullptr), nvol(0), vol(nullptr),
-    outg(nullptr)
+    outg(nullptr), frozenwall(0), wallt(nullptr)
 {
   if (narg < 4) error->all(FLERR, "fix sph/shift: expected fix ID group sph/shift dx [keyword value ...]");
   spacing = utils::numeric(FLERR, arg[3], false, lmp);
@@ -179,6 +186,11 @@ FixSPHShift::FixSPHShift(LAMMPS *lmp, int narg, char **arg) :
       else if (strcmp(arg[iarg + 1], "contact") == 0) wallmode = WALL_CONTACT;
       else error->all(FLERR, "fix sph/shift: wall = {}: expected keep, tangent, contact or none", arg[iarg + 1]);
       iarg += 2;
+    } else if (strcmp(arg[iarg], "frozen") == 0 && iarg + 1 < narg) {
+      if (strcmp(arg[iarg + 1], "fluid") == 0) frozenwall = 0;
+      else if (strcmp(arg[iarg + 1], "wall") == 0) frozenwall = 1;
+      else error->all(FLERR, "fix sph/shift: frozen = {}: expected fluid or wall", arg[iarg + 1]);
+      iarg += 2;
     } else if (strcmp(arg[iarg], "speed") == 0 && iarg + 1 < narg) {
       speedcap = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (!(speedcap >= 0.0)) error->all(FLERR, "fix sph/shift: speed = {}: expected >= 0", arg[iarg + 1]);
@@ -189,8 +201,8 @@ FixSPHShift::FixSPHShift(LAMMPS *lmp, int narg, char **arg) :
       iarg += 2;
     } else {
       error->all(FLERR,
-                 "fix sph/shift: unknown or incomplete keyword '{}' (expected beta, clump, surface, wall, speed, "
-                 "taylor, max, fastpath)",
+                 "fix sph/shift: unknown or incomplete keyword '{}' (expected beta, clump, surface, wall, frozen, "
+                 "speed, taylor, max, fastpath)",
                  arg[iarg]);
     }
   }
@@ -213,6 +225,7 @@ FixSPHShift::~FixSPHShift()
   memory->destroy(bbuf);
   memory->destroy(vol);
   memory->destroy(outg);
+  memory->destroy(wallt);
 }
 
 int FixSPHShift::setmask()
@@ -234,6 +247,9 @@ void FixSPHShift::init()
   memory->destroy(wself);
   memory->create(iwdx, nt + 1, nt + 1, "sph/shift:iwdx");
   memory->create(wself, nt + 1, "sph/shift:wself");
+  memory->destroy(wallt);
+  memory->create(wallt, nt + 1, "sph/shift:wallt");
+  for (int a = 1; a <= nt; a++) wallt[a] = (frozenwall || !pair->type_is_frozen(a)) ? 1 : 0;
   for (int a = 1; a <= nt; a++) {
     wself[a] = hsmooth[a][a] > 0.0 ? pair->kernel_w(0.0, hsmooth[a][a]) : 0.0;
     for (int b = 1; b <= nt; b++) {
@@ -416,8 +432,10 @@ void FixSPHShift::accumulate_general()
         for (int k = 1; k < npow; k++) frn *= fr;
       }
       const double cF = (1.0 + rcoef * frn) * F;
-      if (gi) add_share(wk + (size_t) NWORK * i, mass[jt] / rho[j], 1.0, cF, F, dx, dy, dz, w, !(mask[j] & groupbit));
-      if (gj) add_share(wk + (size_t) NWORK * j, Vi, -1.0, cF, F, dx, dy, dz, w, !gi);
+      if (gi)
+        add_share(wk + (size_t) NWORK * i, mass[jt] / rho[j], 1.0, cF, F, dx, dy, dz, w,
+                  wallt[jt] && !(mask[j] & groupbit));
+      if (gj) add_share(wk + (size_t) NWORK * j, Vi, -1.0, cF, F, dx, dy, dz, w, wallt[it] && !gi);
     }
   }
 }
@@ -455,7 +473,7 @@ template <int KERNEL> void FixSPHShift::accumulate_uniform()
   }
   for (int k = 0; k < nall; k++) {
     vol[k] = mass[type[k]] / rho[k];
-    outg[k] = (mask[k] & groupbit) ? 0.0 : 1.0;
+    outg[k] = ((mask[k] & groupbit) || !wallt[type[k]]) ? 0.0 : 1.0;
   }
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
@@ -509,7 +527,7 @@ template <int KERNEL> void FixSPHShift::accumulate_uniform()
       nyi += Vj * F * dy;
       nzi += Vj * F * dz;
       ci += Vj * w;
-      const double Vw = Vj * outg[j];    // a partner outside the group: the wall's share
+      const double Vw = Vj * outg[j];    // a wall partner (outside the group): the wall's share
       wxi += Vw * F * dx;
       wyi += Vw * F * dy;
       wzi += Vw * F * dz;
@@ -523,7 +541,7 @@ template <int KERNEL> void FixSPHShift::accumulate_uniform()
       const int j = bj[k];
       if (!((mask[j] & groupbit) && (newton_pair || j < nlocal))) continue;
       add_share(wk + (size_t) NWORK * j, Vi, -1.0, bg[k], bF[k], xi - xx[3 * j], yi - xx[3 * j + 1], zi - xx[3 * j + 2],
-                bw[k], !gi);
+                bw[k], outg[i] > 0.0);
     }
     if (gi) {
       double *o = wk + (size_t) NWORK * i;

@@ -42,6 +42,9 @@ class PairSPHWCSPH : public Pair {
   // the kernel of a type pair, with the constants cached by init_one (for fix sph/shift,
   // which loops over the same pairs)
   const SPHSPLAT::Kernel::Pair &kernel_pair(int itype, int jtype) const { return kp[itype][jtype]; }
+  // 1 for a type named by the keyword frozen (a solidified particle: pressure and continuity
+  // with the fluid), for fix sph/shift, which counts such partners as liquid, not as wall
+  int type_is_frozen(int type) const { return isbnd && isbnd[type] == FROZEN; }
 
  protected:
   enum { EOS_LINEAR = 0, EOS_TAIT = 1 };
