@@ -426,3 +426,40 @@ def test_shift_counts_frozen_partners_as_liquid(tmp_path):
     band_wall, far_wall = _band_motion(s_wall, xy_wall)
     assert np.max(np.abs(band_wall[:, 1])) < 0.01 * DX
     assert np.max(np.abs(far_wall)) > 0.1 * DX
+
+
+def _dump_frames(path: Path) -> list[np.ndarray]:
+    """x y per frame of a dump of 'id x y', sorted by id."""
+    frames, lines = [], path.read_text().splitlines()
+    for k, line in enumerate(lines):
+        if line.startswith("ITEM: NUMBER OF ATOMS"):
+            n = int(lines[k + 1])
+        elif line.startswith("ITEM: ATOMS"):
+            frames.append(np.array([row.split()[1:3] for row in lines[k + 1 : k + 1 + n]], float))
+    return frames
+
+
+def test_shift_every_k_steps(tmp_path):
+    """every 3: the shift acts on every third step only, by three steps' worth (D = b h U 3 dt),
+    so between those steps the particles move only with the flow (here the translation, U dt =
+    0.01 dx per step, exact to round-off), and the patch is ordered as by the shift of every step
+    (the closest pairs open by more than a tenth of a spacing, as in the first test)."""
+    s = _scene("shift-patch-every")
+    s.shift_extra = "every 3"
+    s.extra_deck += (
+        "\ndump            eachstep all custom 1 steps.lammpstrj id x y"
+        "\ndump_modify     eachstep sort id format float %.17g"
+    )
+    xy, run_dir = _run(s, tmp_path)
+    frames = _dump_frames(run_dir / "steps.lammpstrj")
+    assert len(frames) == STEPS + 1
+    shifted = []
+    for n in range(1, STEPS + 1):
+        rel = frames[n] - frames[n - 1] - np.array([1.0e-5, 0.0])
+        shifted.append(np.max(np.abs(rel)))
+    shifted = np.array(shifted) / DX
+    on = (np.arange(1, STEPS + 1) % 3) == 0
+    assert np.max(shifted[~on]) < 1e-9
+    assert np.min(shifted[on][:10]) > 1e-4  # the perturbed patch's first shifts: far above round-off
+    nn0, nn1 = _nn(s.positions[:, :2]), _nn(xy)
+    assert np.percentile(nn1, 5) > np.percentile(nn0, 5) + 0.1

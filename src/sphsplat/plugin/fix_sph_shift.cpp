@@ -26,6 +26,9 @@
      speed k         no shift longer than k U dt in one step either (default 0: no such limit):
                      the shift moves no particle faster than k times the fastest one, so a
                      pair the flow has put on top of each other comes apart at the flow's pace
+     every k         shift every k steps (default 1), by k times the one-step shift: D = b h U (k dt),
+                     and max and speed limit the shift to k f dx and k k' U dt; the same shifting
+                     rate for a k-th of the neighbour sums
      taylor yes|no   correct the shifted particle's velocity and energy to first order,
                      phi_i += dr_i . grad phi_i, with a renormalised gradient over the group
                      (default no)
@@ -153,6 +156,7 @@ FixSPHShift::FixSPHShift(LAMMPS *lmp, int narg, char **arg) :
   csurf = 0.97;
   maxfrac = 0.1;
   speedcap = 0.0;
+  nevery = 1;
   taylor = 0;
   fastpath = 1;
   wallmode = WALL_KEEP;
@@ -191,6 +195,10 @@ FixSPHShift::FixSPHShift(LAMMPS *lmp, int narg, char **arg) :
       else if (strcmp(arg[iarg + 1], "wall") == 0) frozenwall = 1;
       else error->all(FLERR, "fix sph/shift: frozen = {}: expected fluid or wall", arg[iarg + 1]);
       iarg += 2;
+    } else if (strcmp(arg[iarg], "every") == 0 && iarg + 1 < narg) {
+      nevery = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (nevery < 1) error->all(FLERR, "fix sph/shift: every = {}: expected a whole number >= 1", arg[iarg + 1]);
+      iarg += 2;
     } else if (strcmp(arg[iarg], "speed") == 0 && iarg + 1 < narg) {
       speedcap = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (!(speedcap >= 0.0)) error->all(FLERR, "fix sph/shift: speed = {}: expected >= 0", arg[iarg + 1]);
@@ -202,7 +210,7 @@ FixSPHShift::FixSPHShift(LAMMPS *lmp, int narg, char **arg) :
     } else {
       error->all(FLERR,
                  "fix sph/shift: unknown or incomplete keyword '{}' (expected beta, clump, surface, wall, frozen, "
-                 "speed, taylor, max, fastpath)",
+                 "speed, every, taylor, max, fastpath)",
                  arg[iarg]);
     }
   }
@@ -298,6 +306,7 @@ void FixSPHShift::grow()
 
 void FixSPHShift::end_of_step()
 {
+  if (update->ntimestep % nevery) return;
   shift();
 }
 
@@ -338,10 +347,11 @@ void FixSPHShift::shift()
   double uall;
   MPI_Allreduce(&umax, &uall, 1, MPI_DOUBLE, MPI_MAX, world);
 
-  const double dt = update->dt;
+  const double dt = nevery * update->dt;    // the shift of nevery steps at once
   const bool dim3 = domain->dimension == 3;
   // no shift longer than max dx, nor (speed) than speed U dt
-  const double dmax = speedcap > 0.0 ? fmin(maxfrac * spacing, speedcap * uall * dt) : maxfrac * spacing;
+  const double dmax = speedcap > 0.0 ? fmin(nevery * maxfrac * spacing, speedcap * uall * dt)
+                                     : nevery * maxfrac * spacing;
   double local[3] = {0.0, 0.0, 0.0};    // largest shift, near-surface count, clamped count
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;

@@ -38,6 +38,7 @@ class FixSPHShift : public Fix {
   double csurf;       // concentration below which a particle counts as near a free surface
   double maxfrac;     // largest shift per step, in units of dx
   double speedcap;    // largest shift per step, in units of U dt (0: off)
+  int nevery;         // shift every nevery steps, by nevery times the one-step shift
   int taylor;         // 1: first-order correction of the shifted particle's v and esph
   enum { WALL_KEEP = 0, WALL_TANGENT, WALL_CONTACT, WALL_NONE };
   int wallmode;      // within a wall's support: shift as elsewhere (keep), only along the wall
