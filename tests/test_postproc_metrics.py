@@ -223,3 +223,37 @@ def test_pore_fraction_degenerate_and_3d():
     assert np.isnan(m.pore_area_fraction(valley_line(), np.zeros((0, 3)), (0.1, 0.1), S, R0, 2, 1))
     with pytest.raises(ValueError, match="2D only"):
         m.pore_area_fraction(valley_line(), np.zeros((0, 3)), (0.0, W), S, R0, 3, 2)
+
+
+def test_nearest_neighbour_at_freezing_and_by_solid_proximity():
+    """Three frames of a 4 x 3 lattice: a bottom particle freezes in frame 1 with a partner
+    moved to 0.3 s from it, a second particle freezes in frame 2 at the lattice's 1 s; the NN at
+    freezing is that of the frame it first turns solid (later moves do not change it), and the
+    liquid next to the solid (within 1.5 s) is told apart from the rest."""
+    from types import SimpleNamespace
+
+    base = rectangle(4, 3)
+    sub = np.array([[XC, -S, 0.0]])  # a substrate particle, excluded
+    ids = np.arange(1, 14)
+
+    def frame(t, pos, types):
+        return SimpleNamespace(ids=ids, types=np.array(types), pos=np.vstack([pos, sub]), time_s=t)
+
+    p1 = base.copy()
+    p1[1] = p1[0] + [0.0, 0.3 * S, 0.0]  # particle 2 (liquid) 0.3 s above particle 1
+    t0 = [1] * 12 + [2]
+    t1 = [3] + [1] * 11 + [2]
+    t2 = [3] + [1] * 10 + [3] + [2]
+    p2 = p1.copy()
+    p2[1] = p2[0] + [0.0, 1.0 * S, 0.0]  # the partner moves back: the frozen one keeps its 0.3
+    fid, tf, nn = m.nearest_neighbour_at_freezing(
+        [frame(0.0, base, t0), frame(1.0, p1, t1), frame(2.0, p2, t2)], S, 3, [2], 2
+    )
+    assert list(fid) == [1, 12] and list(tf) == [1.0, 2.0]
+    assert nn[0] == pytest.approx(0.3) and nn[1] == pytest.approx(1.0)
+    split = m.liquid_nn_by_solid_proximity(p1, np.array(t1[:12]) == 3, S, 1.5 * S)
+    # within 1.5 s of particle 1: particle 2 (0.3 s above it), 4 (1 s beside it), 5 (at sqrt 2 s)
+    assert split["near_solid"]["count"] == 3
+    assert split["away"]["count"] == 12 - 1 - 3
+    assert split["near_solid"]["p5"] == pytest.approx(np.percentile([0.3, 1.0, 1.0], 5))
+    assert split["away"]["median"] == pytest.approx(1.0)

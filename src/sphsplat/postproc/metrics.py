@@ -698,6 +698,67 @@ def nearest_neighbour_spacing(pos: np.ndarray, spacing: float) -> dict[str, floa
     return {"p5": float(np.percentile(nn, 5)), "median": float(np.median(nn))}
 
 
+def nearest_neighbour_each(pos: np.ndarray, spacing: float) -> np.ndarray:
+    """Each particle's nearest-neighbour distance over the spacing (the distances that
+    :func:`nearest_neighbour_spacing` summarises); inf for a set of one."""
+    pos = np.asarray(pos, dtype=float)
+    if len(pos) < 2:
+        return np.full(len(pos), np.inf)
+    dist, _ = cKDTree(pos).query(pos, k=2)
+    return dist[:, 1] / spacing
+
+
+def liquid_nn_by_solid_proximity(
+    pos: np.ndarray, is_solid: np.ndarray, spacing: float, within: float
+) -> dict[str, dict[str, float | int | None]]:
+    """Nearest-neighbour distance (over all the given particles, as the end-state metric) of
+    the liquid ones (``~is_solid``), split into those with a solid particle closer than
+    ``within`` (m; the kernel support 2h: liquid whose sums see the solid) and the rest.
+    Each part: ``{"count", "median", "p5"}`` (None when empty). A diagnostic of where the
+    liquid is least ordered while it freezes."""
+    pos = np.asarray(pos, dtype=float)
+    solid = np.asarray(is_solid, dtype=bool)
+    nn = nearest_neighbour_each(pos, spacing)
+    near = np.zeros(len(pos), dtype=bool)
+    if solid.any():
+        d, _ = cKDTree(pos[solid]).query(pos, k=1)
+        near = d < within
+    out = {}
+    for key, sel in (("near_solid", ~solid & near), ("away", ~solid & ~near)):
+        v = nn[sel]
+        out[key] = {
+            "count": int(sel.sum()),
+            "median": float(np.median(v)) if len(v) else None,
+            "p5": float(np.percentile(v, 5)) if len(v) else None,
+        }
+    return out
+
+
+def nearest_neighbour_at_freezing(
+    frames, spacing: float, solid_type: int, exclude_types: Sequence[int], dimension: int
+):
+    """Each particle's nearest-neighbour distance over the spacing in the first frame where it
+    is solid (type ``solid_type``), among the droplet matter (types not in ``exclude_types``,
+    e.g. the substrate); ``frames`` an iterable of dump frames (``.ids``, ``.types``,
+    ``.pos``, ``.time_s``). Front and enthalpy capture stop a particle where it is, so its
+    end-state distance is the one it froze with unless liquid arrives closer later.
+    Returns ``(ids, time_s, nn)`` arrays, in order of freezing."""
+    seen: set[int] = set()
+    ids, times, nns = [], [], []
+    for f in frames:
+        keep = ~np.isin(f.types, list(exclude_types))
+        fid, ft = f.ids[keep], f.types[keep]
+        nn = nearest_neighbour_each(f.pos[keep][:, :dimension], spacing)
+        for k in np.flatnonzero(ft == solid_type):
+            i = int(fid[k])
+            if i not in seen:
+                seen.add(i)
+                ids.append(i)
+                times.append(f.time_s)
+                nns.append(nn[k])
+    return np.array(ids, dtype=np.int64), np.array(times, dtype=float), np.array(nns, dtype=float)
+
+
 def axis_column_ratio(
     splat_pos: np.ndarray,
     splat_volume: np.ndarray,
