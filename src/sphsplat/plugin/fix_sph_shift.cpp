@@ -11,14 +11,24 @@
                      (default 0.97: within about a kernel radius of the surface)
      wall keep|tangent|contact|none
                      within a wall's support (partners outside the group with an sph/wcsph
-                     pair: boundary and frozen particles): shift as elsewhere (keep, default);
+                     pair: boundary particles, and frozen ones with frozen wall): shift as
+                     elsewhere (keep, default);
                      take out the part along the wall's normal n_w = sum_wall V_j grad_i W_ij
                      as well as the free surface's (tangent); no shift near a surface, at a
                      contact line (contact); no shift at all (none)
+     frozen fluid|wall
+                     a frozen (solidified) partner, a type the pair style names frozen: counted
+                     with the liquid it was (fluid, default: it has the liquid's mass, density
+                     and spacing, so it fills the kernel as the liquid does and the freezing
+                     front is no surface for the concentration), or as wall for the keyword
+                     wall (wall: the front then takes the wall's treatment)
      max f           no shift longer than f dx in one step (default 0.1)
      speed k         no shift longer than k U dt in one step either (default 0: no such limit):
                      the shift moves no particle faster than k times the fastest one, so a
                      pair the flow has put on top of each other comes apart at the flow's pace
+     every k         shift every k steps (default 1), by k times the one-step shift: D = b h U (k dt),
+                     and max and speed limit the shift to k f dx and k k' U dt; the same shifting
+                     rate for a k-th of the neighbour sums
      taylor yes|no   correct the shifted particle's velocity and energy to first order,
                      phi_i += dr_i . grad phi_i, with a renormalised gradient over the group
                      (default no)
@@ -135,7 +145,7 @@ static inline int unit_or_zero(double ax, double ay, double az, double (*e)[3], 
 FixSPHShift::FixSPHShift(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), list(nullptr), pair(nullptr), hsmooth(nullptr), iwdx(nullptr), wself(nullptr), nmax(0),
     work(nullptr), tsum(nullptr), uniform(0), uh(0.0), nbuf(0), bj(nullptr), bbuf(nullptr), nvol(0), vol(nullptr),
-    outg(nullptr)
+    outg(nullptr), frozenwall(0), wallt(nullptr)
 {
   if (narg < 4) error->all(FLERR, "fix sph/shift: expected fix ID group sph/shift dx [keyword value ...]");
   spacing = utils::numeric(FLERR, arg[3], false, lmp);
@@ -146,6 +156,7 @@ FixSPHShift::FixSPHShift(LAMMPS *lmp, int narg, char **arg) :
   csurf = 0.97;
   maxfrac = 0.1;
   speedcap = 0.0;
+  nevery = 1;
   taylor = 0;
   fastpath = 1;
   wallmode = WALL_KEEP;
@@ -179,6 +190,15 @@ FixSPHShift::FixSPHShift(LAMMPS *lmp, int narg, char **arg) :
       else if (strcmp(arg[iarg + 1], "contact") == 0) wallmode = WALL_CONTACT;
       else error->all(FLERR, "fix sph/shift: wall = {}: expected keep, tangent, contact or none", arg[iarg + 1]);
       iarg += 2;
+    } else if (strcmp(arg[iarg], "frozen") == 0 && iarg + 1 < narg) {
+      if (strcmp(arg[iarg + 1], "fluid") == 0) frozenwall = 0;
+      else if (strcmp(arg[iarg + 1], "wall") == 0) frozenwall = 1;
+      else error->all(FLERR, "fix sph/shift: frozen = {}: expected fluid or wall", arg[iarg + 1]);
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "every") == 0 && iarg + 1 < narg) {
+      nevery = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (nevery < 1) error->all(FLERR, "fix sph/shift: every = {}: expected a whole number >= 1", arg[iarg + 1]);
+      iarg += 2;
     } else if (strcmp(arg[iarg], "speed") == 0 && iarg + 1 < narg) {
       speedcap = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (!(speedcap >= 0.0)) error->all(FLERR, "fix sph/shift: speed = {}: expected >= 0", arg[iarg + 1]);
@@ -189,8 +209,8 @@ FixSPHShift::FixSPHShift(LAMMPS *lmp, int narg, char **arg) :
       iarg += 2;
     } else {
       error->all(FLERR,
-                 "fix sph/shift: unknown or incomplete keyword '{}' (expected beta, clump, surface, wall, speed, "
-                 "taylor, max, fastpath)",
+                 "fix sph/shift: unknown or incomplete keyword '{}' (expected beta, clump, surface, wall, frozen, "
+                 "speed, every, taylor, max, fastpath)",
                  arg[iarg]);
     }
   }
@@ -213,6 +233,7 @@ FixSPHShift::~FixSPHShift()
   memory->destroy(bbuf);
   memory->destroy(vol);
   memory->destroy(outg);
+  memory->destroy(wallt);
 }
 
 int FixSPHShift::setmask()
@@ -234,6 +255,9 @@ void FixSPHShift::init()
   memory->destroy(wself);
   memory->create(iwdx, nt + 1, nt + 1, "sph/shift:iwdx");
   memory->create(wself, nt + 1, "sph/shift:wself");
+  memory->destroy(wallt);
+  memory->create(wallt, nt + 1, "sph/shift:wallt");
+  for (int a = 1; a <= nt; a++) wallt[a] = (frozenwall || !pair->type_is_frozen(a)) ? 1 : 0;
   for (int a = 1; a <= nt; a++) {
     wself[a] = hsmooth[a][a] > 0.0 ? pair->kernel_w(0.0, hsmooth[a][a]) : 0.0;
     for (int b = 1; b <= nt; b++) {
@@ -282,6 +306,7 @@ void FixSPHShift::grow()
 
 void FixSPHShift::end_of_step()
 {
+  if (update->ntimestep % nevery) return;
   shift();
 }
 
@@ -322,10 +347,11 @@ void FixSPHShift::shift()
   double uall;
   MPI_Allreduce(&umax, &uall, 1, MPI_DOUBLE, MPI_MAX, world);
 
-  const double dt = update->dt;
+  const double dt = nevery * update->dt;    // the shift of nevery steps at once
   const bool dim3 = domain->dimension == 3;
   // no shift longer than max dx, nor (speed) than speed U dt
-  const double dmax = speedcap > 0.0 ? fmin(maxfrac * spacing, speedcap * uall * dt) : maxfrac * spacing;
+  const double dmax = speedcap > 0.0 ? fmin(nevery * maxfrac * spacing, speedcap * uall * dt)
+                                     : nevery * maxfrac * spacing;
   double local[3] = {0.0, 0.0, 0.0};    // largest shift, near-surface count, clamped count
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
@@ -416,8 +442,10 @@ void FixSPHShift::accumulate_general()
         for (int k = 1; k < npow; k++) frn *= fr;
       }
       const double cF = (1.0 + rcoef * frn) * F;
-      if (gi) add_share(wk + (size_t) NWORK * i, mass[jt] / rho[j], 1.0, cF, F, dx, dy, dz, w, !(mask[j] & groupbit));
-      if (gj) add_share(wk + (size_t) NWORK * j, Vi, -1.0, cF, F, dx, dy, dz, w, !gi);
+      if (gi)
+        add_share(wk + (size_t) NWORK * i, mass[jt] / rho[j], 1.0, cF, F, dx, dy, dz, w,
+                  wallt[jt] && !(mask[j] & groupbit));
+      if (gj) add_share(wk + (size_t) NWORK * j, Vi, -1.0, cF, F, dx, dy, dz, w, wallt[it] && !gi);
     }
   }
 }
@@ -455,7 +483,7 @@ template <int KERNEL> void FixSPHShift::accumulate_uniform()
   }
   for (int k = 0; k < nall; k++) {
     vol[k] = mass[type[k]] / rho[k];
-    outg[k] = (mask[k] & groupbit) ? 0.0 : 1.0;
+    outg[k] = ((mask[k] & groupbit) || !wallt[type[k]]) ? 0.0 : 1.0;
   }
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
@@ -509,7 +537,7 @@ template <int KERNEL> void FixSPHShift::accumulate_uniform()
       nyi += Vj * F * dy;
       nzi += Vj * F * dz;
       ci += Vj * w;
-      const double Vw = Vj * outg[j];    // a partner outside the group: the wall's share
+      const double Vw = Vj * outg[j];    // a wall partner (outside the group): the wall's share
       wxi += Vw * F * dx;
       wyi += Vw * F * dy;
       wzi += Vw * F * dz;
@@ -523,7 +551,7 @@ template <int KERNEL> void FixSPHShift::accumulate_uniform()
       const int j = bj[k];
       if (!((mask[j] & groupbit) && (newton_pair || j < nlocal))) continue;
       add_share(wk + (size_t) NWORK * j, Vi, -1.0, bg[k], bF[k], xi - xx[3 * j], yi - xx[3 * j + 1], zi - xx[3 * j + 2],
-                bw[k], !gi);
+                bw[k], outg[i] > 0.0);
     }
     if (gi) {
       double *o = wk + (size_t) NWORK * i;
