@@ -197,3 +197,15 @@ def test_hydrostatic_column_converges(tmp_path, verify_reference):
     assert r10.error is not None and r20.error is not None and r20.error < r10.error
     assert within(r20, verify_reference), r20.detail  # within 2% already at 20
     assert rest20.name == "hydrostatic_rest" and within(rest20, verify_reference), rest20.detail
+
+
+def test_ellipse_semi_major_is_exact_for_the_affine_map_of_the_lattice():
+    # the exact flow maps the particles affinely (y -> y b/R): the measure must return b for any
+    # starting lattice, where the uniform ellipse's 2 sqrt(<y^2>) carries the lattice's own error
+    a, b = problems.ellipse_exact(n=20000)
+    for n_radius in (5, 10, 20, 40):
+        y0 = problems._ellipse_scene(n_radius).positions[:, 1]
+        assert problems.ellipse_semi_major(y0 * b / problems.ELL_R, y0) == pytest.approx(b, rel=1e-12)
+    y0 = problems._ellipse_scene(5).positions[:, 1]
+    moment = 2.0 * np.sqrt(np.mean((y0 * b) ** 2))
+    assert abs(moment - b) / b > 1e-3  # why the plain second moment is not the measure (+0.80% at 5)

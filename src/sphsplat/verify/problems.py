@@ -488,6 +488,12 @@ def ellipse_exact(t_end: float = ELL_T, A0: float = ELL_A0, R: float = ELL_R, n:
     return float(y[1]), float(R * R / y[1])
 
 
+def ellipse_semi_major(y: np.ndarray, y0: np.ndarray, R: float = ELL_R) -> float:
+    """Semi-major axis of the drop whose particles are at y (along the major axis) and started
+    at y0 on a circle of radius R: R sqrt(<y^2> / <y0^2>), exact for any affine map of them."""
+    return R * math.sqrt(float(np.mean(y * y)) / float(np.mean(y0 * y0)))
+
+
 def _ellipse_scene(
     n_radius: int, kernel: str = "cubic", dt_factor: float = 1.0, style: str = "wcsph", **shift
 ) -> VerifyScene:
@@ -533,7 +539,15 @@ def _ellipse_scene(
 def elliptical_drop(
     level: int, runs_root: Path, kernel: str = "cubic", dt_factor: float = 1.0, style: str = "wcsph", **shift
 ) -> list[Result]:
-    """Semi-major axis from the second moment: a uniform ellipse has <y^2> = b^2 / 4."""
+    """Semi-major axis from the particles' second moment, against the exact map of the same
+    particles.
+
+    The exact flow is affine (x -> x a/R, y -> y b/R), so the particles it carries have
+    <y^2>(t) = (b/R)^2 <y^2>(0) whatever lattice they start on: the measured semi-major axis is
+    R sqrt(<y^2>(t) / <y^2>(0)). Measured as 2 sqrt(<y^2>) (a uniform ellipse's <y^2> = b^2/4)
+    it would also carry the initial lattice's own moment error (the cells' dx^2/12 and the
+    stair-cased circle: +0.80, +0.27, +0.29, -0.03% at 5 to 40 per radius), which is the
+    sampling of the circle, not the dynamics; the detail keeps that figure too."""
     s = _ellipse_scene(level, kernel, dt_factor, style, **shift)
     run_dir, info = run_scene(s, runs_root)
     frames = list(iter_frames(run_dir / rundir.FILES["dump"], dt_s=s.dt))
@@ -545,7 +559,9 @@ def elliptical_drop(
             )
         ]
     y = frames[-1].pos[:, 1]
-    b = 2.0 * math.sqrt(float(np.mean(y * y)))
+    y0 = s.positions[:, 1]
+    b = ellipse_semi_major(y, y0)
+    b_moment = 2.0 * math.sqrt(float(np.mean(y * y)))
     err = abs(b - b_ex) / b_ex
     return [
         _with_facts(
@@ -554,7 +570,8 @@ def elliptical_drop(
                 level,
                 err,
                 info["wall_time_s"],
-                f"semi-major axis {b:.4f} m vs {b_ex:.4f} m (ODE) at t = {ELL_T} s",
+                f"semi-major axis {b:.5f} m vs {b_ex:.5f} m (ODE) at t = {ELL_T} s ({(b - b_ex) / b_ex:+.3%}; "
+                f"as 2 sqrt(<y^2>): {b_moment:.5f} m, {(b_moment - b_ex) / b_ex:+.3%})",
                 s.spacing,
             ),
             s,

@@ -48,6 +48,8 @@ class VerifyScene:
     cv: np.ndarray | None = None
     # surface tension and wetting: {"surface_tension_N_m": sigma, "contact_angle_deg": theta or None}
     capillary: dict | None = None
+    #: per-particle initial density (a scene that starts under pressure); None: rho0 everywhere
+    density: np.ndarray | None = None
 
 
 def base_case(name: str, dimension: int, spacing: float, rho0: float, sph: dict) -> dict:
@@ -109,7 +111,8 @@ def run_scene(s: VerifyScene, runs_root: Path, np_: int = 1) -> tuple[Path, dict
     scene = geometry.Scene(
         s.positions, s.types, s.velocities, np.zeros((2, 2)), np.zeros(3), s.box, {}, esph=s.esph, cv=s.cv
     )
-    geometry.write_data(scene, run_dir / rundir.FILES["data"], s.rho0, masses, len(s.types_of))
+    rho = s.rho0 if s.density is None else s.density
+    geometry.write_data(scene, run_dir / rundir.FILES["data"], rho, masses, len(s.types_of))
     info = {
         "droplet_particles": int(np.count_nonzero(s.types != s.types_of.get("substrate", -1))),
         "liquid_particles": int(np.count_nonzero(s.types == s.types_of["liquid"])),
