@@ -209,3 +209,15 @@ def test_ellipse_semi_major_is_exact_for_the_affine_map_of_the_lattice():
     y0 = problems._ellipse_scene(5).positions[:, 1]
     moment = 2.0 * np.sqrt(np.mean((y0 * b) ** 2))
     assert abs(moment - b) / b > 1e-3  # why the plain second moment is not the measure (+0.80% at 5)
+
+
+@pytest.mark.lammps
+def test_elliptical_drop_corrected_gradient_reaches_the_compressibility_floor(tmp_path, verify_reference):
+    # the plain gradients see the drop's stretched lattice (0.51 x 1.94 dx by 7.6 ms) through a
+    # kernel moment M_yy = 0.50: an error floor of 0.2-0.4% at any resolution; with continuity
+    # and pressure on L grad W the error falls to the weak-compressibility scale A0^2 R^2/(8 c^2)
+    floor = verify_reference.target("elliptical_drop_floor")
+    (plain,) = problems.elliptical_drop(10, tmp_path)
+    (corrected,) = problems.elliptical_drop(10, tmp_path, density="corrected")
+    assert corrected.error is not None and corrected.error < floor, corrected.detail
+    assert plain.error is not None and plain.error > floor, plain.detail

@@ -313,7 +313,7 @@ KERNELS = ("cubic", "lucy", "wendland")
 VARIANTS = ("opt", "reference")
 EOS = ("linear", "tait")
 VISCOSITIES = ("morris", "tensor", "cleary")
-DENSITIES = ("continuity", "summation")
+DENSITIES = ("continuity", "summation", "corrected")
 PROFILES = ("square", "sine", "triangle")
 
 

@@ -164,7 +164,13 @@ FIELDS: dict[str, FieldDoc] = {
         "or cleary (Monaghan–Cleary, along the pair's axis: the Navier–Stokes dissipation at a free surface).",
         config.VISCOSITIES,
     ),
-    "sph.density": FieldDoc("", "`wcsph`: density by continuity (eq. 1) or by summation (eq. 7).", config.DENSITIES),
+    "sph.density": FieldDoc(
+        "",
+        "`wcsph`: density by continuity (eq. 1), by summation (eq. 7), or `corrected`: continuity and "
+        "the pressure gradient on the kernel-gradient-corrected gradient L grad W (exact on a stretched "
+        "lattice; the general loop, slower).",
+        config.DENSITIES,
+    ),
     "sph.delta": FieldDoc("", "`wcsph`: δ-SPH density diffusion coefficient (0: off)."),
     "sph.alpha": FieldDoc("", "`wcsph`: Monaghan artificial viscosity coefficient α (0: off)."),
     "sph.tensile_correction": FieldDoc("", "`wcsph`: Monaghan (2000) tensile correction ε, e.g. 0.2 (0: off)."),

@@ -47,12 +47,20 @@ tolerances:
   elliptical_drop:
     tolerance: 0.02
     judged_at: null
-    measure: semi-major axis at t = 7.6 ms, relative error against the ODE, at every level
+    measure: >
+      semi-major axis at t = 7.6 ms, R sqrt(<y^2>(t) / <y^2>(0)) over the particles (exact for
+      the affine map of the initial lattice, so the lattice's own second-moment error is not
+      counted), relative error against the ODE, at every level
     source: >
       Exact answer: Monaghan (1994, J. Comput. Phys. 110, 399): an inviscid drop in
       u = -A x, v = A y stays elliptic with A' = A^2 (a^2 - b^2)/(a^2 + b^2), a' = -A a,
-      a b = R^2, integrated by RK4 with 200,000 steps (area kept to 1e-9). Tolerance: 2% of
-      the semi-major axis at every level from 10 particles per radius.
+      a b = R^2, integrated by RK4 with 200,000 steps (area kept to 1e-9; 20,000 steps give
+      the same b within 1e-14). Tolerance: 2% of the semi-major axis at every level from
+      10 particles per radius. Floor of the weakly compressible model against this
+      incompressible answer (c = 1400 m/s, Mach 0.07-0.10): the mean compression
+      p0/(2 rho c^2), p0 = rho (A^2 - A') a^2 / 2, is 3.1e-4 of the area at 7.6 ms (1.6e-4 of
+      b), and the start from p = 0 rings the drop at up to 1.3e-3 of its area (6.4e-4 of b)
+      (docs/numerics.md).
 
   stefan_St0.1: &stefan
     tolerance: 0.01
@@ -432,3 +440,14 @@ information:
       is judged against them by the kernel_code rows); at h = 1.3 dx they are properties of
       the kernels, which alias with h/dx rather than converge, and no kernel keeps both
       within 1e-3 on any simple lattice there.
+  elliptical_drop_floor:
+    target: 6.4e-4
+    source: >
+      The weak-compressibility scale of the elliptical drop's semi-major axis against the
+      incompressible ODE: the drop's mean compression p0 / (2 rho c^2), p0 = rho A0^2 R^2 / 2 at
+      t = 0, is 1.3e-3 of its area, A0^2 R^2 / (8 c^2) = 6.4e-4 of b (R = 1 m, A0 = 100 1/s,
+      c = 1400 m/s; 1.6e-4 of b at 7.6 ms). No resolution takes the error below it at this c.
+      The scheme with continuity and pressure on the corrected kernel gradient (sph/wcsph
+      density corrected) must reach it at 10 per radius; the plain scheme, held by the
+      stretched lattice (0.23-0.42%), does not (docs/numerics.md, the elliptical drop's error
+      floor).

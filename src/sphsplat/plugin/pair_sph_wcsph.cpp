@@ -320,11 +320,10 @@ void PairSPHWCSPH::compute_summation_density()
   comm->forward_comm(this, 1);
 }
 
-/* eq. 9: the strain-rate tensor of every particle, from estimated velocities */
+/* the kernel-gradient correction of every particle (and its ghosts), L_i = M_i^-1 */
 
-void PairSPHWCSPH::compute_strain_rate()
+void PairSPHWCSPH::compute_lcorr()
 {
-  double **v = atom->vest;
   const double *rho = atom->rho;
   const double *mass = atom->mass;
   const int nlocal = atom->nlocal;
@@ -364,6 +363,18 @@ void PairSPHWCSPH::compute_strain_rate()
     }
   }
   comm->forward_comm(this, 6);
+}
+
+/* eq. 9: the strain-rate tensor of every particle, from estimated velocities (after compute_lcorr) */
+
+void PairSPHWCSPH::compute_strain_rate()
+{
+  double **v = atom->vest;
+  const double *rho = atom->rho;
+  const double *mass = atom->mass;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const int newton_pair = force->newton_pair;
 
   for (int i = 0; i < nall; i++)
     for (int k = 0; k < 6; k++) eps[i][k] = 0.0;
@@ -585,6 +596,7 @@ void PairSPHWCSPH::compute(int eflag, int vflag)
   setup_step();
   if (density == DENSITY_SUMMATION) compute_summation_density();
   if (nboundary) compute_wall_velocity();
+  if (visc == VISC_TENSOR || density == DENSITY_CORRECTED) compute_lcorr();
   if (visc == VISC_TENSOR) compute_strain_rate();
   compute_per_atom();
   if (heat && (nisothermal || heatnorm)) compute_heat_prepass();
@@ -674,6 +686,20 @@ double PairSPHWCSPH::general_pair(int i, int j, int itype, int jtype, double dx,
   }
   if (wall_pair) fpair += wall_fpair(rsq, itype, jtype);    // eq. 13, if this pair has it
   double fx = dx * fpair, fy = dy * fpair, fz = dz * fpair;
+  if (density == DENSITY_CORRECTED && !wall_pair) {
+    // the pressure gradient with the corrected kernel gradients (as continuity below):
+    // -m_i m_j (p_i/rho_i^2 L_i + p_j/rho_j^2 L_j) grad_i W_ij, antisymmetric in the pair
+    // (momentum is kept; angular momentum only where L = I), in place of the plain term
+    const double *Li = lcorr[i], *Lj = lcorr[j];
+    const double gi[3] = {Li[0] * dx + Li[3] * dy + Li[4] * dz, Li[3] * dx + Li[1] * dy + Li[5] * dz,
+                          Li[4] * dx + Li[5] * dy + Li[2] * dz};
+    const double gj[3] = {Lj[0] * dx + Lj[3] * dy + Lj[4] * dz, Lj[3] * dx + Lj[1] * dy + Lj[5] * dz,
+                          Lj[4] * dx + Lj[5] * dy + Lj[2] * dz};
+    const double pre = -mi * mj * F, plain = pre * (pi_rho2 + pj_rho2);
+    fx += pre * (pi_rho2 * gi[0] + pj_rho2 * gj[0]) - dx * plain;
+    fy += pre * (pi_rho2 * gi[1] + pj_rho2 * gj[1]) - dy * plain;
+    fz += pre * (pi_rho2 * gi[2] + pj_rho2 * gj[2]) - dz * plain;
+  }
   if (visc == VISC_MORRIS) {
     // laminar viscosity (Morris): force along v_ij
     const double fvisc = mi * mj * 2.0 * viscosity[itype][jtype] * invrho[i] * invrho[j] * F * rsq / (rsq + eta2);
@@ -701,9 +727,20 @@ double PairSPHWCSPH::general_pair(int i, int j, int itype, int jtype, double dx,
   }
 
   // continuity, and delta-SPH diffusion of density (none with summation density)
-  const bool by_continuity = (!wall_pair || pressured) && density == DENSITY_CONTINUITY;
+  const bool by_continuity = (!wall_pair || pressured) && density != DENSITY_SUMMATION;
   double di = (by_continuity && !isbnd[itype]) ? mj * F * xv : 0.0;
   double dj = (by_continuity && !isbnd[jtype]) ? mi * F * xv : 0.0;
+  if (density == DENSITY_CORRECTED) {
+    // continuity with the corrected gradient L grad W of the particle it is added to: exact
+    // divergence of a linear velocity field on any particle arrangement (a stretched lattice)
+    const double *Li = lcorr[i], *Lj = lcorr[j];
+    auto xLv = [&](const double *L) {
+      return dvx * (L[0] * dx + L[3] * dy + L[4] * dz) + dvy * (L[3] * dx + L[1] * dy + L[5] * dz) +
+             dvz * (L[4] * dx + L[5] * dy + L[2] * dz);
+    };
+    if (di != 0.0) di = mj * F * xLv(Li);
+    if (dj != 0.0) dj = mi * F * xLv(Lj);
+  }
   if (delta > 0.0 && by_continuity) {
     const double cij = 0.5 * (soundspeed[itype] + soundspeed[jtype]);
     const double psi = 2.0 * delta * h * cij * (rhoj - rhoi) * (-F);
@@ -803,7 +840,9 @@ void PairSPHWCSPH::settings(int narg, char **arg)
     } else if (strcmp(arg[iarg], "density") == 0) {
       if (strcmp(arg[iarg + 1], "continuity") == 0) density = DENSITY_CONTINUITY;
       else if (strcmp(arg[iarg + 1], "summation") == 0) density = DENSITY_SUMMATION;
-      else error->all(FLERR, "Unknown sph/wcsph density {}: expected continuity or summation", arg[iarg + 1]);
+      else if (strcmp(arg[iarg + 1], "corrected") == 0) density = DENSITY_CORRECTED;
+      else
+        error->all(FLERR, "Unknown sph/wcsph density {}: expected continuity, summation or corrected", arg[iarg + 1]);
     } else if (strcmp(arg[iarg], "tensile") == 0) {
       if (iarg + 3 > narg) error->all(FLERR, "pair_style sph/wcsph tensile needs eps and dp");
       tensile_eps = utils::numeric(FLERR, arg[iarg + 1], false, lmp);

@@ -46,12 +46,12 @@ class PairSPHWCSPH : public Pair {
  protected:
   enum { EOS_LINEAR = 0, EOS_TAIT = 1 };
   enum { VISC_MORRIS = 0, VISC_TENSOR = 1, VISC_CLEARY = 2 };
-  enum { DENSITY_CONTINUITY = 0, DENSITY_SUMMATION = 1 };
+  enum { DENSITY_CONTINUITY = 0, DENSITY_SUMMATION = 1, DENSITY_CORRECTED = 2 };
   enum { COMM_RHO = 0, COMM_EPS = 1, COMM_WALLV = 2, COMM_VEST = 3, COMM_LCORR = 4, COMM_TWALL = 5, COMM_TSHOW = 6 };
   enum { FLUID = 0, WALL = 1, FROZEN = 2 };
   int visc;              // VISC_MORRIS (laminar, Morris 1997), VISC_TENSOR (paper eqs. 8-9) or
                          // VISC_CLEARY (Monaghan-Cleary, along x_ij: the right dissipation at a free surface)
-  int density;           // DENSITY_CONTINUITY (eq. 1) or DENSITY_SUMMATION (eq. 7)
+  int density;           // DENSITY_CONTINUITY (eq. 1), DENSITY_SUMMATION (eq. 7) or DENSITY_CORRECTED
   int commflag;          // what pack/unpack currently move
   int nmax;              // allocated length of the per-atom work arrays
   double *rhosum;        // eq. 7 accumulator
@@ -105,6 +105,7 @@ class PairSPHWCSPH : public Pair {
   void compute_summation_density();
   virtual void compute_wall_velocity();
   void compute_strain_rate();
+  void compute_lcorr();
   virtual void compute_per_atom();
   void compute_heat_prepass();
   virtual void eval_pairs() { eval_general(); }

@@ -113,10 +113,18 @@ SETTINGS["plugin-cubic-shiftwall/dt1"] = ("wcsph", "cubic", 1.0)
 SETTING_OVERRIDES = {"plugin-cubic-shift/dt1": SHIFT_OVERRIDES, "plugin-cubic-shiftwall/dt1": SHIFTWALL_OVERRIDES}
 #: the shift of the exact problems that take one (the elliptical drop: no wall, so one setting)
 EXACT_SHIFT = {"plugin-cubic-shift/dt1": {"shifting": 4.0, "shifting_clump": 0.1}}
+#: the elliptical drop with a wider kernel, h = 2 dx against the cases' 1.3 dx: the drop's lattice
+#: stretches to 1.94 dx along its major axis, where at 1.3 dx the cubic spline's gradient moment
+#: falls to 0.50 (docs/numerics.md, the elliptical drop's error floor)
+SETTINGS["plugin-cubic-h2/dt1"] = ("wcsph", "cubic", 1.0)
+EXACT_SHIFT["plugin-cubic-h2/dt1"] = {"h_over_dx": 2.0}
+#: continuity and pressure with the kernel-gradient correction (sph/wcsph density corrected)
+SETTINGS["plugin-cubic-corrected/dt1"] = ("wcsph", "cubic", 1.0)
+EXACT_SHIFT["plugin-cubic-corrected/dt1"] = {"density": "corrected"}
 #: the setting whose Richardson extrapolation is the reference of a paper case (the workflow's default)
 REFERENCE_SETTING = "plugin-cubic/dt1"
 #: the settings the exact problems run (the shift setting is for the paper cases)
-PLUGIN = [s for s in SETTINGS if s.startswith("plugin") and s not in SETTING_OVERRIDES]
+PLUGIN = [s for s in SETTINGS if s.startswith("plugin") and s not in SETTING_OVERRIDES and s not in EXACT_SHIFT]
 
 #: why the stock styles cannot run a problem
 STOCK_CANNOT = {
@@ -199,7 +207,9 @@ EXACT = [
         _ellipse,
         "semi-major axis at 7.6 ms: relative error against the ODE",
         "particles per radius",
-        _levels(PLUGIN + ["plugin-cubic-shift/dt1", "stock/dt1", "stock/dt0.5"], (5, 10, 20, 40)),
+        _levels(
+            PLUGIN + ["plugin-cubic-shift/dt1", "plugin-cubic-h2/dt1", "stock/dt1", "stock/dt0.5"], (5, 10, 20, 40)
+        ),
         {"plugin-cubic/dt1": (5, 10, 20), "stock/dt0.5": (5, 10, 20)},
         "inviscid elliptical drop (Monaghan 1994), c = 1400 m/s; dt limit: acoustic, 0.25 h/(c + V)",
     ),
@@ -675,6 +685,8 @@ STYLE = {
     "stock": ("tab:green", "^"),
     "plugin-cubic-shift": ("tab:purple", "D"),
     "plugin-cubic-shiftwall": ("tab:brown", "v"),
+    "plugin-cubic-h2": ("tab:red", "P"),
+    "plugin-cubic-corrected": ("tab:olive", "X"),
 }
 
 

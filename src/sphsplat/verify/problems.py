@@ -495,13 +495,19 @@ def ellipse_semi_major(y: np.ndarray, y0: np.ndarray, R: float = ELL_R) -> float
 
 
 def _ellipse_scene(
-    n_radius: int, kernel: str = "cubic", dt_factor: float = 1.0, style: str = "wcsph", **shift
+    n_radius: int,
+    kernel: str = "cubic",
+    dt_factor: float = 1.0,
+    style: str = "wcsph",
+    h_over_dx: float = KERNEL_H_OVER_DX,
+    **shift,
 ) -> VerifyScene:
     """``kernel``, ``dt_factor`` (x the acoustic limit), ``style`` (wcsph, or stock: LAMMPS's
-    sph/taitwater/morris, Lucy kernel with support 2h) and ``shift`` (sph.shifting and
-    sph.shifting_clump, fix sph/shift) vary the setting for studies/error.py."""
+    sph/taitwater/morris, Lucy kernel with support 2h), ``h_over_dx`` (the cases' 1.3 by
+    default) and ``shift`` (sph.shifting and sph.shifting_clump, fix sph/shift) vary the
+    setting for studies/error.py."""
     dx = ELL_R / n_radius
-    h = 1.3 * dx
+    h = h_over_dx * dx
     n = n_radius + 1
     i = np.arange(-n, n + 1) + 0.5
     gx, gy = np.meshgrid(i * dx, i * dx)
@@ -509,13 +515,21 @@ def _ellipse_scene(
     pts = pts[np.hypot(pts[:, 0], pts[:, 1]) <= ELL_R]
     pos = np.column_stack([pts, np.zeros(len(pts))])
     vel = np.column_stack([-ELL_A0 * pts[:, 0], ELL_A0 * pts[:, 1], np.zeros(len(pts))])
+    # the ODE's state at t = 0 holds the pressure p = rho A0^2 (R^2 - r^2) / 2 as well as the
+    # velocity: a drop started at p = 0 rings in its breathing mode at up to 1.3e-3 of its area
+    p0 = 0.5 * ELL_RHO * ELL_A0**2 * (ELL_R**2 - (pts**2).sum(axis=1))
+    if style == "wcsph":  # the plugin's linear equation of state, p = c^2 (rho - rho0)
+        rho = ELL_RHO + p0 / ELL_C**2
+    else:  # sph/taitwater/morris: p = B ((rho/rho0)^7 - 1), B = rho0 c^2 / 7
+        rho = ELL_RHO * (1.0 + 7.0 * p0 / (ELL_RHO * ELL_C**2)) ** (1.0 / 7.0)
     vmax = ELL_A0 * ELL_R * 3
     dt = dt_factor * 0.25 * h / (ELL_C + vmax)
     steps = steps_for(ELL_T, dt)
     dt = ELL_T / steps
     sph = _sph(kernel, delta=0.1, **shift) if style == "wcsph" else {"style": style}
     return VerifyScene(
-        name=f"verify-ellipse-{n_radius}{_variant(kernel, dt_factor, style)}{'-shift' if shift else ''}",
+        name=f"verify-ellipse-{n_radius}{_variant(kernel, dt_factor, style)}{'-shift' if shift else ''}"
+        + ("" if h_over_dx == KERNEL_H_OVER_DX else f"-h{h_over_dx:g}"),
         dimension=2,
         spacing=dx,
         positions=pos,
@@ -533,11 +547,18 @@ def _ellipse_scene(
         dump_every=steps,
         sph=sph,
         limits={"max_density_variation": 0.2},
+        density=rho,
     )
 
 
 def elliptical_drop(
-    level: int, runs_root: Path, kernel: str = "cubic", dt_factor: float = 1.0, style: str = "wcsph", **shift
+    level: int,
+    runs_root: Path,
+    kernel: str = "cubic",
+    dt_factor: float = 1.0,
+    style: str = "wcsph",
+    h_over_dx: float = KERNEL_H_OVER_DX,
+    **shift,
 ) -> list[Result]:
     """Semi-major axis from the particles' second moment, against the exact map of the same
     particles.
@@ -548,7 +569,7 @@ def elliptical_drop(
     it would also carry the initial lattice's own moment error (the cells' dx^2/12 and the
     stair-cased circle: +0.80, +0.27, +0.29, -0.03% at 5 to 40 per radius), which is the
     sampling of the circle, not the dynamics; the detail keeps that figure too."""
-    s = _ellipse_scene(level, kernel, dt_factor, style, **shift)
+    s = _ellipse_scene(level, kernel, dt_factor, style, h_over_dx, **shift)
     run_dir, info = run_scene(s, runs_root)
     frames = list(iter_frames(run_dir / rundir.FILES["dump"], dt_s=s.dt))
     a_ex, b_ex = ellipse_exact()
