@@ -208,7 +208,15 @@ EXACT = [
         "semi-major axis at 7.6 ms: relative error against the ODE",
         "particles per radius",
         _levels(
-            PLUGIN + ["plugin-cubic-shift/dt1", "plugin-cubic-h2/dt1", "stock/dt1", "stock/dt0.5"], (5, 10, 20, 40)
+            PLUGIN
+            + [
+                "plugin-cubic-shift/dt1",
+                "plugin-cubic-h2/dt1",
+                "plugin-cubic-corrected/dt1",
+                "stock/dt1",
+                "stock/dt0.5",
+            ],
+            (5, 10, 20, 40),
         ),
         {"plugin-cubic/dt1": (5, 10, 20), "stock/dt0.5": (5, 10, 20)},
         "inviscid elliptical drop (Monaghan 1994), c = 1400 m/s; dt limit: acoustic, 0.25 h/(c + V)",
